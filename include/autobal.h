@@ -1,0 +1,206 @@
+/* autobal.h -- public API of the autobal simulation core.
+ *
+ * A rotor with a one-plane automatic ball balancer, run up through its
+ * critical speed (../shared/MODEL.md). The API follows SUNDIALS and NLopt:
+ * opaque handles created from a caller-owned context, every call returns an
+ * int status (AB_OK = 0, failures negative), and the context keeps the last
+ * message. The library never prints and never exits. One ab_ctx per thread.
+ */
+#ifndef AUTOBAL_H
+#define AUTOBAL_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define AB_MAX_BALLS 8
+
+/* ---- status codes ---------------------------------------------------- */
+
+#define AB_STATUS_LIST(X)                                                  \
+  X(AB_OK, 0, "success")                                                   \
+  X(AB_ERR_NOMEM, -1, "out of memory")                                     \
+  X(AB_ERR_ARG, -2, "invalid argument")                                    \
+  X(AB_ERR_IO, -3, "cannot read or write a file")                          \
+  X(AB_ERR_PARSE, -4, "malformed file")                                    \
+  X(AB_ERR_SCHEMA, -5, "design does not match the schema")                 \
+  X(AB_ERR_UNPHYSICAL, -6, "unphysical value")                             \
+  X(AB_ERR_SOLVER, -7, "ODE solver failed")                                \
+  X(AB_ERR_RECORDING, -8, "malformed recording")                           \
+  X(AB_ERR_FIT, -9, "fit failed")                                          \
+  X(AB_ERR_SEARCH, -10, "design search failed")                            \
+  X(AB_ERR_UNSUPPORTED, -11, "not supported")
+
+enum ab_status {
+#define AB_X_ENUM(name, value, msg) name = value,
+  AB_STATUS_LIST(AB_X_ENUM)
+#undef AB_X_ENUM
+};
+
+/* Fixed message for a status code; never NULL, never to be freed. */
+const char *ab_strerror(int status);
+
+/* ---- context ----------------------------------------------------------- */
+
+typedef struct ab_ctx ab_ctx;
+
+ab_ctx *ab_ctx_create(void);
+void ab_ctx_destroy(ab_ctx *ctx);
+/* Last failure: its code and a message naming what failed (file, line, key,
+ * solver flag). Empty string when nothing failed. Owned by ctx. */
+int ab_ctx_errcode(const ab_ctx *ctx);
+const char *ab_ctx_errmsg(const ab_ctx *ctx);
+void ab_ctx_clear(ab_ctx *ctx);
+
+/* ---- designs ----------------------------------------------------------- */
+
+typedef struct ab_design ab_design;
+
+/* Read and validate a YAML design file. Errors name file, line and key. */
+int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out);
+/* A design with every key at its default (required keys unset). */
+int ab_design_create(ab_ctx *ctx, ab_design **out);
+int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out);
+void ab_design_destroy(ab_design *d);
+/* Set any key from text, as `--set KEY=VALUE` does; validated like the file. */
+int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value);
+/* Apply "KEY=VALUE". */
+int ab_design_set_assignment(ab_ctx *ctx, ab_design *d, const char *assignment);
+int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double value);
+int ab_design_get_number(ab_ctx *ctx, const ab_design *d, const char *key, double *value);
+/* Check required keys and physical consistency (rho_fl < rho_b, ...). */
+int ab_design_validate(ab_ctx *ctx, const ab_design *d);
+/* The file the design came from ("" if none); relative paths resolve from it. */
+const char *ab_design_path(const ab_design *d);
+/* Number of schema keys and their names/docs, for documentation. */
+int ab_schema_count(void);
+const char *ab_schema_name(int i);
+const char *ab_schema_doc(int i);
+const char *ab_schema_type(int i);
+const char *ab_schema_default(int i, char *buf, size_t n);
+
+/* ---- simulation -------------------------------------------------------- */
+
+typedef struct ab_sim ab_sim;
+
+/* Output columns of a run (SI units, angles in rad, fixed frame for x, y).
+ * Ball quantities are those of ball 0 ("ball 0" columns); ab_sim_ball_column
+ * gives the others. */
+#define AB_COLUMN_LIST(X)                         \
+  X(AB_COL_T, "t_s")                              \
+  X(AB_COL_ROTOR_ANGLE, "rotor_angle_rad")        \
+  X(AB_COL_ROTOR_SPEED, "rotor_speed_rad_s")      \
+  X(AB_COL_BALL_ANGLE, "ball_angle_rad")          \
+  X(AB_COL_BALL_SPEED, "ball_speed_rad_s")        \
+  X(AB_COL_FLUID_SPEED, "fluid_speed_rad_s")      \
+  X(AB_COL_PSI, "psi_rad")                        \
+  X(AB_COL_X, "x_m")                              \
+  X(AB_COL_Y, "y_m")                              \
+  X(AB_COL_AMPLITUDE, "amplitude_m")              \
+  X(AB_COL_RE, "re")                              \
+  X(AB_COL_CD, "cd")                              \
+  X(AB_COL_NORMAL, "normal_force_n")
+
+enum ab_column {
+#define AB_X_COL(name, label) name,
+  AB_COLUMN_LIST(AB_X_COL)
+#undef AB_X_COL
+  AB_N_COLUMNS
+};
+const char *ab_column_name(int column);
+
+/* Summary of a run, MODEL.md §5. */
+typedef struct ab_metrics {
+  double sync_delay_s;          /* Delta t; end - t_nominal when never synchronised */
+  int synchronised;             /* 1 if the ball is within 1 % of nominal at the end */
+  double t_nominal_s;           /* time the rotor reaches nominal speed */
+  double peak_amplitude_m;      /* max whirl amplitude until nominal speed */
+  double residual_amplitude_m;  /* max whirl amplitude over the last 2 s */
+  double positioning_error_rad; /* psi at end minus ideal angle, in (-pi, pi] */
+  long steps, rhs_evals, jac_evals, newton_iters, error_test_fails;
+  double wall_time_s;
+  double v_eps_m_s;             /* regularisation of sgn() in friction */
+} ab_metrics;
+
+int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out);
+void ab_sim_destroy(ab_sim *sim);
+/* Output at these times instead of the design's uniform grid (sorted). */
+int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t);
+/* Drive the rotor by a measured angle phi(t) (smoothed by a least-squares
+ * cubic B-spline, knots every knot_dt_s) instead of the design's ramp. */
+int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
+                             const double *phi, double knot_dt_s);
+/* Re-read the design's numbers (after ab_design_set_number on it). */
+int ab_sim_update(ab_sim *sim, const ab_design *d);
+int ab_sim_run(ab_sim *sim);
+size_t ab_sim_n_samples(const ab_sim *sim);
+const double *ab_sim_column(const ab_sim *sim, int column);
+int ab_sim_n_balls(const ab_sim *sim);
+/* psi (unwrapped) and speed of ball b. */
+const double *ab_sim_ball_psi(const ab_sim *sim, int ball);
+const double *ab_sim_ball_speed(const ab_sim *sim, int ball);
+int ab_sim_metrics(const ab_sim *sim, ab_metrics *m);
+
+/* Forward sensitivities (CVODES) of psi and ball speed of ball 0 with
+ * respect to named numeric design keys; run with ab_sim_run afterwards.
+ * nparams = 0 switches them off. */
+int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys);
+/* d psi(t_i) / d p_j at sample i, as n_samples x nparams, row-major. */
+const double *ab_sim_sens_psi(const ab_sim *sim);
+const double *ab_sim_sens_ball_speed(const ab_sim *sim);
+
+
+/* ---- recordings (MODEL.md §7) ----------------------------------------- */
+
+typedef struct ab_recording ab_recording;
+
+/* Frames as a camera tool gives them: absolute angles, possibly wrapped to
+ * (-pi, pi], NAN where not detected. Optional columns may be NULL. */
+typedef struct ab_frames {
+  size_t n;
+  const double *t;           /* s, strictly increasing */
+  const double *rotor_angle; /* rad */
+  const double *ball_angle;  /* rad */
+  const double *rotor_speed; /* rad/s or NULL */
+  const double *ball_speed;  /* rad/s or NULL */
+  const double *x, *y;       /* m or NULL */
+  size_t n_meta;             /* "# key: value" metadata lines */
+  const char *const *meta_keys;
+  const char *const *meta_values;
+} ab_frames;
+
+/* Read a recording; errors name file and line. Angles are unwrapped. */
+int ab_recording_load(ab_ctx *ctx, const char *path, ab_recording **out);
+/* The same from frames in memory (source names the origin in messages). */
+int ab_recording_from_frames(ab_ctx *ctx, const ab_frames *f, const char *source,
+                             ab_recording **out);
+void ab_recording_destroy(ab_recording *r);
+size_t ab_recording_n_frames(const ab_recording *r);
+const double *ab_recording_time(const ab_recording *r);
+/* Unwrapped angles (NAN in frames where either angle is missing). */
+const double *ab_recording_rotor_angle(const ab_recording *r);
+const double *ab_recording_ball_angle(const ab_recording *r);
+const double *ab_recording_psi(const ab_recording *r);
+/* Optional column by name (rotor_speed_rad_s, ball_speed_rad_s, x_m, y_m),
+ * or NULL when the file has none. */
+const double *ab_recording_column(const ab_recording *r, const char *name);
+/* Metadata value of "# key: value", or NULL. */
+const char *ab_recording_meta(const ab_recording *r, const char *key);
+size_t ab_recording_n_meta(const ab_recording *r);
+const char *ab_recording_meta_key(const ab_recording *r, size_t i);
+const char *ab_recording_meta_value(const ab_recording *r, size_t i);
+/* Write frames in the §7 format, atomically (temporary file, then rename). */
+int ab_recording_write(ab_ctx *ctx, const char *path, const ab_frames *f);
+
+/* ---- analytic helpers (for tests and reports) ------------------------- */
+
+/* Drag coefficient of a law at Reynolds number re (table law not included). */
+double ab_cd_morrison(double re);
+double ab_cd_wall(double re, double kappa0, double kappa_inf, double re_t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

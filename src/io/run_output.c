@@ -1,0 +1,44 @@
+/* run_output.c -- CSV of a run and JSON of its metrics. */
+#include "run_output.h"
+
+#include "core/atomic_file.h"
+#include "core/ctx.h"
+
+int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path) {
+  size_t n = ab_sim_n_samples(sim);
+  if (n == 0) return ab_fail(ctx, AB_ERR_ARG, "%s: nothing simulated to write", path);
+  int nb = ab_sim_n_balls(sim);
+  ab_buf b = {0};
+  for (int c = 0; c < AB_N_COLUMNS; c++) ab_buf_printf(&b, "%s%s", c ? "," : "", ab_column_name(c));
+  for (int k = 1; k < nb; k++) ab_buf_printf(&b, ",psi%d_rad,ball%d_speed_rad_s", k, k);
+  ab_buf_printf(&b, "\n");
+  for (size_t i = 0; i < n; i++) {
+    for (int c = 0; c < AB_N_COLUMNS; c++)
+      ab_buf_printf(&b, c ? ",%.9g" : "%.6f", ab_sim_column(sim, c)[i]);
+    for (int k = 1; k < nb; k++)
+      ab_buf_printf(&b, ",%.9g,%.9g", ab_sim_ball_psi(sim, k)[i], ab_sim_ball_speed(sim, k)[i]);
+    if (ab_buf_printf(&b, "\n") != AB_OK) {
+      ab_buf_free(&b);
+      return ab_fail(ctx, AB_ERR_NOMEM, "%s: CSV text", path);
+    }
+  }
+  int status = ab_file_write_atomic(ctx, path, b.p, b.len);
+  ab_buf_free(&b);
+  return status;
+}
+
+void io_json_metrics(json_writer *w, const ab_metrics *m) {
+  json_number(w, "sync_delay_s", m->sync_delay_s);
+  json_bool(w, "synchronised", m->synchronised);
+  json_number(w, "t_nominal_s", m->t_nominal_s);
+  json_number(w, "peak_amplitude_m", m->peak_amplitude_m);
+  json_number(w, "residual_amplitude_m", m->residual_amplitude_m);
+  json_number(w, "positioning_error_rad", m->positioning_error_rad);
+  json_int(w, "steps", m->steps);
+  json_int(w, "rhs_evals", m->rhs_evals);
+  json_int(w, "jac_evals", m->jac_evals);
+  json_int(w, "newton_iters", m->newton_iters);
+  json_int(w, "error_test_fails", m->error_test_fails);
+  json_number(w, "wall_time_s", m->wall_time_s);
+  json_number(w, "friction_v_eps_m_s", m->v_eps_m_s);
+}

@@ -1,0 +1,14 @@
+/* run_output.h -- a simulated run as CSV and its summary as JSON. */
+#ifndef AB_IO_RUN_OUTPUT_H
+#define AB_IO_RUN_OUTPUT_H
+
+#include "autobal.h"
+#include "io/json.h"
+
+/* All columns of the run (ball 0), then psi and speed of further balls;
+ * written atomically. */
+int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path);
+/* The §5 metrics and the CVODES statistics as members of the open object. */
+void io_json_metrics(json_writer *w, const ab_metrics *m);
+
+#endif

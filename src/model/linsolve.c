@@ -1,0 +1,44 @@
+/* linsolve.c -- Doolittle LU with partial pivoting, for n <= 18.
+ * The mass matrix is not symmetric (MODEL.md's fluid row carries only the
+ * virtual-mass reaction), so Cholesky does not apply. */
+#include "linsolve.h"
+
+#include <math.h>
+
+int lin_factor(int n, double *a, int *piv) {
+  for (int i = 0; i < n; i++) piv[i] = i;
+  for (int col = 0; col < n; col++) {
+    int best = col;
+    for (int r = col + 1; r < n; r++)
+      if (fabs(a[r * n + col]) > fabs(a[best * n + col])) best = r;
+    if (a[best * n + col] == 0.0) return -1;
+    if (best != col) {
+      for (int c = 0; c < n; c++) {
+        double t = a[col * n + c];
+        a[col * n + c] = a[best * n + c];
+        a[best * n + c] = t;
+      }
+      int t = piv[col]; piv[col] = piv[best]; piv[best] = t;
+    }
+    double inv = 1.0 / a[col * n + col];
+    for (int r = col + 1; r < n; r++) {
+      double f = a[r * n + col] * inv;
+      if (f == 0.0) continue;
+      a[r * n + col] = f;
+      for (int c = col + 1; c < n; c++) a[r * n + c] -= f * a[col * n + c];
+    }
+  }
+  return 0;
+}
+
+void lin_solve(int n, const double *lu, const int *piv, double *b) {
+  double x[32];
+  for (int i = 0; i < n; i++) x[i] = b[piv[i]];
+  for (int i = 0; i < n; i++)
+    for (int c = 0; c < i; c++) x[i] -= lu[i * n + c] * x[c];
+  for (int i = n - 1; i >= 0; i--) {
+    for (int c = i + 1; c < n; c++) x[i] -= lu[i * n + c] * x[c];
+    x[i] /= lu[i * n + i];
+  }
+  for (int i = 0; i < n; i++) b[i] = x[i];
+}

@@ -1,0 +1,74 @@
+/* params.h -- the model's parameters in SI units, derived from a design.
+ *
+ * mdl_params is what every force function reads: plain numbers, no files,
+ * no design keys. mdl_params_build() is the one place where design values
+ * (with their units in the key names) become SI quantities and where derived
+ * ones (d from m_b, k from omega_1, c from zeta, m_e, J_fl) are computed.
+ */
+#ifndef AB_MODEL_PARAMS_H
+#define AB_MODEL_PARAMS_H
+
+#include "core/design.h"
+
+#define MDL_GRAVITY 9.81 /* m/s^2 */
+
+typedef struct mdl_drag_table {
+  int n;
+  const double *log_re; /* ln Re, increasing */
+  const double *log_cd; /* ln C_D */
+} mdl_drag_table;
+
+typedef struct mdl_ball {
+  double m_b;      /* ball mass, kg */
+  double d;        /* diameter, m */
+  double R;        /* radius of the ball-centre track, m */
+  double V;        /* volume pi d^3 / 6, m^3 */
+  double area;     /* cross-section pi d^2 / 4, m^2 */
+  double m_e;      /* balancing mass (rho_b - rho_fl) V, kg */
+  double i_star;   /* spin inertia through the rolling constraint, kg (2/5 m_b or 0) */
+  double start_psi;/* rad */
+  int race;
+} mdl_ball;
+
+typedef struct mdl_race {
+  double m_fl;  /* fluid mass, kg */
+  double J_fl;  /* rigid-ring inertia m_fl R^2, kg m^2 */
+  double R;     /* ring radius (mean track radius of its balls), m */
+  double beta;  /* spin-up coefficient of this race's share, N m s/rad */
+} mdl_race;
+
+typedef struct mdl_params {
+  int n_balls, n_races;
+  mdl_ball ball[AB_MAX_BALLS];
+  mdl_race race[AB_MAX_BALLS];
+
+  double M_r;       /* rotor mass without balls and fluid, kg */
+  double M_tot;     /* translating mass M_r + m_fl + sum m_b, kg */
+  double unbalance; /* m_u r_u, kg m */
+  double k, c;      /* support stiffness N/m, damping N s/m */
+
+  double rho_fl, nu; /* fluid density kg/m^3, kinematic viscosity m^2/s */
+
+  int drag_law;
+  double cd, kappa0, kappa_inf, re_t;
+  mdl_drag_table table;
+
+  int friction_model;
+  double mu, mu_r, mu_s, v_s, v_eps;
+
+  double accel, nominal, end; /* drive ramp rad/s^2, rad/s, s */
+
+  double ca;                    /* virtual-mass coefficient (0 when off) */
+  int ecc_on;   double ecc_eps, ecc_theta;              /* m, rad */
+  int lobes_on; int lobe_n; double lobe_a, lobe_phase;  /* -, m, rad */
+  int ekman_on; double omega_ref;                        /* rad/s */
+  int bushing_on; double k2, c2;                         /* N/m, N s/m */
+  double contact_k, contact_c;                           /* N/m, N s/m */
+} mdl_params;
+
+/* Build p from design values (indexed by key id). The table, if the law is
+ * table, must outlive p. Returns 0, or -1 with a reason in err. */
+int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_params *p,
+                     char *err, size_t errlen);
+
+#endif

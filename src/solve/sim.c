@@ -1,0 +1,215 @@
+/* sim.c -- the ab_sim handle: creation from a design, options, results. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/ctx.h"
+#include "io/drag_table.h"
+#include "sim_impl.h"
+
+static const char *const column_names[AB_N_COLUMNS] = {
+#define AB_X_COL(name, label) label,
+    AB_COLUMN_LIST(AB_X_COL)
+#undef AB_X_COL
+};
+
+const char *ab_column_name(int column) {
+  return column >= 0 && column < AB_N_COLUMNS ? column_names[column] : "?";
+}
+
+int sim_refresh_params(ab_sim *sim, char *err, size_t errlen) {
+  if (memcmp(sim->value, sim->built, sizeof sim->value) == 0) return 0;
+  mdl_drag_table table = {sim->table_n, sim->table_re, sim->table_cd};
+  if (mdl_params_build(sim->value, &table, &sim->params, err, errlen) != 0) return -1;
+  memcpy(sim->built, sim->value, sizeof sim->value);
+  if (sim->drive.kind == MDL_DRIVE_RAMP) {
+    sim->drive.accel = sim->params.accel;
+    sim->drive.nominal = sim->params.nominal;
+  }
+  return 0;
+}
+
+static void free_results(ab_sim *sim) {
+  for (int c = 0; c < AB_N_COLUMNS; c++) free(sim->col[c]), sim->col[c] = NULL;
+  free(sim->ball_psi), sim->ball_psi = NULL;
+  free(sim->ball_speed), sim->ball_speed = NULL;
+  free(sim->sens_psi), sim->sens_psi = NULL;
+  free(sim->sens_speed), sim->sens_speed = NULL;
+  sim->have_run = 0;
+}
+
+/* Uniform grid 0, dt, ..., end from the design. */
+static int default_grid(ab_sim *sim) {
+  double dt = sim->value[AB_KEY_SOLVER_OUTPUT_DT], end = sim->value[AB_KEY_DRIVE_END];
+  size_t n = (size_t)floor(end / dt + 1e-9) + 1;
+  double *t = malloc(n * sizeof *t);
+  if (!t) return ab_fail(sim->ctx, AB_ERR_NOMEM, "output grid of %zu points", n);
+  for (size_t i = 0; i < n; i++) t[i] = (double)i * dt;
+  free(sim->t_out);
+  sim->t_out = t;
+  sim->n_out = n;
+  sim->custom_grid = 0;
+  return AB_OK;
+}
+
+static int load_table(ab_sim *sim, const ab_design *d) {
+  if ((int)sim->value[AB_KEY_DRAG_LAW] != AB_DRAG_TABLE) return AB_OK;
+  const char *rel = d->text[AB_KEY_DRAG_TABLE];
+  if (!rel || !*rel) return ab_fail(sim->ctx, AB_ERR_SCHEMA, "drag.law is table but drag.table is not set");
+  free(sim->table_re), free(sim->table_cd);
+  sim->table_re = sim->table_cd = NULL;
+  return drag_table_load(sim->ctx, d, rel, &sim->table_n, &sim->table_re, &sim->table_cd);
+}
+
+int ab_sim_update(ab_sim *sim, const ab_design *d) {
+  if (!sim || !d) return AB_ERR_ARG;
+  int status = ab_design_validate(sim->ctx, d);
+  if (status != AB_OK) return status;
+  int was_table = (int)sim->value[AB_KEY_DRAG_LAW] == AB_DRAG_TABLE;
+  double old_end = sim->value[AB_KEY_DRIVE_END], old_dt = sim->value[AB_KEY_SOLVER_OUTPUT_DT];
+  memcpy(sim->value, d->value, sizeof sim->value);
+  if (!was_table || !sim->table_re) {
+    status = load_table(sim, d);
+    if (status != AB_OK) return status;
+  }
+  char err[256];
+  memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
+  if (sim_refresh_params(sim, err, sizeof err) != 0)
+    return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: %s", sim->design_path, err);
+  if (!sim->custom_grid && (old_end != sim->value[AB_KEY_DRIVE_END] ||
+                            old_dt != sim->value[AB_KEY_SOLVER_OUTPUT_DT] || !sim->t_out))
+    return default_grid(sim);
+  return AB_OK;
+}
+
+int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out) {
+  if (!ctx || !d || !out) return ab_fail(ctx, AB_ERR_ARG, "ab_sim_create: NULL argument");
+  *out = NULL;
+  ab_sim *sim = calloc(1, sizeof *sim);
+  if (!sim) return ab_fail(ctx, AB_ERR_NOMEM, "simulation handle");
+  sim->ctx = ctx;
+  sim->design_path = strdup(d->path ? d->path : "(design)");
+  sim->drive.kind = MDL_DRIVE_RAMP;
+  sim->value[AB_KEY_DRAG_LAW] = -1; /* nothing loaded yet */
+  int status = sim->design_path ? ab_sim_update(sim, d) : AB_ERR_NOMEM;
+  if (status != AB_OK) {
+    ab_sim_destroy(sim);
+    return status;
+  }
+  *out = sim;
+  return AB_OK;
+}
+
+void ab_sim_destroy(ab_sim *sim) {
+  if (!sim) return;
+  free_results(sim);
+  free(sim->t_out);
+  free(sim->table_re);
+  free(sim->table_cd);
+  free(sim->spline_coef);
+  free(sim->design_path);
+  free(sim);
+}
+
+int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t) {
+  if (!sim || n < 2 || !t) return ab_fail(sim ? sim->ctx : NULL, AB_ERR_ARG, "output grid needs >= 2 times");
+  for (size_t i = 1; i < n; i++)
+    if (!(t[i] > t[i - 1]))
+      return ab_fail(sim->ctx, AB_ERR_ARG, "output times not increasing at index %zu", i);
+  if (t[0] < 0) return ab_fail(sim->ctx, AB_ERR_ARG, "output times start before 0");
+  double *copy = malloc(n * sizeof *copy);
+  if (!copy) return ab_fail(sim->ctx, AB_ERR_NOMEM, "output grid");
+  memcpy(copy, t, n * sizeof *copy);
+  free(sim->t_out);
+  sim->t_out = copy;
+  sim->n_out = n;
+  sim->custom_grid = 1;
+  return AB_OK;
+}
+
+int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t, const double *phi,
+                             double knot_dt_s) {
+  if (!sim) return AB_ERR_ARG;
+  double *coef = NULL;
+  mdl_drive drive;
+  int status = sim_fit_drive_spline(sim->ctx, n, t, phi, knot_dt_s, &drive, &coef);
+  if (status != AB_OK) return status;
+  free(sim->spline_coef);
+  sim->spline_coef = coef;
+  drive.nominal = sim->params.nominal;
+  drive.accel = sim->params.accel;
+  sim->drive = drive;
+  return AB_OK;
+}
+
+int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys) {
+  if (!sim || nparams < 0 || nparams > SIM_MAX_SENS)
+    return ab_fail(sim ? sim->ctx : NULL, AB_ERR_ARG, "sensitivities: 0 to %d parameters", SIM_MAX_SENS);
+  for (int j = 0; j < nparams; j++) {
+    int id = des_key_id(keys[j]);
+    if (id < 0) return ab_fail(sim->ctx, AB_ERR_SCHEMA, "sensitivity parameter '%s' is not a design key", keys[j]);
+    if (ab_keys[id].type != AB_T_NUM)
+      return ab_fail(sim->ctx, AB_ERR_SCHEMA, "sensitivity parameter '%s' is not a real number", keys[j]);
+    sim->sens_key[j] = id;
+  }
+  sim->n_sens = nparams;
+  return AB_OK;
+}
+
+size_t ab_sim_n_samples(const ab_sim *sim) { return sim && sim->have_run ? sim->n_out : 0; }
+
+const double *ab_sim_column(const ab_sim *sim, int column) {
+  if (!sim || !sim->have_run || column < 0 || column >= AB_N_COLUMNS) return NULL;
+  return sim->col[column];
+}
+
+int ab_sim_n_balls(const ab_sim *sim) { return sim ? sim->params.n_balls : 0; }
+
+const double *ab_sim_ball_psi(const ab_sim *sim, int ball) {
+  if (!sim || !sim->have_run || ball < 0 || ball >= sim->params.n_balls) return NULL;
+  return sim->ball_psi + (size_t)ball * sim->n_out;
+}
+
+const double *ab_sim_ball_speed(const ab_sim *sim, int ball) {
+  if (!sim || !sim->have_run || ball < 0 || ball >= sim->params.n_balls) return NULL;
+  return sim->ball_speed + (size_t)ball * sim->n_out;
+}
+
+const double *ab_sim_sens_psi(const ab_sim *sim) {
+  return sim && sim->have_run ? sim->sens_psi : NULL;
+}
+
+const double *ab_sim_sens_ball_speed(const ab_sim *sim) {
+  return sim && sim->have_run ? sim->sens_speed : NULL;
+}
+
+int ab_sim_metrics(const ab_sim *sim, ab_metrics *m) {
+  if (!sim || !m) return AB_ERR_ARG;
+  if (!sim->have_run) return ab_fail(sim->ctx, AB_ERR_ARG, "no run yet");
+  *m = sim->metrics;
+  return AB_OK;
+}
+
+int ab_sim_run(ab_sim *sim) {
+  if (!sim) return AB_ERR_ARG;
+  free_results(sim);
+  size_t n = sim->n_out;
+  int nb = sim->params.n_balls;
+  for (int c = 0; c < AB_N_COLUMNS; c++)
+    if (!(sim->col[c] = calloc(n, sizeof(double)))) goto nomem;
+  if (!(sim->ball_psi = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
+  if (!(sim->ball_speed = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
+  if (sim->n_sens > 0) {
+    if (!(sim->sens_psi = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
+    if (!(sim->sens_speed = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
+  }
+  int status = sim_integrate(sim);
+  if (status != AB_OK) {
+    free_results(sim);
+    return status;
+  }
+  sim->have_run = 1;
+  return AB_OK;
+nomem:
+  free_results(sim);
+  return ab_fail(sim->ctx, AB_ERR_NOMEM, "results of %zu samples", n);
+}

@@ -1,0 +1,59 @@
+/* sim_impl.h -- the simulation handle behind ab_sim.
+ *
+ * An ab_sim owns a copy of the design's numbers (the array CVODES perturbs
+ * for sensitivities), the model parameters built from them, the drive, the
+ * output grid and the results of the last run. CVODES memory is created per
+ * run and freed at its end, so a handle holds no solver state between runs.
+ */
+#ifndef AB_SOLVE_SIM_IMPL_H
+#define AB_SOLVE_SIM_IMPL_H
+
+#include "core/design.h"
+#include "model/drive.h"
+#include "model/dynamics.h"
+#include "model/params.h"
+
+#define SIM_MAX_SENS 16
+
+struct ab_sim {
+  ab_ctx *ctx;
+  double value[AB_N_KEYS];    /* design numbers; CVODES perturbs entries of it */
+  double built[AB_N_KEYS];    /* the numbers params was last built from */
+  mdl_params params;
+  mdl_drive drive;
+  char *design_path;          /* for messages and relative paths */
+
+  double *table_re, *table_cd; /* drag table (ln Re, ln C_D), owned */
+  int table_n;
+
+  double *spline_coef;        /* piecewise-cubic drive, owned, or NULL */
+
+  size_t n_out;               /* output grid */
+  double *t_out;
+  int custom_grid;
+
+  /* results: column-major by column, n_out each */
+  double *col[AB_N_COLUMNS];
+  double *ball_psi, *ball_speed; /* n_balls x n_out */
+  int n_sens;
+  int sens_key[SIM_MAX_SENS];
+  double *sens_psi, *sens_speed; /* n_out x n_sens */
+  ab_metrics metrics;
+  int have_run;
+
+  char solver_msg[512];       /* CVODES's own message of the last failure */
+};
+
+/* Rebuild params (and a ramp drive) if any design number changed since the
+ * last build; returns 0 or -1 (message in err). Called in the RHS, where
+ * CVODES's difference quotients perturb sim->value. */
+int sim_refresh_params(ab_sim *sim, char *err, size_t errlen);
+/* Integrate over the output grid, filling the result arrays. */
+int sim_integrate(ab_sim *sim);
+/* Fill metrics from the result arrays and the recorded last sync crossing. */
+void sim_compute_metrics(ab_sim *sim, double t_nominal, double last_crossing);
+/* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
+int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
+                         double knot_dt, mdl_drive *drive, double **coef);
+
+#endif
