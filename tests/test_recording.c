@@ -276,7 +276,8 @@ static void test_round_trip(void **state) {
   fclose(fp);
   assert_non_null(strstr(text, "# abb-recording v1\n# fps: 25\n# fluid_density_kg_m3: 760\n"));
   assert_non_null(strstr(text, "\nt_s,rotor_angle_rad,ball_angle_rad,rotor_speed_rad_s,"
-                               "ball_speed_rad_s,x_m,y_m\n0.000000,0.000000,1.000000,0.5,0.5,0,-2e-06\n"));
+                               "ball_speed_rad_s,x_m,y_m\n"
+                               "0.000000,0.000000,1.000000,0.5,0.5,0,-2e-06\n"));
   assert_non_null(strstr(text, "\n0.120000,0.060000,nan,"));
 
   ab_recording *r = NULL;

@@ -445,57 +445,42 @@ static int parse_text(loader *L, const char *buf, size_t len) {
   return AB_OK;
 }
 
-/* Whole file into memory (recordings are a few MB at most). */
-static int slurp(ab_ctx *ctx, const char *path, char **out, size_t *len) {
+/* Whole file into B (recordings are a few MB at most); B is the caller's. */
+static int slurp(ab_ctx *ctx, const char *path, ab_buf *b) {
   FILE *f = fopen(path, "rb");
   if (!f) return ab_fail_io(ctx, path, errno);
-  ab_buf b = {0};
-  char chunk[65536];
+  char chunk[16384];
   size_t got;
-  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) {
-    if (ab_buf_append(&b, chunk, got)) {
-      fclose(f);
-      ab_buf_free(&b);
-      return ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
-    }
-  }
-  int bad = ferror(f);
+  int rc = AB_OK;
+  while (!rc && (got = fread(chunk, 1, sizeof chunk, f)) > 0)
+    if (ab_buf_append(b, chunk, got)) rc = ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
+  if (!rc && ferror(f)) rc = ab_fail(ctx, AB_ERR_IO, "%s: read error", path);
   fclose(f);
-  if (bad) {
-    ab_buf_free(&b);
-    return ab_fail(ctx, AB_ERR_IO, "%s: read error", path);
-  }
-  *out = b.p;
-  *len = b.len;
-  return AB_OK;
+  return rc;
 }
 
 int ab_recording_load(ab_ctx *ctx, const char *path, ab_recording **out) {
   if (!path || !out) return ab_fail(ctx, AB_ERR_ARG, "ab_recording_load: NULL argument");
   *out = NULL;
-  char *buf = NULL;
-  size_t len = 0;
-  int rc = slurp(ctx, path, &buf, &len);
-  if (rc) return rc;
   loader L = {.ctx = ctx, .path = path};
-  L.r = calloc(1, sizeof *L.r);
-  if (!L.r || csv_init(&L.csv, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0) {
-    free(buf);
-    free(L.r);
-    return ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
+  csv_init(&L.csv, CSV_STRICT | CSV_STRICT_FINI); /* allocates nothing yet */
+  ab_buf text = {0};
+  int rc = slurp(ctx, path, &text);
+  if (!rc && !(L.r = calloc(1, sizeof *L.r))) rc = nomem(&L);
+  if (!rc) {
+    numloc loc;
+    numloc_enter(&loc);
+    rc = parse_text(&L, text.p ? text.p : "", text.len);
+    numloc_leave(&loc);
   }
-  numloc loc;
-  numloc_enter(&loc);
-  rc = parse_text(&L, buf ? buf : "", len);
-  numloc_leave(&loc);
-  csv_free(&L.csv);
-  ab_buf_free(&L.rw.text);
-  free(buf);
   if (!rc && !(L.r->psi = malloc(L.r->n * sizeof(double)))) rc = nomem(&L);
   if (!rc) {
     where w = {path, L.line};
     rc = unwrap(ctx, L.r, &w);
   }
+  csv_free(&L.csv);
+  ab_buf_free(&L.rw.text);
+  ab_buf_free(&text);
   free(L.line);
   if (rc) {
     ab_recording_destroy(L.r);
@@ -647,6 +632,7 @@ int ab_recording_write(ab_ctx *ctx, const char *path, const ab_frames *f) {
   if (!path || !f || (f->n && (!f->t || !f->rotor_angle || !f->ball_angle)) ||
       (f->n_meta && (!f->meta_keys || !f->meta_values)))
     return ab_fail(ctx, AB_ERR_ARG, "ab_recording_write: NULL argument");
+  if (f->n == 0) return ab_fail(ctx, AB_ERR_ARG, "%s: no frames to write", path);
   ab_buf b = {0};
   numloc loc;
   numloc_enter(&loc);

@@ -432,10 +432,11 @@ static void span_add(span *r, double v) {
 
 static int usable(double v, int log) { return isfinite(v) && (!log || v > 0); }
 
-/* Range for an axis: fixed, or the data span rounded outwards to ticks when
- * that adds little (pad: fraction of the span added first, y axes only). */
+/* Range for an axis: fixed, or the data span widened by pad (a fraction of
+ * the span; y axes use it so curves do not touch the frame) and rounded out
+ * to the next tick (decade on a log axis) when that adds at most snap. */
 static void axis_setup(axis *a, int log, int fixed, double flo, double fhi, span r, int maxt,
-                       double pad) {
+                       double pad, double snap) {
   memset(a, 0, sizeof *a);
   a->log = log;
   maxt = maxt < 2 ? 2 : maxt > MAXT ? MAXT : maxt;
@@ -445,9 +446,14 @@ static void axis_setup(axis *a, int log, int fixed, double flo, double fhi, span
   } else if (!r.ok) {
     lo = log ? 1 : 0, hi = log ? 10 : 1;
   } else if (log) {
-    double k0 = floor(log10(r.lo) + 1e-9), k1 = ceil(log10(r.hi) - 1e-9);
-    if (k1 <= k0) k1 = k0 + 1;
-    lo = pow(10, k0), hi = pow(10, k1);
+    double f0 = log10(r.lo), f1 = log10(r.hi);
+    if (f1 - f0 < 1e-9) f0 -= 0.5, f1 += 0.5; /* one value: show the decade around it */
+    double w = f1 - f0, n0, n1;
+    f0 -= pad * w, f1 += pad * w;
+    n0 = floor(f0 + 1e-9), n1 = ceil(f1 - 1e-9);
+    if (f0 - n0 <= fmax(snap * w, 0.05)) f0 = n0;
+    if (n1 - f1 <= fmax(snap * w, 0.05)) f1 = n1;
+    lo = pow(10, f0), hi = pow(10, f1);
   } else {
     lo = r.lo, hi = r.hi;
     if (!(hi - lo > 1e-12 * fmax(fabs(lo), fabs(hi)))) { /* flat data: open it up */
@@ -460,8 +466,8 @@ static void axis_setup(axis *a, int log, int fixed, double flo, double fhi, span
     step_t st = nice_step(plo, phi, maxt);
     if (st.v > 0) {
       double nlo = floor(plo / st.v) * st.v, nhi = ceil(phi / st.v) * st.v;
-      if (plo - nlo <= 0.06 * w) plo = nlo;
-      if (nhi - phi <= 0.06 * w) phi = nhi;
+      if (plo - nlo <= snap * w) plo = nlo;
+      if (nhi - phi <= snap * w) phi = nhi;
     }
     lo = plo, hi = phi;
   }
@@ -481,7 +487,7 @@ static double max_label_w(const axis *a, double fs) {
  * touching. */
 static void x_axis_fit(axis *a, int log, int fixed, double lo, double hi, span r, double width) {
   for (int maxt = (int)(width / 60) + 1; maxt >= 2; maxt--) {
-    axis_setup(a, log, fixed, lo, hi, r, maxt, 0);
+    axis_setup(a, log, fixed, lo, hi, r, maxt, 0, 0.025);
     a->p0 = 0, a->p1 = width;
     int ok = 1;
     for (int i = 1; i < a->nt && ok; i++)
@@ -572,6 +578,30 @@ static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b)
   return rows;
 }
 
+/* Lays out (b == NULL) or draws the labels of vlines and bands in rows
+ * just above the plot area, so they never hide data: each label goes to the
+ * lowest row where it clears the labels already there (at most 3 rows).
+ * Needs the x mapping; returns the rows used. */
+static int top_labels(const rp_plot *p, const layout *g, sbuf *b) {
+  double end[3] = {-1e9, -1e9, -1e9};
+  int used = 0;
+  for (size_t i = 0; i < p->na; i++) {
+    const annot *a = &p->a[i];
+    if (a->kind == A_MARKER || !a->text || !*a->text || !usable(a->x0, g->x.log)) continue;
+    double x0 = fmax(g->L, amap(&g->x, a->x0)), x1 = fmin(g->R, amap(&g->x, a->x1));
+    if (x1 < x0 - 0.01) continue; /* outside the x range */
+    double w = tw(a->text, 11) * 1.04, cx = fmin(fmax((x0 + x1) / 2, g->L + w / 2), g->R - w / 2);
+    int r = 0;
+    while (r < 2 && cx - w / 2 < end[r] + 10) r++;
+    end[r] = cx + w / 2;
+    if (r + 1 > used) used = r + 1;
+    if (b)
+      out(b, "<text x=\"%f\" y=\"%f\" font-size=\"11\" fill=\"%e\" text-anchor=\"middle\">%e</text>\n", cx,
+          g->T - 5 - 15 * r, a->kind == A_BAND ? "#333" : a->color, a->text);
+  }
+  return used;
+}
+
 /* Margins, axes and pixel mapping of one plot drawn W px wide.  xs: shared x
  * axis (figures) or NULL; Lmin, Rmin: least left / right margins. */
 static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, int show_x, double Lmin,
@@ -591,7 +621,7 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
   }
   double rm = 22;
   if (g->has_c) {
-    axis_setup(&g->c, 0, 0, 0, 0, cs, (int)((g->H - top - 60) / 34) + 1, 0);
+    axis_setup(&g->c, 0, 0, 0, 0, cs, (int)((g->H - top - 60) / 34) + 1, 0, 0.025);
     rm = 18 + 14 + 8 + max_label_w(&g->c, 11) + (g->cblabel ? 26 : 0) + 8;
   }
   g->R = W - fmax(rm, Rmin);
@@ -601,10 +631,13 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
     int rows = legend(p, g->L, 0, g->R - g->L, NULL);
     g->leg_y = top + 9;
     g->T = top + rows * 18 + (rows ? 8 : 6);
+    g->T = fmax(g->T, 14); /* room for the top y tick label */
     if (xs) g->x = *xs;
     else x_axis_fit(&g->x, p->xlog, p->xfix, p->xlo, p->xhi, x_span(p, p->xlog), g->R - g->L);
+    g->x.p0 = g->L, g->x.p1 = g->R;
+    g->T += 15 * top_labels(p, g, NULL);
     axis_setup(&g->y, p->ylog, p->yfix, p->ylo, p->yhi, y_span(p, &g->x),
-               (int)((g->B - g->T) / 34) + 1, 0.04);
+               (int)((g->B - g->T) / 34) + 1, 0.04, 0.06);
     g->L = fmax(Lmin, 12 + (p->ylabel ? 20 : 0) + max_label_w(&g->y, 11) + 10);
   }
   g->x.p0 = g->L, g->x.p1 = g->R;
@@ -710,23 +743,15 @@ static void draw_points(sbuf *b, const series *s, const layout *g) {
 }
 
 static void draw_annotations(sbuf *b, const rp_plot *p, const layout *g) {
-  int stagger = 0; /* successive top labels step down so neighbours do not collide */
   for (size_t i = 0; i < p->na; i++) {
     const annot *a = &p->a[i];
-    if (a->kind == A_MARKER || !usable(a->x0, g->x.log)) continue;
-    double x0 = fmax(g->L, amap(&g->x, a->x0)), x1 = fmin(g->R, amap(&g->x, a->x1));
-    if (x1 < x0 - 0.01) continue; /* outside the x range */
-    if (a->kind == A_VLINE)
-      out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"1.2\" "
-             "stroke-dasharray=\"5 4\"/>\n", x0, g->T, x0, g->B, a->color);
-    if (!a->text || !*a->text) continue;
-    double w = tw(a->text, 11), y = g->T + 15 + 15 * (stagger++ % 3), x = x0 + 5;
-    const char *anchor = "start";
-    if (a->kind == A_BAND) anchor = "middle", x = fmin(fmax((x0 + x1) / 2, g->L + w / 2 + 4), g->R - w / 2 - 4);
-    else if (x + w > g->R - 2) anchor = "end", x = x0 - 5;
-    out(b, "<text x=\"%f\" y=\"%f\" font-size=\"11\" fill=\"#333\" text-anchor=\"%s\"" HALO ">%e</text>\n",
-        x, y, anchor, a->text);
+    if (a->kind != A_VLINE || !usable(a->x0, g->x.log)) continue;
+    double x = amap(&g->x, a->x0);
+    if (x < g->L - 0.01 || x > g->R + 0.01) continue;
+    out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"1.2\" "
+           "stroke-dasharray=\"5 4\"/>\n", x, g->T, x, g->B, a->color);
   }
+  top_labels(p, g, b);
   for (size_t i = 0; i < p->na; i++) {
     const annot *a = &p->a[i];
     if (a->kind != A_MARKER || !inside(g, a->x0, a->y)) continue;
