@@ -100,13 +100,14 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
     /* ball row */
     *entry(&s, row, row) = (b->m_b + added + b->i_star) * b->R;
     *entry(&s, row, frow) = -(rho_V + added) * b->R;
-    *entry(&s, row, 0) = -b->m_e * sn;
-    *entry(&s, row, 1) = b->m_e * c;
+    double m_apparent = b->m_b - rho_V; /* MODEL.md's (m_b - rho_fl V) */
+    *entry(&s, row, 0) = -m_apparent * sn;
+    *entry(&s, row, 1) = m_apparent * c;
     vrel[k] = b->R * (omega_fl - speed[k]);
     drag[k] = drag_force(p, b, vrel[k]);
     double a_t_known = cimag(accel_race * (c - I * sn));
     s.b[row] = drag[k] + other[k] + race_lobes_force(p, b, psi[k], omega) +
-               b->i_star * (b->R + 0.5 * b->d) * alpha - b->m_e * a_t_known;
+               b->i_star * (b->R + 0.5 * b->d) * alpha - m_apparent * a_t_known;
 
     /* fluid row: reaction of virtual mass and drag */
     double added_inertia = added * b->R * b->R;

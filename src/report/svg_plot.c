@@ -109,15 +109,24 @@ static void out(sbuf *b, const char *fmt, ...) {
   va_end(ap);
 }
 
-/* Estimated advance width of text at font size fs: about 0.56 em per
- * character for Arial-like faces; text after '^' is a superscript. */
+/* Estimated advance width of text at font size fs, from Arial/Helvetica
+ * character classes (em units); text after '^' is a superscript. */
 static double tw(const char *s, double fs) {
   double n = 0, k = 1;
   for (; s && *s; s++) {
-    if (*s == '^') k = 0.75;
-    else if (((unsigned char)*s & 0xC0) != 0x80) n += k; /* count code points */
+    unsigned char c = (unsigned char)*s;
+    double w = 0.52;
+    if (c == '^') k = 0.75, w = 0;
+    else if ((c & 0xC0) == 0x80) w = 0; /* UTF-8 continuation byte */
+    else if (c >= 0x80) w = 0.62;
+    else if (strchr("il.,:;'|! ", c)) w = 0.27;
+    else if (strchr("fjtrI()[]/-\"", c)) w = 0.34;
+    else if (strchr("mwMW", c)) w = 0.84;
+    else if (c >= 'A' && c <= 'Z') w = 0.68;
+    else if (c >= '0' && c <= '9') w = 0.56;
+    n += k * w;
   }
-  return n * 0.56 * fs;
+  return n * fs;
 }
 
 /* ------------------------------------------------------------ plot state */
@@ -347,7 +356,9 @@ static void delocal(char *s) {
 static void lin_label(char *o, size_t n, double v, double step, int use_exp) {
   int sd = (int)floor(log10(step) + 1e-9); /* decade of the step */
   if (fabs(v) < step * 1e-9) v = 0;
-  if (!use_exp || v == 0) {
+  if (use_exp && v == 0) {
+    snprintf(o, n, "0");
+  } else if (!use_exp) {
     snprintf(o, n, "%.*f", sd < 0 ? (sd < -15 ? 15 : -sd) : 0, v);
   } else {
     int e = (int)floor(log10(fabs(v)));
@@ -392,7 +403,7 @@ static void lin_ticks(axis *a, int maxt) {
 }
 
 /* Decade ticks; 2x and 5x ticks when few decades fit, every n-th decade when
- * many; plain labels between 1e-3 and 1e4, else 10^k. */
+ * many; plain labels ("0.01") between 1e-2 and 1e4, else 10^k. */
 static void log_ticks(axis *a, int maxt) {
   int k0 = (int)ceil(a->flo - 1e-9), k1 = (int)floor(a->fhi + 1e-9);
   if (k1 - k0 + 1 < 2) { /* less than two decades shown: linear ticks read better */
@@ -402,7 +413,7 @@ static void log_ticks(axis *a, int maxt) {
   int every = 1;
   while ((k1 - k0) / every + 1 > maxt) every++;
   int sub = every == 1 && 3 * (k1 - k0 + 1) <= maxt; /* room for 2x and 5x? */
-  int plain = a->lo >= 1e-3 * (1 - 1e-9) && a->hi <= 1e4 * (1 + 1e-9);
+  int tk[MAXT], tm[MAXT], plain = 1;
   for (int k = k0 - 1; k <= k1; k++) {
     for (int m = 1; m <= 9; m++) {
       double v = m * pow(10, k);
@@ -411,12 +422,15 @@ static void log_ticks(axis *a, int maxt) {
       int minor = !major && (m == 1 || (every == 1 && k1 - k0 <= 8));
       if (minor && a->nm < MAXM) a->m[a->nm++] = v;
       if (!major || a->nt >= MAXT) continue;
-      char *o = a->lab[a->nt];
-      if (plain) snprintf(o, sizeof a->lab[0], "%.*f", k < 0 ? -k : 0, v), delocal(o);
-      else if (m == 1) snprintf(o, sizeof a->lab[0], "10^%d", k);
-      else snprintf(o, sizeof a->lab[0], "%d\xC3\x97" "10^%d", m, k);
-      a->t[a->nt++] = v;
+      plain = plain && k >= -2 && k < 4;
+      tk[a->nt] = k, tm[a->nt] = m, a->t[a->nt++] = v;
     }
+  }
+  for (int i = 0; i < a->nt; i++) {
+    char *o = a->lab[i];
+    if (plain) snprintf(o, sizeof a->lab[0], "%.*f", tk[i] < 0 ? -tk[i] : 0, a->t[i]), delocal(o);
+    else if (tm[i] == 1) snprintf(o, sizeof a->lab[0], "10^%d", tk[i]);
+    else snprintf(o, sizeof a->lab[0], "%d\xC3\x97" "10^%d", tm[i], tk[i]);
   }
 }
 
@@ -484,10 +498,11 @@ static double max_label_w(const axis *a, double fs) {
 }
 
 /* Horizontal axis over width px with as many ticks as fit without labels
- * touching. */
-static void x_axis_fit(axis *a, int log, int fixed, double lo, double hi, span r, double width) {
-  for (int maxt = (int)(width / 60) + 1; maxt >= 2; maxt--) {
-    axis_setup(a, log, fixed, lo, hi, r, maxt, 0, 0.025);
+ * touching; pad as for axis_setup. */
+static void x_axis_fit(axis *a, int log, int fixed, double lo, double hi, span r, double width,
+                       double pad) {
+  for (int maxt = (int)(width / 100) + 2; maxt >= 2; maxt--) {
+    axis_setup(a, log, fixed, lo, hi, r, maxt, pad, 0.025);
     a->p0 = 0, a->p1 = width;
     int ok = 1;
     for (int i = 1; i < a->nt && ok; i++)
@@ -506,6 +521,13 @@ static span x_span(const rp_plot *p, int xlog) {
   for (size_t i = 0; i < p->na; i++)
     if (usable(p->a[i].x0, xlog)) span_add(&r, p->a[i].x0), span_add(&r, p->a[i].x1);
   return r;
+}
+
+/* Curves may end at the frame; scatter points would be cut in half there. */
+static double x_pad(const rp_plot *p) {
+  for (size_t i = 0; i < p->ns; i++)
+    if (p->s[i].kind != S_LINE) return 0.03;
+  return 0;
 }
 
 /* Extent of y over the points visible in the x range, so a zoom refits y. */
@@ -528,7 +550,7 @@ static span y_span(const rp_plot *p, const axis *xa) {
 typedef struct {
   double W, H;       /* image size */
   double L, T, R, B; /* plot area edges */
-  double title_y, leg_y;
+  double title_y, leg_x, leg_y; /* baselines; leg_*: first legend entry */
   int show_x, has_c;
   const char *cblabel;
   axis x, y, c; /* c: colour scale when has_c */
@@ -548,14 +570,15 @@ static void viridis(double t, char o[8]) {
 }
 
 /* Lays out (b == NULL) or draws the legend: entries flow left to right from
- * x0 and wrap within avail px.  Returns the number of rows. */
-static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b) {
-  double x = x0;
+ * x0 and wrap within avail px.  Returns the number of rows; *width (may be
+ * NULL) gets the widest row in px. */
+static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b, double *width) {
+  double x = x0, wmax = 0;
   int rows = 0;
   for (size_t i = 0; i < p->ns; i++) {
     const series *s = &p->s[i];
     if (!s->label || !*s->label) continue;
-    double w = 28 + tw(s->label, 12) * 1.04;
+    double w = 28 + tw(s->label, 12) * 1.06;
     if (!rows) rows = 1;
     else if (x + w > x0 + avail && x > x0) rows++, x = x0;
     double y = yc + (rows - 1) * 18;
@@ -573,8 +596,10 @@ static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b)
     }
     if (b) out(b, "<text x=\"%f\" y=\"%f\" font-size=\"12\" fill=\"#333\">%e</text>\n", x + 26, y + 4,
                s->label);
-    x += w + 18;
+    wmax = fmax(wmax, x + w - x0);
+    x += w + 20;
   }
+  if (width) *width = wmax;
   return rows;
 }
 
@@ -628,16 +653,20 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
   g->B = g->H - (show_x ? (p->xlabel ? 48 : 30) : 14);
   g->L = fmax(Lmin, 60);
   for (int pass = 0; pass < 2; pass++) { /* legend rows depend on L, L on y labels */
-    int rows = legend(p, g->L, 0, g->R - g->L, NULL);
-    g->leg_y = top + 9;
+    double lw, avail = g->R - g->L;
+    int rows = legend(p, 0, 0, avail, NULL, &lw);
+    g->leg_x = g->L, g->leg_y = top + 9;
+    if (p->title && rows == 1 && lw <= avail - tw(p->title, 14) - 30) { /* beside the title */
+      g->leg_x = g->R - lw, g->leg_y = g->title_y - 4, rows = 0;
+    }
     g->T = top + rows * 18 + (rows ? 8 : 6);
     g->T = fmax(g->T, 14); /* room for the top y tick label */
     if (xs) g->x = *xs;
-    else x_axis_fit(&g->x, p->xlog, p->xfix, p->xlo, p->xhi, x_span(p, p->xlog), g->R - g->L);
+    else x_axis_fit(&g->x, p->xlog, p->xfix, p->xlo, p->xhi, x_span(p, p->xlog), g->R - g->L, x_pad(p));
     g->x.p0 = g->L, g->x.p1 = g->R;
     g->T += 15 * top_labels(p, g, NULL);
     axis_setup(&g->y, p->ylog, p->yfix, p->ylo, p->yhi, y_span(p, &g->x),
-               (int)((g->B - g->T) / 34) + 1, 0.04, 0.06);
+               (int)((g->B - g->T) / 38) + 1, 0.04, 0.06);
     g->L = fmax(Lmin, 12 + (p->ylabel ? 20 : 0) + max_label_w(&g->y, 11) + 10);
   }
   g->x.p0 = g->L, g->x.p1 = g->R;
@@ -770,8 +799,8 @@ static void draw_annotations(sbuf *b, const rp_plot *p, const layout *g) {
 }
 
 static void draw_axes(sbuf *b, const rp_plot *p, const layout *g) {
-  out(b, "<rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"none\" stroke=\"#bdbdbd\" "
-         "shape-rendering=\"crispEdges\"/>\n<g stroke=\"#8c8c8c\" shape-rendering=\"crispEdges\">",
+  out(b, "<rect class=\"rp-frame\" x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"none\" "
+         "stroke=\"#bdbdbd\" shape-rendering=\"crispEdges\"/>\n<g stroke=\"#8c8c8c\" shape-rendering=\"crispEdges\">",
       g->L, g->T, g->R - g->L, g->B - g->T);
   for (int i = 0; i < g->x.nt; i++) {
     double x = amap(&g->x, g->x.t[i]);
@@ -856,7 +885,7 @@ static void draw_plot(sbuf *b, const rp_plot *p, const layout *g, double oy) {
   if (p->title)
     out(b, "<text x=\"%f\" y=\"%f\" font-size=\"14\" font-weight=\"600\" fill=\"#1a1a1a\">%e</text>\n", g->L,
         g->title_y, p->title);
-  legend(p, g->L, g->leg_y, g->R - g->L, b);
+  legend(p, g->leg_x, g->leg_y, g->R - g->leg_x, b, NULL);
   out(b, "<g clip-path=\"url(#%s)\">\n", id);
   for (size_t i = 0; i < p->na; i++) {
     const annot *a = &p->a[i];
@@ -961,12 +990,13 @@ char *rp_figure_svg(const rp_figure *f) {
   layout *g = malloc((f->n + 1) * sizeof *g); /* g[n]: scratch for the shared x axis */
   if (!g) return NULL;
   int xlog = f->n ? f->p[0]->xlog : 0, fixed = 0;
-  double flo = 0, fhi = 0;
+  double flo = 0, fhi = 0, pad = 0;
   span xr = {0, 0, 0};
   for (size_t i = 0; i < f->n; i++) {
     const rp_plot *p = f->p[i];
     if (p->xfix && !fixed) fixed = 1, flo = p->xlo, fhi = p->xhi;
     span s = x_span(p, xlog);
+    pad = fmax(pad, x_pad(p));
     if (s.ok) span_add(&xr, s.lo), span_add(&xr, s.hi);
   }
   /* Panels align on the widest margins; the shared axis depends on the
@@ -981,7 +1011,7 @@ char *rp_figure_svg(const rp_figure *f) {
     }
     if (iter && L == Lc && R == Rc) break;
     Lc = L, Rc = R;
-    x_axis_fit(xa, xlog, fixed, flo, fhi, xr, W - Lc - Rc);
+    x_axis_fit(xa, xlog, fixed, flo, fhi, xr, W - Lc - Rc, pad);
   }
   sbuf b = {NULL, 0, 0, 0};
   svg_open(&b, W, H, f->title);

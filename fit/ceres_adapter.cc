@@ -1,0 +1,97 @@
+// ceres_adapter.cc -- the only C++ in autobal: a ceres::Problem with one
+// parameter block, bounds, an optional robust loss, Levenberg-Marquardt with
+// a dense QR solver (a handful of parameters, a thousand residuals), and
+// ceres::Covariance for the standard errors.
+#include "ceres_adapter.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+namespace {
+
+class CallbackCost : public ceres::CostFunction {
+ public:
+  explicit CallbackCost(const fit_problem *p) : p_(p) {
+    set_num_residuals(p->n_residuals);
+    mutable_parameter_block_sizes()->push_back(p->n_params);
+  }
+  bool Evaluate(double const *const *parameters, double *residuals,
+                double **jacobians) const override {
+    double *jac = jacobians ? jacobians[0] : nullptr;
+    return p_->residuals(p_->user, parameters[0], residuals, jac) == 0;
+  }
+
+ private:
+  const fit_problem *p_;
+};
+
+ceres::LossFunction *make_loss(const fit_problem *p) {
+  switch (p->loss) {
+    case FIT_LOSS_HUBER: return new ceres::HuberLoss(p->loss_scale);
+    case FIT_LOSS_CAUCHY: return new ceres::CauchyLoss(p->loss_scale);
+    default: return nullptr;
+  }
+}
+
+void copy_message(fit_outcome *out, const std::string &text) {
+  std::snprintf(out->message, sizeof out->message, "%s", text.c_str());
+}
+
+}  // namespace
+
+extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out) {
+  std::memset(out, 0, sizeof *out);
+  if (p->n_params < 1 || p->n_params > FIT_MAX_PARAMS || p->n_residuals < p->n_params) {
+    std::snprintf(out->message, sizeof out->message,
+                  "fit needs 1..%d parameters and at least as many residuals (%d, %d)",
+                  FIT_MAX_PARAMS, p->n_params, p->n_residuals);
+    return -1;
+  }
+  try {
+    ceres::Problem::Options problem_options;
+    ceres::Problem problem(problem_options);
+    problem.AddResidualBlock(new CallbackCost(p), make_loss(p), x);
+    for (int i = 0; i < p->n_params; i++) {
+      problem.SetParameterLowerBound(x, i, p->lower[i]);
+      problem.SetParameterUpperBound(x, i, p->upper[i]);
+    }
+    ceres::Solver::Options options;
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    options.max_num_iterations = p->max_iterations > 0 ? p->max_iterations : 50;
+    options.function_tolerance = p->function_tolerance > 0 ? p->function_tolerance : 1e-8;
+    options.parameter_tolerance = p->parameter_tolerance > 0 ? p->parameter_tolerance : 1e-8;
+    options.gradient_tolerance = p->gradient_tolerance > 0 ? p->gradient_tolerance : 1e-10;
+    options.num_threads = 1;  // parallelism lives a level up, across starts
+    options.logging_type = ceres::SILENT;
+    options.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    out->cost_initial = summary.initial_cost;
+    out->cost_final = summary.final_cost;
+    out->iterations = static_cast<int>(summary.iterations.size()) - 1;
+    out->converged = summary.termination_type == ceres::CONVERGENCE;
+    copy_message(out, summary.message);
+    if (summary.termination_type == ceres::FAILURE) return -1;
+
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::DENSE_SVD;
+    cov_options.null_space_rank = -1;  // pseudo-inverse: report, do not fail, on rank loss
+    cov_options.num_threads = 1;
+    ceres::Covariance covariance(cov_options);
+    std::vector<std::pair<const double *, const double *>> blocks = {{x, x}};
+    if (covariance.Compute(blocks, &problem))
+      out->covariance_ok = covariance.GetCovarianceBlock(x, x, out->covariance);
+    return 0;
+  } catch (const std::exception &e) {
+    std::snprintf(out->message, sizeof out->message, "Ceres: %s", e.what());
+  } catch (...) {
+    std::snprintf(out->message, sizeof out->message, "Ceres: unknown exception");
+  }
+  return -1;
+}

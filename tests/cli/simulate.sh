@@ -1,0 +1,23 @@
+# simulate writes a CSV with the documented columns, an SVG, and a JSON
+# summary with the keys other tools read.
+source "$(dirname "$0")/lib.bash"
+D=$SRC/designs/lab-centrifuge.yaml
+"$AUTOBAL" simulate "$D" --out "$TMP/run.csv" --plot "$TMP/run.svg" --json > "$TMP/run.json" || fail "simulate failed"
+head -1 "$TMP/run.csv" | grep -q '^t_s,rotor_angle_rad,rotor_speed_rad_s,ball_angle_rad,ball_speed_rad_s,fluid_speed_rad_s,psi_rad,x_m,y_m,amplitude_m,re,cd,normal_force_n$' \
+  || fail "CSV header: $(head -1 "$TMP/run.csv")"
+rows=$(($(wc -l < "$TMP/run.csv") - 1))
+[[ $rows -eq 2501 ]] || fail "CSV has $rows rows, expected 2501 (25 s at 0.01 s)"
+grep -q '^<svg' "$TMP/run.svg" || fail "plot is not SVG"
+for k in sync_delay_s peak_amplitude_m residual_amplitude_m positioning_error_rad steps rhs_evals wall_time_s; do
+  grep -q "\"$k\":" "$TMP/run.json" || fail "JSON lacks $k"
+done
+# The reference rig synchronises (Delta t between 5 and 8 s with the wall law).
+dt=$(sed -n 's/.*"sync_delay_s": \([0-9.]*\).*/\1/p' "$TMP/run.json")
+awk -v d="$dt" 'BEGIN { exit !(d > 5 && d < 8) }' || fail "sync_delay_s = $dt"
+"$AUTOBAL" simulate --help | grep -q "usage: autobal simulate" || fail "simulate --help"
+"$AUTOBAL" record "$D" --out "$TMP/rec.csv" --truth "$TMP/truth.json" --seed 3 --dropout 0.05 || fail "record failed"
+head -1 "$TMP/rec.csv" | grep -q '^# abb-recording v1' || fail "recording header"
+grep -q '"fluid.beta_fl": 0.00072' "$TMP/truth.json" || fail "truth lacks beta_fl"
+frames=$(grep -vc '^#' "$TMP/rec.csv")
+[[ $frames -gt 560 && $frames -lt 640 ]] || fail "5 % dropout of 626 frames left $frames lines"
+finish
