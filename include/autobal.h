@@ -194,6 +194,71 @@ const char *ab_recording_meta_value(const ab_recording *r, size_t i);
 /* Write frames in the §7 format, atomically (temporary file, then rename). */
 int ab_recording_write(ab_ctx *ctx, const char *path, const ab_frames *f);
 
+
+/* ---- identification (fit/) -------------------------------------------- */
+
+typedef struct ab_fit ab_fit;
+
+#define AB_FIT_MAX_PARAMS 16
+
+/* Called between fit stages and starts; the library never prints. */
+typedef void (*ab_progress_fn)(void *user, const char *what);
+
+typedef struct ab_fit_options {
+  int n_params;                            /* design keys to fit */
+  const char *params[AB_FIT_MAX_PARAMS];   /* default fluid.beta_fl, friction.mu */
+  int use_speed;          /* also residuals on ball speed (needs the column) */
+  int loss;               /* 0 none, 1 Huber, 2 Cauchy (robust loss) */
+  double loss_scale;      /* in noise sigmas */
+  double knot_dt_s;       /* drive spline knot spacing (default 0.25 s) */
+  double first_horizon_s; /* progressive horizon starts here (default 8 s) */
+  double horizon_growth;  /* and grows by this factor (default 1.5) */
+  int n_starts;           /* starting points of the first stage (default 5) */
+  int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */
+  ab_progress_fn progress;
+  void *progress_user;
+} ab_fit_options;
+
+typedef struct ab_fit_summary {
+  double cost_initial, cost_final; /* 1/2 chi^2 at the start values / at the fit */
+  double rms_angle_rad;            /* RMS of the psi residual, whole recording */
+  double rms_speed_rad_s;          /* RMS of the ball speed residual */
+  double sigma_psi_rad;            /* noise of psi estimated from the data */
+  double sigma_speed_rad_s;
+  long n_frames;                   /* frames with both angles */
+  int iterations;                  /* Levenberg-Marquardt iterations, all stages */
+  int converged;
+  long n_simulations;
+  double wall_time_s, cvodes_time_s;
+  int n_stages;
+} ab_fit_summary;
+
+void ab_fit_options_default(ab_fit_options *o);
+int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec,
+               const ab_fit_options *o, ab_fit **out);
+void ab_fit_destroy(ab_fit *f);
+int ab_fit_n_params(const ab_fit *f);
+const char *ab_fit_param_name(const ab_fit *f, int i);
+double ab_fit_value(const ab_fit *f, int i);
+double ab_fit_initial_value(const ab_fit *f, int i);
+double ab_fit_stderr(const ab_fit *f, int i);
+double ab_fit_correlation(const ab_fit *f, int i, int j);
+int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s);
+/* The design with the fitted values (owned by the fit). */
+const ab_design *ab_fit_design(const ab_fit *f);
+/* Series at the recording's frames: time, measured and fitted psi, residual
+ * psi (rad), measured and fitted ball speed, measured and model rotor speed;
+ * NAN where a frame is missing. Owned by the fit, n = ab_fit_n_series. */
+enum ab_fit_series {
+  AB_FS_T, AB_FS_PSI_MEAS, AB_FS_PSI_FIT, AB_FS_PSI_RESIDUAL, AB_FS_BALL_SPEED_MEAS,
+  AB_FS_BALL_SPEED_FIT, AB_FS_ROTOR_SPEED_MEAS, AB_FS_ROTOR_SPEED_FIT, AB_FS_FLUID_SPEED_FIT,
+  AB_FS_RE_STAR, AB_FS_CD_STAR, AB_FS_CD_LAW, AB_N_FIT_SERIES
+};
+size_t ab_fit_n_series(const ab_fit *f);
+const double *ab_fit_series(const ab_fit *f, int which);
+/* Drag law of a sim's design at Reynolds numbers re[i]. */
+int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd);
+
 /* ---- analytic helpers (for tests and reports) ------------------------- */
 
 /* Drag coefficient of a law at Reynolds number re (table law not included). */

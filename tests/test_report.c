@@ -2,11 +2,14 @@
  * (NaN gaps, decimation), tick choice, escaping, atomic file writes. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, opendir */
 
+/* cmocka.h needs these four before it. */
+/* clang-format off */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
+/* clang-format on */
 
 #include <dirent.h>
 #include <errno.h>
@@ -160,7 +163,7 @@ static void test_bad_arguments(void **state) {
   assert_int_equal(rp_plot_add_colored_points(p, "a", 2, x, x, NULL, NULL, 0), -1);
   assert_int_equal(rp_plot_add_vline(p, NAN, "x"), -1);
   assert_int_equal(rp_plot_add_line(p, NULL, 0, NULL, NULL, NULL, 0), 0); /* empty is fine */
-  char *svg = rp_plot_svg(p);                                              /* empty plot draws */
+  char *svg = rp_plot_svg(p);                                             /* empty plot draws */
   assert_svg_shape(svg);
   free(svg);
   assert_null(rp_plot_svg(NULL));
@@ -197,8 +200,8 @@ static void test_nan_points_skipped(void **state) {
   double ymin, ymax;
   int sub;
   path_y_extent(strstr(svg, "class=\"rp-line\""), &ymin, &ymax, &sub);
-  assert_int_equal(sub, 3); /* {0,1} {3} {5,6}: each gap breaks the line */
-  assert_int_equal(count(svg, "h0"), 1); /* the lone point still shows as a dot */
+  assert_int_equal(sub, 3);                       /* {0,1} {3} {5,6}: each gap breaks the line */
+  assert_int_equal(count(svg, "h0"), 1);          /* the lone point still shows as a dot */
   assert_int_equal(count(svg, "<circle cx="), 5); /* finite points only */
   free(svg);
   rp_plot_destroy(p);
@@ -307,6 +310,31 @@ static void test_log_axis_decades(void **state) {
   assert_null(strstr(svg, "\xC3\x97")); /* no 2x10^k ticks when 6 decades show */
   free(svg);
   rp_plot_destroy(p);
+  /* one decade: 2x and 5x ticks are labelled too */
+  double w[2] = {1, 10};
+  p = rp_plot_create(NULL, NULL, NULL);
+  rp_plot_set_log(p, 0, 1);
+  rp_plot_add_line(p, NULL, 2, w, w, NULL, 0);
+  svg = rp_plot_svg(p);
+  assert_non_null(strstr(svg, ">2</text>"));
+  assert_non_null(strstr(svg, ">5</text>"));
+  free(svg);
+  rp_plot_destroy(p);
+}
+
+static void test_tick_labels(void **state) {
+  (void)state;
+  double x[2] = {0, 1e-3}, y[2] = {0, 2.5e6};
+  rp_plot *p = rp_plot_create(NULL, NULL, NULL);
+  rp_plot_add_line(p, NULL, 2, x, y, NULL, 0);
+  char *svg = rp_plot_svg(p);
+  assert_non_null(strstr(svg, ">0</text>")); /* not "0.0000" */
+  assert_non_null(strstr(svg, ">2e-4</text>"));
+  assert_non_null(strstr(svg, ">1e-3</text>"));
+  assert_non_null(strstr(svg, ">2e6</text>"));
+  assert_null(strstr(svg, "0.0000"));
+  free(svg);
+  rp_plot_destroy(p);
 }
 
 static void test_escaping(void **state) {
@@ -335,7 +363,8 @@ static void test_escaping(void **state) {
   char *page = rp_html_string(h);
   assert_non_null(page);
   assert_null(strstr(page, "<&>"));
-  assert_int_equal(count(page, "&lt;&amp;&gt;"), 9); /* title x2, h2, p, key, value, th, caption, fig */
+  /* title twice, h2, p, key, value, th, caption, figcaption */
+  assert_int_equal(count(page, "&lt;&amp;&gt;"), 9);
   assert_non_null(strstr(page, "<td>a&lt;b</td>"));
   assert_non_null(strstr(page, "<td class=\"num\">1.5e-3</td>")); /* numbers right-aligned */
   assert_non_null(strstr(page, "<b>raw</b>"));
@@ -460,6 +489,7 @@ int main(void) {
       cmocka_unit_test(test_decimation_bounds_size_keeps_extremes),
       cmocka_unit_test(test_nice_ticks),
       cmocka_unit_test(test_log_axis_decades),
+      cmocka_unit_test(test_tick_labels),
       cmocka_unit_test(test_escaping),
       cmocka_unit_test(test_figure),
       cmocka_unit_test(test_html_page),

@@ -21,7 +21,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FONT "Inter, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, 'Liberation Sans', 'DejaVu Sans', sans-serif"
+#define FONT                                                                               \
+  "Inter, 'Segoe UI', Roboto, 'Helvetica Neue', Arial, 'Liberation Sans', 'DejaVu Sans', " \
+  "sans-serif"
 /* White outline behind annotation text so it stays legible over lines. */
 #define HALO " stroke=\"#fff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\""
 #define MAXT 40 /* major ticks per axis */
@@ -61,12 +63,18 @@ static void put(sbuf *b, const char *s, size_t n) {
 static void put_esc(sbuf *b, const char *s) {
   for (; s && *s; s++) {
     unsigned char c = (unsigned char)*s;
-    if (c == '&') put(b, "&amp;", 5);
-    else if (c == '<') put(b, "&lt;", 4);
-    else if (c == '>') put(b, "&gt;", 4);
-    else if (c == '"') put(b, "&quot;", 6);
-    else if (c == '\'') put(b, "&#39;", 5);
-    else if (c >= 0x20 || c == '\t' || c == '\n') put(b, s, 1); /* XML bans other controls */
+    if (c == '&')
+      put(b, "&amp;", 5);
+    else if (c == '<')
+      put(b, "&lt;", 4);
+    else if (c == '>')
+      put(b, "&gt;", 4);
+    else if (c == '"')
+      put(b, "&quot;", 6);
+    else if (c == '\'')
+      put(b, "&#39;", 5);
+    else if (c >= 0x20 || c == '\t' || c == '\n')
+      put(b, s, 1); /* XML bans other controls */
   }
 }
 
@@ -94,15 +102,23 @@ static void out(sbuf *b, const char *fmt, ...) {
     if (!*q || !q[1]) break;
     char o[24];
     switch (q[1]) {
-      case 'd': put(b, o, (size_t)snprintf(o, sizeof o, "%d", va_arg(ap, int))); break;
-      case 'f': put_px(b, va_arg(ap, double)); break;
+      case 'd':
+        put(b, o, (size_t)snprintf(o, sizeof o, "%d", va_arg(ap, int)));
+        break;
+      case 'f':
+        put_px(b, va_arg(ap, double));
+        break;
       case 's': {
         const char *s = va_arg(ap, const char *);
         if (s) put(b, s, strlen(s));
         break;
       }
-      case 'e': put_esc(b, va_arg(ap, const char *)); break;
-      default: put(b, q + 1, 1); break;
+      case 'e':
+        put_esc(b, va_arg(ap, const char *));
+        break;
+      default:
+        put(b, q + 1, 1);
+        break;
     }
     fmt = q + 2;
   }
@@ -116,14 +132,22 @@ static double tw(const char *s, double fs) {
   for (; s && *s; s++) {
     unsigned char c = (unsigned char)*s;
     double w = 0.52;
-    if (c == '^') k = 0.75, w = 0;
-    else if ((c & 0xC0) == 0x80) w = 0; /* UTF-8 continuation byte */
-    else if (c >= 0x80) w = 0.62;
-    else if (strchr("il.,:;'|! ", c)) w = 0.27;
-    else if (strchr("fjtrI()[]/-\"", c)) w = 0.34;
-    else if (strchr("mwMW", c)) w = 0.84;
-    else if (c >= 'A' && c <= 'Z') w = 0.68;
-    else if (c >= '0' && c <= '9') w = 0.56;
+    if (c == '^')
+      k = 0.75, w = 0;
+    else if ((c & 0xC0) == 0x80)
+      w = 0; /* UTF-8 continuation byte */
+    else if (c >= 0x80)
+      w = 0.62;
+    else if (strchr("il.,:;'|! ", c))
+      w = 0.27;
+    else if (strchr("fjtrI()[]/-\"", c))
+      w = 0.34;
+    else if (strchr("mwMW", c))
+      w = 0.84;
+    else if (c >= 'A' && c <= 'Z')
+      w = 0.68;
+    else if (c >= '0' && c <= '9')
+      w = 0.56;
     n += k * w;
   }
   return n * fs;
@@ -168,16 +192,20 @@ struct rp_figure {
 static char *dup_str(const char *s, int *fail) {
   if (!s) return NULL;
   char *d = malloc(strlen(s) + 1);
-  if (!d) *fail = 1;
-  else strcpy(d, s);
+  if (!d)
+    *fail = 1;
+  else
+    strcpy(d, s);
   return d;
 }
 
 static double *dup_dbl(const double *v, size_t n, int *fail) {
   if (!v || n == 0) return NULL;
   double *d = malloc(n * sizeof *d);
-  if (!d) *fail = 1;
-  else memcpy(d, v, n * sizeof *d);
+  if (!d)
+    *fail = 1;
+  else
+    memcpy(d, v, n * sizeof *d);
   return d;
 }
 
@@ -428,9 +456,15 @@ static void log_ticks(axis *a, int maxt) {
   }
   for (int i = 0; i < a->nt; i++) {
     char *o = a->lab[i];
-    if (plain) snprintf(o, sizeof a->lab[0], "%.*f", tk[i] < 0 ? -tk[i] : 0, a->t[i]), delocal(o);
-    else if (tm[i] == 1) snprintf(o, sizeof a->lab[0], "10^%d", tk[i]);
-    else snprintf(o, sizeof a->lab[0], "%d\xC3\x97" "10^%d", tm[i], tk[i]);
+    if (plain)
+      snprintf(o, sizeof a->lab[0], "%.*f", tk[i] < 0 ? -tk[i] : 0, a->t[i]), delocal(o);
+    else if (tm[i] == 1)
+      snprintf(o, sizeof a->lab[0], "10^%d", tk[i]);
+    else
+      snprintf(o, sizeof a->lab[0],
+               "%d\xC3\x97"
+               "10^%d",
+               tm[i], tk[i]);
   }
 }
 
@@ -440,8 +474,10 @@ typedef struct {
 } span;
 
 static void span_add(span *r, double v) {
-  if (!r->ok) r->lo = r->hi = v, r->ok = 1;
-  else r->lo = fmin(r->lo, v), r->hi = fmax(r->hi, v);
+  if (!r->ok)
+    r->lo = r->hi = v, r->ok = 1;
+  else
+    r->lo = fmin(r->lo, v), r->hi = fmax(r->hi, v);
 }
 
 static int usable(double v, int log) { return isfinite(v) && (!log || v > 0); }
@@ -487,8 +523,10 @@ static void axis_setup(axis *a, int log, int fixed, double flo, double fhi, span
   }
   a->lo = lo, a->hi = hi;
   a->flo = log ? log10(lo) : lo, a->fhi = log ? log10(hi) : hi;
-  if (log) log_ticks(a, maxt);
-  else lin_ticks(a, maxt);
+  if (log)
+    log_ticks(a, maxt);
+  else
+    lin_ticks(a, maxt);
 }
 
 static double max_label_w(const axis *a, double fs) {
@@ -548,8 +586,8 @@ static span y_span(const rp_plot *p, const axis *xa) {
 /* ------------------------------------------------------------- layout */
 
 typedef struct {
-  double W, H;       /* image size */
-  double L, T, R, B; /* plot area edges */
+  double W, H;                  /* image size */
+  double L, T, R, B;            /* plot area edges */
   double title_y, leg_x, leg_y; /* baselines; leg_*: first legend entry */
   int show_x, has_c;
   const char *cblabel;
@@ -557,9 +595,10 @@ typedef struct {
 } layout;
 
 static void viridis(double t, char o[8]) {
-  static const unsigned char C[11][3] = {
-      {68, 1, 84},    {72, 36, 117},  {65, 68, 135},  {53, 95, 141},  {42, 120, 142}, {33, 145, 140},
-      {34, 168, 132}, {68, 191, 112}, {122, 209, 81}, {189, 223, 38}, {253, 231, 37}};
+  static const unsigned char C[11][3] = {{68, 1, 84},    {72, 36, 117},  {65, 68, 135},
+                                         {53, 95, 141},  {42, 120, 142}, {33, 145, 140},
+                                         {34, 168, 132}, {68, 191, 112}, {122, 209, 81},
+                                         {189, 223, 38}, {253, 231, 37}};
   t = !(t > 0) ? 0 : t > 1 ? 1 : t;
   int i = (int)(t * 10);
   if (i > 9) i = 9;
@@ -579,14 +618,17 @@ static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b,
     const series *s = &p->s[i];
     if (!s->label || !*s->label) continue;
     double w = 28 + tw(s->label, 12) * 1.06;
-    if (!rows) rows = 1;
-    else if (x + w > x0 + avail && x > x0) rows++, x = x0;
+    if (!rows)
+      rows = 1;
+    else if (x + w > x0 + avail && x > x0)
+      rows++, x = x0;
     double y = yc + (rows - 1) * 18;
     if (b && s->kind == S_LINE) {
-      out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"2.2\"%s/>", x,
-          y, x + 20, y, s->color, s->dashed ? " stroke-dasharray=\"5 3\"" : "");
+      out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"2.2\"%s/>",
+          x, y, x + 20, y, s->color, s->dashed ? " stroke-dasharray=\"5 3\"" : "");
     } else if (b && s->kind == S_POINTS) {
-      out(b, "<circle cx=\"%f\" cy=\"%f\" r=\"%f\" fill=\"%e\"/>", x + 10, y, fmin(s->r, 5.0), s->color);
+      out(b, "<circle cx=\"%f\" cy=\"%f\" r=\"%f\" fill=\"%e\"/>", x + 10, y, fmin(s->r, 5.0),
+          s->color);
     } else if (b) {
       char c[8];
       for (int k = 0; k < 3; k++) {
@@ -594,8 +636,9 @@ static int legend(const rp_plot *p, double x0, double yc, double avail, sbuf *b,
         out(b, "<circle cx=\"%f\" cy=\"%f\" r=\"3.2\" fill=\"%s\"/>", x + 3 + 7 * k, y, c);
       }
     }
-    if (b) out(b, "<text x=\"%f\" y=\"%f\" font-size=\"12\" fill=\"#333\">%e</text>\n", x + 26, y + 4,
-               s->label);
+    if (b)
+      out(b, "<text x=\"%f\" y=\"%f\" font-size=\"12\" fill=\"#333\">%e</text>\n", x + 26, y + 4,
+          s->label);
     wmax = fmax(wmax, x + w - x0);
     x += w + 20;
   }
@@ -621,16 +664,17 @@ static int top_labels(const rp_plot *p, const layout *g, sbuf *b) {
     end[r] = cx + w / 2;
     if (r + 1 > used) used = r + 1;
     if (b)
-      out(b, "<text x=\"%f\" y=\"%f\" font-size=\"11\" fill=\"%e\" text-anchor=\"middle\">%e</text>\n", cx,
-          g->T - 5 - 15 * r, a->kind == A_BAND ? "#333" : a->color, a->text);
+      out(b,
+          "<text x=\"%f\" y=\"%f\" font-size=\"11\" fill=\"%e\" text-anchor=\"middle\">%e</text>\n",
+          cx, g->T - 5 - 15 * r, a->kind == A_BAND ? "#333" : a->color, a->text);
   }
   return used;
 }
 
 /* Margins, axes and pixel mapping of one plot drawn W px wide.  xs: shared x
  * axis (figures) or NULL; Lmin, Rmin: least left / right margins. */
-static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, int show_x, double Lmin,
-                        double Rmin) {
+static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, int show_x,
+                        double Lmin, double Rmin) {
   memset(g, 0, sizeof *g);
   g->W = W, g->H = p->h, g->show_x = show_x;
   double top = 8;
@@ -661,14 +705,19 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
     }
     g->T = top + rows * 18 + (rows ? 8 : 6);
     g->T = fmax(g->T, 14); /* room for the top y tick label */
-    if (xs) g->x = *xs;
-    else x_axis_fit(&g->x, p->xlog, p->xfix, p->xlo, p->xhi, x_span(p, p->xlog), g->R - g->L, x_pad(p));
+    if (xs)
+      g->x = *xs;
+    else
+      x_axis_fit(&g->x, p->xlog, p->xfix, p->xlo, p->xhi, x_span(p, p->xlog), g->R - g->L,
+                 x_pad(p));
     g->x.p0 = g->L, g->x.p1 = g->R;
     g->T += 15 * top_labels(p, g, NULL);
     axis_setup(&g->y, p->ylog, p->yfix, p->ylo, p->yhi, y_span(p, &g->x),
                (int)((g->B - g->T) / 38) + 1, 0.04, 0.06);
     g->L = fmax(Lmin, 12 + (p->ylabel ? 20 : 0) + max_label_w(&g->y, 11) + 10);
   }
+  g->L = fmin(g->L, g->R - 16); /* tiny image, wide margins: squeeze, never invert */
+  g->T = fmin(g->T, g->B - 16);
   g->x.p0 = g->L, g->x.p1 = g->R;
   g->y.p0 = g->B, g->y.p1 = g->T;
   g->c.p0 = g->B, g->c.p1 = g->T;
@@ -676,13 +725,20 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
 
 /* --------------------------------------------------------------- drawing */
 
+/* Tick label; the part after '^' becomes a raised exponent (10^-3). */
 static void put_label(sbuf *b, const char *lab) {
   const char *c = strchr(lab, '^');
-  if (!c) put_esc(b, lab);
-  else put(b, lab, (size_t)(c - lab)), out(b, "<tspan dy=\"-0.45em\" font-size=\"0.78em\">%e</tspan>", c + 1);
+  if (!c) {
+    put_esc(b, lab);
+    return;
+  }
+  put(b, lab, (size_t)(c - lab));
+  out(b, "<tspan dy=\"-0.45em\" font-size=\"0.78em\">%e</tspan>", c + 1);
 }
 
-static int inside(const layout *g, double x, double y) { return usable(x, g->x.log) && usable(y, g->y.log); }
+static int inside(const layout *g, double x, double y) {
+  return usable(x, g->x.log) && usable(y, g->y.log);
+}
 
 /* One line series as a path; each pixel column keeps only its first, min,
  * max and last point, in data order, which is what the column would show. */
@@ -690,11 +746,12 @@ static void draw_line(sbuf *b, const series *s, const layout *g) {
   size_t nv = 0;
   for (size_t i = 0; i < s->n; i++) nv += inside(g, s->x[i], s->y[i]);
   if (!nv) return;
-  out(b, "<path class=\"rp-line\" fill=\"none\" stroke=\"%e\" stroke-width=\"1.8\" "
-         "stroke-linejoin=\"round\" stroke-linecap=\"round\"%s d=\"",
+  out(b,
+      "<path class=\"rp-line\" fill=\"none\" stroke=\"%e\" stroke-width=\"1.8\" "
+      "stroke-linejoin=\"round\" stroke-linecap=\"round\"%s d=\"",
       s->color, s->dashed ? " stroke-dasharray=\"6 4\"" : "");
   long long col = 0, last_q[2] = {0, 0};
-  size_t idx[4];        /* column bucket: first, top-most, bottom-most, last */
+  size_t idx[4];           /* column bucket: first, top-most, bottom-most, last */
   double top = 0, bot = 0; /* pixel y of idx[1], idx[2] */
   int have = 0, run = 0;   /* have: bucket open; run: points emitted in this subpath */
   for (size_t i = 0; i <= s->n; i++) {
@@ -702,7 +759,8 @@ static void draw_line(sbuf *b, const series *s, const layout *g) {
     double px = ok ? amap(&g->x, s->x[i]) : 0, py = ok ? amap(&g->y, s->y[i]) : 0;
     long long c = ok ? (long long)floor(fmax(-1e7, fmin(1e7, px))) : 0;
     if (have && (!ok || c != col)) { /* flush the column in data order */
-      size_t k[4] = {idx[0], idx[1] < idx[2] ? idx[1] : idx[2], idx[1] < idx[2] ? idx[2] : idx[1], idx[3]};
+      size_t k[4] = {idx[0], idx[1] < idx[2] ? idx[1] : idx[2], idx[1] < idx[2] ? idx[2] : idx[1],
+                     idx[3]};
       for (int j = 0; j < 4; j++) {
         if (j && k[j] == k[j - 1]) continue;
         double x = fmax(-1e6, fmin(1e6, amap(&g->x, s->x[k[j]])));
@@ -730,11 +788,13 @@ static void draw_line(sbuf *b, const series *s, const layout *g) {
   out(b, "\"/>\n");
 }
 
-/* Scatter; above 2000 points only the last point per half-radius cell is
- * drawn, which hides nothing that the later points would not cover. */
+/* Scatter; above 2000 points only the last point per half-radius cell (or
+ * a coarser cell on huge images) is drawn: the later points cover the rest. */
 static void draw_points(sbuf *b, const series *s, const layout *g) {
   double r = s->r, cell = fmax(1, r * 0.5);
-  size_t gw = (size_t)((g->R - g->L + 2 * r) / cell) + 1, gh = (size_t)((g->B - g->T + 2 * r) / cell) + 1;
+  cell = fmax(cell, sqrt((g->R - g->L) * (g->B - g->T) / 1e6)); /* grid stays <= ~1e6 cells */
+  size_t gw = (size_t)((g->R - g->L + 2 * r) / cell) + 1,
+         gh = (size_t)((g->B - g->T + 2 * r) / cell) + 1;
   size_t *owner = NULL;
   if (s->n > 2000) {
     owner = malloc(gw * gh * sizeof *owner);
@@ -746,7 +806,8 @@ static void draw_points(sbuf *b, const series *s, const layout *g) {
   }
   for (int pass = owner ? 0 : 1; pass < 2; pass++) {
     if (pass == 1 && s->kind == S_POINTS)
-      out(b, "<g fill=\"%e\" fill-opacity=\"0.85\" stroke=\"#fff\" stroke-width=\"0.6\">\n", s->color);
+      out(b, "<g fill=\"%e\" fill-opacity=\"0.85\" stroke=\"#fff\" stroke-width=\"0.6\">\n",
+          s->color);
     if (pass == 1 && s->kind == S_CPOINTS) out(b, "<g stroke=\"#fff\" stroke-width=\"0.5\">\n");
     for (size_t i = 0; i < s->n; i++) {
       if (!inside(g, s->x[i], s->y[i]) || (s->kind == S_CPOINTS && !isfinite(s->v[i]))) continue;
@@ -777,8 +838,10 @@ static void draw_annotations(sbuf *b, const rp_plot *p, const layout *g) {
     if (a->kind != A_VLINE || !usable(a->x0, g->x.log)) continue;
     double x = amap(&g->x, a->x0);
     if (x < g->L - 0.01 || x > g->R + 0.01) continue;
-    out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"1.2\" "
-           "stroke-dasharray=\"5 4\"/>\n", x, g->T, x, g->B, a->color);
+    out(b,
+        "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"%e\" stroke-width=\"1.2\" "
+        "stroke-dasharray=\"5 4\"/>\n",
+        x, g->T, x, g->B, a->color);
   }
   top_labels(p, g, b);
   for (size_t i = 0; i < p->na; i++) {
@@ -786,21 +849,27 @@ static void draw_annotations(sbuf *b, const rp_plot *p, const layout *g) {
     if (a->kind != A_MARKER || !inside(g, a->x0, a->y)) continue;
     double px = amap(&g->x, a->x0), py = amap(&g->y, a->y);
     if (px < g->L - 1 || px > g->R + 1 || py < g->T - 1 || py > g->B + 1) continue;
-    out(b, "<circle cx=\"%f\" cy=\"%f\" r=\"9\" fill=\"%e\" fill-opacity=\"0.18\"/>"
-           "<circle cx=\"%f\" cy=\"%f\" r=\"4.5\" fill=\"%e\" stroke=\"#fff\" stroke-width=\"1.5\"/>\n",
+    out(b,
+        "<circle cx=\"%f\" cy=\"%f\" r=\"9\" fill=\"%e\" fill-opacity=\"0.18\"/>"
+        "<circle cx=\"%f\" cy=\"%f\" r=\"4.5\" fill=\"%e\" stroke=\"#fff\" "
+        "stroke-width=\"1.5\"/>\n",
         px, py, a->color, px, py, a->color);
     if (!a->text || !*a->text) continue;
     double w = tw(a->text, 12) * 1.05;
     int left = px + 11 + w > g->R && px - 11 - w >= g->L;
     double ty = py - 11 - 12 < g->T ? py + 21 : py - 11;
-    out(b, "<text x=\"%f\" y=\"%f\" font-size=\"12\" font-weight=\"600\" fill=\"%e\" text-anchor=\"%s\"" HALO
-           ">%e</text>\n", left ? px - 11 : px + 11, ty, a->color, left ? "end" : "start", a->text);
+    out(b,
+        "<text x=\"%f\" y=\"%f\" font-size=\"12\" font-weight=\"600\" fill=\"%e\" "
+        "text-anchor=\"%s\"" HALO ">%e</text>\n",
+        left ? px - 11 : px + 11, ty, a->color, left ? "end" : "start", a->text);
   }
 }
 
 static void draw_axes(sbuf *b, const rp_plot *p, const layout *g) {
-  out(b, "<rect class=\"rp-frame\" x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"none\" "
-         "stroke=\"#bdbdbd\" shape-rendering=\"crispEdges\"/>\n<g stroke=\"#8c8c8c\" shape-rendering=\"crispEdges\">",
+  out(b,
+      "<rect class=\"rp-frame\" x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"none\" "
+      "stroke=\"#bdbdbd\" shape-rendering=\"crispEdges\"/>\n<g stroke=\"#8c8c8c\" "
+      "shape-rendering=\"crispEdges\">",
       g->L, g->T, g->R - g->L, g->B - g->T);
   for (int i = 0; i < g->x.nt; i++) {
     double x = amap(&g->x, g->x.t[i]);
@@ -813,35 +882,46 @@ static void draw_axes(sbuf *b, const rp_plot *p, const layout *g) {
   out(b, "</g>\n<g font-size=\"11\" fill=\"#444\">\n");
   for (int i = 0; g->show_x && i < g->x.nt; i++) {
     out(b, "<text x=\"%f\" y=\"%f\" text-anchor=\"middle\">", amap(&g->x, g->x.t[i]), g->B + 17);
-    put_label(b, g->x.lab[i]), out(b, "</text>\n");
+    put_label(b, g->x.lab[i]);
+    out(b, "</text>\n");
   }
   for (int i = 0; i < g->y.nt; i++) {
     out(b, "<text x=\"%f\" y=\"%f\" text-anchor=\"end\">", g->L - 8, amap(&g->y, g->y.t[i]) + 4);
-    put_label(b, g->y.lab[i]), out(b, "</text>\n");
+    put_label(b, g->y.lab[i]);
+    out(b, "</text>\n");
   }
   out(b, "</g>\n");
   if (g->show_x && p->xlabel)
-    out(b, "<text x=\"%f\" y=\"%f\" font-size=\"12.5\" fill=\"#222\" text-anchor=\"middle\">%e</text>\n",
+    out(b,
+        "<text x=\"%f\" y=\"%f\" font-size=\"12.5\" fill=\"#222\" "
+        "text-anchor=\"middle\">%e</text>\n",
         (g->L + g->R) / 2, g->B + 38, p->xlabel);
   if (p->ylabel)
-    out(b, "<text transform=\"translate(%f %f) rotate(-90)\" font-size=\"12.5\" fill=\"#222\" "
-           "text-anchor=\"middle\">%e</text>\n", 12 + 13.0, (g->T + g->B) / 2, p->ylabel);
+    out(b,
+        "<text transform=\"translate(%f %f) rotate(-90)\" font-size=\"12.5\" fill=\"#222\" "
+        "text-anchor=\"middle\">%e</text>\n",
+        25.0, (g->T + g->B) / 2, p->ylabel); /* baseline 25 px in: glyphs span ~16..25 */
 }
 
 static void draw_colorbar(sbuf *b, const layout *g, const char *gid) {
   double x = g->R + 18, w = 14;
-  out(b, "<rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"url(#%s)\" stroke=\"#bdbdbd\" "
-         "shape-rendering=\"crispEdges\"/>\n<g font-size=\"11\" fill=\"#444\">\n",
+  out(b,
+      "<rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"url(#%s)\" stroke=\"#bdbdbd\" "
+      "shape-rendering=\"crispEdges\"/>\n<g font-size=\"11\" fill=\"#444\">\n",
       x, g->T, w, g->B - g->T, gid);
   for (int i = 0; i < g->c.nt; i++) {
     double y = amap(&g->c, g->c.t[i]);
-    out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"#8c8c8c\"/>", x + w, y, x + w + 4, y);
-    out(b, "<text x=\"%f\" y=\"%f\">", x + w + 7, y + 4), put_label(b, g->c.lab[i]), out(b, "</text>\n");
+    out(b, "<line x1=\"%f\" y1=\"%f\" x2=\"%f\" y2=\"%f\" stroke=\"#8c8c8c\"/>", x + w, y,
+        x + w + 4, y);
+    out(b, "<text x=\"%f\" y=\"%f\">", x + w + 7, y + 4);
+    put_label(b, g->c.lab[i]);
+    out(b, "</text>\n");
   }
   out(b, "</g>\n");
   if (g->cblabel)
-    out(b, "<text transform=\"translate(%f %f) rotate(-90)\" font-size=\"12.5\" fill=\"#222\" "
-           "text-anchor=\"middle\">%e</text>\n",
+    out(b,
+        "<text transform=\"translate(%f %f) rotate(-90)\" font-size=\"12.5\" fill=\"#222\" "
+        "text-anchor=\"middle\">%e</text>\n",
         x + w + 8 + max_label_w(&g->c, 11) + 18, (g->T + g->B) / 2, g->cblabel);
 }
 
@@ -867,11 +947,15 @@ static uint64_t plot_hash(const rp_plot *p, const layout *g, double oy) {
 
 static void draw_plot(sbuf *b, const rp_plot *p, const layout *g, double oy) {
   char id[24];
-  snprintf(id, sizeof id, "rp%012llx", (unsigned long long)(plot_hash(p, g, oy) & 0xFFFFFFFFFFFFULL));
-  if (oy != 0) out(b, "<g transform=\"translate(0 %f)\">\n", oy);
-  else out(b, "<g>\n");
-  out(b, "<defs><clipPath id=\"%s\"><rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\"/></clipPath>", id,
-      g->L, g->T, g->R - g->L, g->B - g->T);
+  snprintf(id, sizeof id, "rp%012llx",
+           (unsigned long long)(plot_hash(p, g, oy) & 0xFFFFFFFFFFFFULL));
+  if (oy != 0)
+    out(b, "<g transform=\"translate(0 %f)\">\n", oy);
+  else
+    out(b, "<g>\n");
+  out(b,
+      "<defs><clipPath id=\"%s\"><rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\"/></clipPath>",
+      id, g->L, g->T, g->R - g->L, g->B - g->T);
   if (g->has_c) {
     out(b, "<linearGradient id=\"%sg\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">", id);
     for (int i = 0; i <= 10; i++) {
@@ -883,16 +967,18 @@ static void draw_plot(sbuf *b, const rp_plot *p, const layout *g, double oy) {
   }
   out(b, "</defs>\n");
   if (p->title)
-    out(b, "<text x=\"%f\" y=\"%f\" font-size=\"14\" font-weight=\"600\" fill=\"#1a1a1a\">%e</text>\n", g->L,
-        g->title_y, p->title);
+    out(b,
+        "<text x=\"%f\" y=\"%f\" font-size=\"14\" font-weight=\"600\" fill=\"#1a1a1a\">%e</text>\n",
+        g->L, g->title_y, p->title);
   legend(p, g->leg_x, g->leg_y, g->R - g->leg_x, b, NULL);
   out(b, "<g clip-path=\"url(#%s)\">\n", id);
   for (size_t i = 0; i < p->na; i++) {
     const annot *a = &p->a[i];
     if (a->kind != A_BAND || !usable(a->x0, g->x.log)) continue;
     double x0 = amap(&g->x, a->x0), x1 = amap(&g->x, a->x1);
-    out(b, "<rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"%e\" fill-opacity=\"0.16\"/>\n", x0,
-        g->T, fmax(x1 - x0, 1.0), g->B - g->T, a->color);
+    out(b,
+        "<rect x=\"%f\" y=\"%f\" width=\"%f\" height=\"%f\" fill=\"%e\" fill-opacity=\"0.16\"/>\n",
+        x0, g->T, fmax(x1 - x0, 1.0), g->B - g->T, a->color);
   }
   out(b, "<g stroke=\"#f1f1f1\" shape-rendering=\"crispEdges\">");
   for (int i = 0; i < g->x.nm; i++) {
@@ -914,8 +1000,10 @@ static void draw_plot(sbuf *b, const rp_plot *p, const layout *g, double oy) {
   }
   out(b, "</g>\n");
   for (size_t i = 0; i < p->ns; i++) {
-    if (p->s[i].kind == S_LINE) draw_line(b, &p->s[i], g);
-    else draw_points(b, &p->s[i], g);
+    if (p->s[i].kind == S_LINE)
+      draw_line(b, &p->s[i], g);
+    else
+      draw_points(b, &p->s[i], g);
   }
   out(b, "</g>\n");
   draw_annotations(b, p, g);
@@ -929,8 +1017,10 @@ static void draw_plot(sbuf *b, const rp_plot *p, const layout *g, double oy) {
 }
 
 static void svg_open(sbuf *b, double W, double H, const char *title) {
-  out(b, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%f\" height=\"%f\" viewBox=\"0 0 %f %f\" "
-         "font-family=\"%s\" role=\"img\"><title>%e</title>\n<rect width=\"%f\" height=\"%f\" fill=\"#fff\"/>\n",
+  out(b,
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%f\" height=\"%f\" viewBox=\"0 0 %f %f\" "
+      "font-family=\"%s\" role=\"img\"><title>%e</title>\n<rect width=\"%f\" height=\"%f\" "
+      "fill=\"#fff\"/>\n",
       W, H, W, H, FONT, title ? title : "plot", W, H);
 }
 
@@ -1016,7 +1106,8 @@ char *rp_figure_svg(const rp_figure *f) {
   sbuf b = {NULL, 0, 0, 0};
   svg_open(&b, W, H, f->title);
   if (f->title)
-    out(&b, "<text x=\"%f\" y=\"24\" font-size=\"16\" font-weight=\"600\" fill=\"#111\">%e</text>\n",
+    out(&b,
+        "<text x=\"%f\" y=\"24\" font-size=\"16\" font-weight=\"600\" fill=\"#111\">%e</text>\n",
         f->n ? g[0].L : 12.0, f->title);
   for (size_t i = 0; i < f->n; i++) {
     draw_plot(&b, f->p[i], &g[i], top);

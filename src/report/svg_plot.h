@@ -42,16 +42,16 @@ void rp_plot_set_yrange(rp_plot *p, double lo, double hi);
 /* Line through n points (x[i], y[i]).  color is any SVG colour ("#d55e00"),
  * NULL picks the next entry of a colour-blind-safe palette (Okabe-Ito).
  * label NULL or "" keeps the series out of the legend. */
-int rp_plot_add_line(rp_plot *p, const char *label, size_t n, const double *x,
-                     const double *y, const char *color, int dashed);
+int rp_plot_add_line(rp_plot *p, const char *label, size_t n, const double *x, const double *y,
+                     const char *color, int dashed);
 /* Scatter of filled circles of radius_px (<= 0: 3 px). */
-int rp_plot_add_points(rp_plot *p, const char *label, size_t n, const double *x,
-                       const double *y, const char *color, double radius_px);
+int rp_plot_add_points(rp_plot *p, const char *label, size_t n, const double *x, const double *y,
+                       const char *color, double radius_px);
 /* Scatter coloured by value[i] through viridis, with a colour bar titled
  * colorbar_label at the right.  Several such series share one colour scale. */
 int rp_plot_add_colored_points(rp_plot *p, const char *label, size_t n, const double *x,
-                               const double *y, const double *value,
-                               const char *colorbar_label, double radius_px);
+                               const double *y, const double *value, const char *colorbar_label,
+                               double radius_px);
 /* Highlighted, labelled point (e.g. a knee point); color NULL: dark red. */
 int rp_plot_add_marker(rp_plot *p, double x, double y, const char *text, const char *color);
 /* Vertical dashed line across the plot with a label at its top. */
@@ -65,7 +65,8 @@ char *rp_plot_svg(const rp_plot *p);
 
 /* Panels stacked top to bottom on one shared x axis: the x range is the union
  * of the panels' ranges (or the first fixed one), the first panel decides
- * log/linear, and only the bottom panel carries x tick labels and x label. */
+ * log/linear, and only the bottom panel carries x tick labels and x label.
+ * Each panel keeps its height; all are drawn as wide as the widest. */
 typedef struct rp_figure rp_figure;
 
 rp_figure *rp_figure_create(const char *title); /* NULL on out-of-memory */

@@ -12,6 +12,7 @@
 
 #include "core/ctx.h"
 #include "sim_impl.h"
+#include "smooth.h"
 
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef_out) {
@@ -84,4 +85,20 @@ done:
   if (X) gsl_matrix_free(X);
   if (bw) gsl_bspline_free(bw);
   return status;
+}
+
+int sim_smooth_angle(ab_ctx *ctx, size_t n, const double *t, const double *angle,
+                     double knot_dt, double *speed, double *accel) {
+  mdl_drive spline;
+  double *coef = NULL;
+  int status = sim_fit_drive_spline(ctx, n, t, angle, knot_dt, &spline, &coef);
+  if (status != AB_OK) return status;
+  for (size_t i = 0; i < n; i++) {
+    double phi, omega, alpha;
+    mdl_drive_eval(&spline, t[i], &phi, &omega, &alpha);
+    if (speed) speed[i] = omega;
+    if (accel) accel[i] = alpha;
+  }
+  free(coef);
+  return AB_OK;
 }

@@ -4,6 +4,7 @@
 
 #include "core/ctx.h"
 #include "io/drag_table.h"
+#include "model/drag.h"
 #include "sim_impl.h"
 
 static const char *const column_names[AB_N_COLUMNS] = {
@@ -212,4 +213,10 @@ int ab_sim_run(ab_sim *sim) {
 nomem:
   free_results(sim);
   return ab_fail(sim->ctx, AB_ERR_NOMEM, "results of %zu samples", n);
+}
+
+int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd) {
+  if (!sim || !re || !cd) return AB_ERR_ARG;
+  for (size_t i = 0; i < n; i++) cd[i] = re[i] > 0 ? drag_cd(&sim->params, re[i]) : NAN;
+  return AB_OK;
 }

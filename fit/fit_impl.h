@@ -1,0 +1,59 @@
+/* fit_impl.h -- identification internals shared by the fit/ files.
+ *
+ * The measured side (fit_data: aligned, unwrapped psi; speeds; noise) is
+ * built once per recording and read by every start and stage; each thread
+ * evaluates residuals with its own fit_eval (context, design copy, sim),
+ * so the starts run in parallel without sharing mutable state.
+ */
+#ifndef AB_FIT_IMPL_H
+#define AB_FIT_IMPL_H
+
+#include "autobal.h"
+#include "ceres_adapter.h"
+
+typedef struct fit_data {
+  size_t n;              /* frames */
+  double *t;             /* frame times, s */
+  double *psi;           /* measured psi, unwrapped and aligned to the model's start, NAN if missing */
+  double *rotor_angle;   /* unwrapped, NAN if missing */
+  double *ball_speed;    /* measured (column, or central differences), NAN if unknown */
+  double *rotor_speed;
+  double sigma_psi, sigma_speed;
+  int use_speed;
+  double *grid;          /* simulation output times: 0 (if the first frame is later), frames */
+  size_t offset;         /* index of frame 0 in grid */
+  long n_valid;
+} fit_data;
+
+typedef struct fit_eval {
+  ab_ctx *ctx;
+  ab_design *work;
+  ab_sim *sim;
+  const fit_data *data;
+  int n_params;
+  const char *const *names;
+  const double *scale;
+  size_t n_frames;       /* frames inside the current horizon */
+  long n_sims;
+  double cvodes_time_s;
+} fit_eval;
+
+/* Measured side from a recording; psi aligned to start_psi (a 2 pi shift). */
+int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int use_speed,
+                   fit_data *out);
+void fit_data_free(fit_data *d);
+/* Robust noise level of a smooth signal sampled at uniform frames: MAD of
+ * fourth differences, which cancel any cubic trend (sigma, or NAN). */
+double fit_noise_sigma(size_t n, const double *t, const double *y);
+
+/* A residual evaluator on its own sim, driven by the recorded rotor angle. */
+int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double knot_dt,
+                  int n_params, const char *const *names, const double *scale);
+void fit_eval_free(fit_eval *e);
+/* Restrict residuals to frames with t <= horizon. */
+int fit_eval_set_horizon(fit_eval *e, double horizon);
+size_t fit_eval_n_residuals(const fit_eval *e);
+/* fit_residual_fn for the Ceres adapter. */
+int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian);
+
+#endif

@@ -1,0 +1,98 @@
+/* residuals.c -- weighted residuals of a recording against the model.
+ *
+ * r_i = (psi_model(t_i) - psi_measured(t_i)) / sigma_psi on the unwrapped
+ * relative angle: the ball slips back many turns during a run-up, and a
+ * residual wrapped to (-pi, pi] would saturate and hide the minimum. Divided
+ * by the noise estimated from the data, 2 x cost is a chi-square and the
+ * covariance comes out in physical units. Optionally the ball speed adds a
+ * second residual per frame. The Jacobian is CVODES's forward sensitivity,
+ * scaled to the fit's variables x_j = p_j / scale_j.
+ */
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+
+#include "core/ctx.h"
+#include "fit_impl.h"
+
+int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double knot_dt,
+                  int n_params, const char *const *names, const double *scale) {
+  memset(e, 0, sizeof *e);
+  e->data = data;
+  e->n_params = n_params;
+  e->names = names;
+  e->scale = scale;
+  e->ctx = ab_ctx_create();
+  if (!e->ctx) return AB_ERR_NOMEM;
+  int status = ab_design_copy(e->ctx, d, &e->work);
+  if (status == AB_OK) status = ab_sim_create(e->ctx, e->work, &e->sim);
+  if (status == AB_OK)
+    status = ab_sim_set_drive_samples(e->sim, data->n, data->t, data->rotor_angle, knot_dt);
+  return status;
+}
+
+void fit_eval_free(fit_eval *e) {
+  ab_sim_destroy(e->sim);
+  ab_design_destroy(e->work);
+  ab_ctx_destroy(e->ctx);
+  memset(e, 0, sizeof *e);
+}
+
+int fit_eval_set_horizon(fit_eval *e, double horizon) {
+  size_t k = 0;
+  while (k < e->data->n && e->data->t[k] <= horizon + 1e-9) k++;
+  if (k < 2) return ab_fail(e->ctx, AB_ERR_ARG, "horizon %g s holds fewer than 2 frames", horizon);
+  e->n_frames = k;
+  return ab_sim_set_output_times(e->sim, k + e->data->offset, e->data->grid);
+}
+
+size_t fit_eval_n_residuals(const fit_eval *e) {
+  return e->n_frames * (e->data->use_speed ? 2 : 1);
+}
+
+/* Residual and Jacobian row of one measured quantity. */
+static void fill(const fit_eval *e, double model, double measured, double sigma,
+                 const double *sens_row, double *r, double *jac_row) {
+  int np = e->n_params;
+  if (!isfinite(measured)) {
+    /* A missing frame keeps its slot (Ceres fixes the residual count) but
+     * contributes nothing. */
+    *r = 0;
+    if (jac_row) memset(jac_row, 0, (size_t)np * sizeof(double));
+    return;
+  }
+  *r = (model - measured) / sigma;
+  if (jac_row)
+    for (int j = 0; j < np; j++) jac_row[j] = sens_row[j] * e->scale[j] / sigma;
+}
+
+int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
+  fit_eval *e = user;
+  const fit_data *data = e->data;
+  for (int j = 0; j < e->n_params; j++)
+    if (ab_design_set_number(e->ctx, e->work, e->names[j], x[j] * e->scale[j]) != AB_OK) return 1;
+  if (ab_sim_update(e->sim, e->work) != AB_OK) return 1;
+  if (ab_sim_set_sensitivity(e->sim, jacobian ? e->n_params : 0, e->names) != AB_OK) return 1;
+  int status = ab_sim_run(e->sim);
+  e->n_sims++;
+  if (status != AB_OK) return 1; /* infeasible step: Ceres shrinks it */
+  ab_metrics m;
+  ab_sim_metrics(e->sim, &m);
+  e->cvodes_time_s += m.wall_time_s;
+
+  const double *psi = ab_sim_column(e->sim, AB_COL_PSI);
+  const double *speed = ab_sim_column(e->sim, AB_COL_BALL_SPEED);
+  const double *sens_psi = ab_sim_sens_psi(e->sim), *sens_speed = ab_sim_sens_ball_speed(e->sim);
+  int np = e->n_params, stride = data->use_speed ? 2 : 1;
+  for (size_t i = 0; i < e->n_frames; i++) {
+    size_t g = i + data->offset;
+    size_t row = i * (size_t)stride;
+    fill(e, psi[g], data->psi[i], data->sigma_psi, jacobian ? sens_psi + g * (size_t)np : NULL,
+         &r[row], jacobian ? jacobian + row * (size_t)np : NULL);
+    if (data->use_speed)
+      fill(e, speed[g], data->ball_speed[i], data->sigma_speed,
+           jacobian ? sens_speed + g * (size_t)np : NULL, &r[row + 1],
+           jacobian ? jacobian + (row + 1) * (size_t)np : NULL);
+  }
+  return 0;
+}
