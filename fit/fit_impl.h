@@ -14,7 +14,8 @@
 typedef struct fit_data {
   size_t n;              /* frames */
   double *t;             /* frame times, s */
-  double *psi;           /* measured psi, unwrapped and aligned to the model's start, NAN if missing */
+  double *psi;           /* measured ball angle minus the smoothed rotor angle (the
+                            drive), unwrapped, aligned to the model's start; NAN if missing */
   double *rotor_angle;   /* unwrapped, NAN if missing */
   double *ball_speed;    /* measured (column, or central differences), NAN if unknown */
   double *rotor_speed;
@@ -40,7 +41,7 @@ typedef struct fit_eval {
 
 /* Measured side from a recording; psi aligned to start_psi (a 2 pi shift). */
 int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int use_speed,
-                   fit_data *out);
+                   double knot_dt, fit_data *out);
 void fit_data_free(fit_data *d);
 /* Robust noise level of a smooth signal sampled at uniform frames: MAD of
  * fourth differences, which cancel any cubic trend (sigma, or NAN). */

@@ -120,8 +120,8 @@ static void drag_from_measurement(ab_ctx *ctx, const ab_design *d, const fit_dat
   char err[128];
   for (size_t i = 0; i < n; i++) re_star[i] = cd_star[i] = cd_law[i] = NAN;
   if (omega && omega_b && alpha_b && mdl_params_build(d->value, NULL, &p, err, sizeof err) == 0 &&
-      sim_smooth_angle(ctx, n, data->t, data->rotor_angle, 0.2, omega, NULL) == AB_OK &&
-      sim_smooth_angle(ctx, n, data->t, ab_recording_ball_angle(rec), 0.2, omega_b, alpha_b) == AB_OK) {
+      sim_smooth_angle(ctx, n, data->t, data->rotor_angle, 0.2, NULL, omega, NULL) == AB_OK &&
+      sim_smooth_angle(ctx, n, data->t, ab_recording_ball_angle(rec), 0.2, NULL, omega_b, alpha_b) == AB_OK) {
     const mdl_ball *b = &p.ball[0];
     double m_eff = b->m_b + p.ca * p.rho_fl * b->V + b->i_star;
     for (size_t i = 0; i < n; i++) {
@@ -222,7 +222,8 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
       status = ab_fail(ctx, AB_ERR_ARG, "residuals on ball speed need a ball_speed_rad_s column");
   }
   if (status == AB_OK)
-    status = fit_data_build(ctx, rec, f->fitted->value[AB_KEY_BALL_START_PSI], o->use_speed, &data);
+    status = fit_data_build(ctx, rec, f->fitted->value[AB_KEY_BALL_START_PSI], o->use_speed,
+                            o->knot_dt_s, &data);
   if (status != AB_OK) goto done;
   f->n = np;
   for (int j = 0; j < np; j++) {

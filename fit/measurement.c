@@ -1,6 +1,12 @@
 /* measurement.c -- the measured side of a fit: psi aligned to the model,
  * speeds as a video tool derives them, and the noise level from the data.
  *
+ * psi is measured as the ball angle relative to the smoothed rotor angle,
+ * the very spline that drives the simulation, not to the same frame's noisy
+ * rotor angle: the rotor's frame noise is then not counted twice (it is
+ * already in the drive), and where the spline misses the rotor (a kink
+ * when the motor reaches nominal speed) model and measurement miss it alike.
+ *
  * The recording's psi is unwrapped from its first frame, which lies in
  * (-pi, pi]; the model starts at the design's start_psi. Both describe the
  * same ball, so they differ by a whole number of turns, removed here once.
@@ -13,6 +19,7 @@
 
 #include "core/ctx.h"
 #include "fit_impl.h"
+#include "solve/smooth.h"
 
 double fit_noise_sigma(size_t n, const double *t, const double *y) {
   if (n < 6) return NAN;
@@ -49,7 +56,7 @@ static void difference_speed(size_t n, const double *t, const double *angle, dou
 }
 
 int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int use_speed,
-                   fit_data *out) {
+                   double knot_dt, fit_data *out) {
   memset(out, 0, sizeof *out);
   size_t n = ab_recording_n_frames(rec);
   const double *t = ab_recording_time(rec), *psi = ab_recording_psi(rec);
@@ -73,8 +80,15 @@ int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int u
   out->grid[0] = 0;
   memcpy(out->grid + out->offset, t, n * sizeof(double));
 
+  /* the smoothed rotor angle goes into psi for now, then the ball angle */
+  int status = sim_smooth_angle(ctx, n, t, rotor, knot_dt, out->psi, NULL, NULL);
+  if (status != AB_OK) {
+    fit_data_free(out);
+    return status;
+  }
+  for (size_t i = 0; i < n; i++) out->psi[i] = isfinite(psi[i]) ? ball[i] - out->psi[i] : NAN;
   double first = NAN;
-  for (size_t i = 0; i < n && isnan(first); i++) first = psi[i];
+  for (size_t i = 0; i < n && isnan(first); i++) first = out->psi[i];
   if (isnan(first)) {
     fit_data_free(out);
     return ab_fail(ctx, AB_ERR_RECORDING, "recording has no frame with both angles");
@@ -82,7 +96,7 @@ int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int u
   double shift = 2 * M_PI * round((start_psi - first) / (2 * M_PI));
   out->n_valid = 0;
   for (size_t i = 0; i < n; i++) {
-    out->psi[i] = psi[i] + shift;
+    out->psi[i] += shift;
     if (isfinite(psi[i])) out->n_valid++;
   }
   const double *ball_col = ab_recording_column(rec, "ball_speed_rad_s");

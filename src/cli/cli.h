@@ -47,5 +47,9 @@ int cmd_simulate(int argc, char **argv);
 int cmd_record(int argc, char **argv);
 int cmd_drag_compare(int argc, char **argv);
 int cmd_keys(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
+int cmd_diagnose(int argc, char **argv);
+int cmd_optimise(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
 
 #endif

@@ -10,6 +10,10 @@ static const cli_command commands[] = {
     {"simulate", cmd_simulate, "simulate a run-up of a design (CSV, plot, JSON summary)"},
     {"record", cmd_record, "make a synthetic camera recording with its ground truth"},
     {"drag-compare", cmd_drag_compare, "the paper's Table 1: four drag models on a design"},
+    {"fit", cmd_fit, "identify design parameters (beta_fl, friction, ...) from a recording"},
+    {"diagnose", cmd_diagnose, "find the physics a fitted model leaves out, add it, refit"},
+    {"optimise", cmd_optimise, "search fluid density and viscosity: Pareto fronts per acceleration"},
+    {"sweep", cmd_sweep, "evaluate every fluid of a catalogue on a design"},
     {"keys", cmd_keys, "list every design-file key with its unit and meaning"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

@@ -20,11 +20,13 @@ static void ramp(const mdl_drive *d, double t, double *phi, double *omega, doubl
 static void piecewise(const mdl_drive *d, double t, double *phi, double *omega, double *alpha) {
   /* Outside the breaks the end pieces are extended: the solver may step a
    * little past the last frame before interpolating back. */
-  int i = (int)floor((t - d->t0) / d->h);
-  if (i < 0) i = 0;
-  if (i >= d->n) i = d->n - 1;
-  const double *c = d->coef + 4 * i;
-  double s = t - (d->t0 + (i + 0.5) * d->h);
+  int lo = 0, hi = d->n; /* breaks[lo] <= t < breaks[hi], by bisection */
+  while (hi - lo > 1) {
+    int mid = (lo + hi) / 2;
+    if (d->breaks[mid] <= t) lo = mid; else hi = mid;
+  }
+  const double *c = d->coef + 4 * lo;
+  double s = t - 0.5 * (d->breaks[lo] + d->breaks[lo + 1]);
   *phi = c[0] + s * (c[1] + s * (c[2] + s * c[3]));
   *omega = c[1] + s * (2 * c[2] + s * 3 * c[3]);
   *alpha = 2 * c[2] + 6 * c[3] * s;

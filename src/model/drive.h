@@ -13,11 +13,12 @@ enum { MDL_DRIVE_RAMP, MDL_DRIVE_PIECEWISE };
 typedef struct mdl_drive {
   int kind;
   double accel, nominal; /* ramp: rad/s^2, rad/s */
-  /* piecewise: n intervals of width h from t0; coef[4i..4i+3] are the
-   * Taylor coefficients phi, phi', phi''/2, phi'''/6 at the interval's
-   * midpoint (where a cubic spline's third derivative is unambiguous) */
+  /* piecewise: n intervals between breaks[0] < ... < breaks[n];
+   * coef[4i..4i+3] are the Taylor coefficients phi, phi', phi''/2, phi'''/6
+   * at interval i's midpoint (where a cubic spline's third derivative is
+   * unambiguous) */
   int n;
-  double t0, h;
+  const double *breaks;
   const double *coef;
 } mdl_drive;
 

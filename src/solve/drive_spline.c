@@ -1,64 +1,64 @@
 /* drive_spline.c -- the recorded rotor angle, smoothed, as the drive.
  *
- * A least-squares cubic B-spline (GSL) on uniform knots through the valid
- * frames; knots every knot_dt seconds average the camera noise over several
- * frames while following the run-up's acceleration changes. The spline is
- * then stored piecewise (Taylor coefficients at each interval's midpoint),
- * so the right-hand side evaluates it with one index and a Horner step.
+ * A least-squares cubic B-spline (GSL) through the valid frames, on breaks
+ * every knot_dt seconds at first: that averages the camera noise over
+ * several frames. A motor that stops accelerating puts a kink in the speed,
+ * which a cubic on uniform breaks smears over a break interval, and the
+ * smeared drive then biases a fit of the ball. So intervals whose residual
+ * is systematic (mean square above 3 sigma^2, sigma robustly from all
+ * residuals) are halved, with their neighbours, down to 2.5 frame
+ * intervals, until none is. The spline is then stored piecewise (Taylor
+ * coefficients at each interval's midpoint), so the right-hand side
+ * evaluates it by bisection and one Horner step.
  */
 #include <gsl/gsl_bspline.h>
 #include <gsl/gsl_multifit.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "core/ctx.h"
 #include "sim_impl.h"
 #include "smooth.h"
 
-int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
-                         double knot_dt, mdl_drive *drive, double **coef_out) {
-  size_t valid = 0;
-  double t_lo = INFINITY, t_hi = -INFINITY;
-  for (size_t i = 0; i < n; i++)
-    if (isfinite(t[i]) && isfinite(phi[i])) {
-      valid++;
-      t_lo = fmin(t_lo, t[i]), t_hi = fmax(t_hi, t[i]);
-    }
-  if (!(knot_dt > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive spline: knot spacing must be positive");
-  int intervals = (int)ceil((t_hi - t_lo) / knot_dt - 1e-9);
-  if (intervals < 1) intervals = 1;
+#define MAX_REFINEMENTS 6
+
+typedef struct samples {
+  size_t n;
+  double *t, *y;
+} samples;
+
+/* Fit on the given breaks; fills coef (4 per interval) and residuals. */
+static int fit_on_breaks(const samples *s, const double *breaks, int nb, double *coef,
+                         double *residual) {
+  int intervals = nb - 1;
   size_t ncoef = (size_t)intervals + 3;
-  if (valid < ncoef + 2)
-    return ab_fail(ctx, AB_ERR_RECORDING, "drive spline: %zu valid rotor frames, need at least %zu",
-                   valid, ncoef + 2);
-  gsl_bspline_workspace *bw = gsl_bspline_alloc(4, (size_t)intervals + 1);
-  gsl_matrix *X = gsl_matrix_alloc(valid, ncoef), *cov = gsl_matrix_alloc(ncoef, ncoef);
-  gsl_vector *yv = gsl_vector_alloc(valid), *c = gsl_vector_alloc(ncoef), *B = gsl_vector_alloc(ncoef);
+  if (s->n < ncoef + 2) return AB_ERR_RECORDING;
+  gsl_bspline_workspace *bw = gsl_bspline_alloc(4, (size_t)nb);
+  gsl_matrix *X = gsl_matrix_alloc(s->n, ncoef), *cov = gsl_matrix_alloc(ncoef, ncoef);
+  gsl_vector *yv = gsl_vector_alloc(s->n), *c = gsl_vector_alloc(ncoef), *B = gsl_vector_alloc(ncoef);
   gsl_matrix *dB = gsl_matrix_alloc(ncoef, 4);
-  gsl_multifit_linear_workspace *mw = gsl_multifit_linear_alloc(valid, ncoef);
-  double *coef = malloc(4 * (size_t)intervals * sizeof *coef);
-  int status = AB_OK;
-  if (!bw || !X || !cov || !yv || !c || !B || !dB || !mw || !coef) {
-    status = ab_fail(ctx, AB_ERR_NOMEM, "drive spline of %d intervals", intervals);
-    goto done;
-  }
-  double h = (t_hi - t_lo) / intervals;
-  gsl_bspline_knots_uniform(t_lo, t_hi, bw);
-  size_t row = 0;
-  for (size_t i = 0; i < n; i++) {
-    if (!(isfinite(t[i]) && isfinite(phi[i]))) continue;
-    gsl_bspline_eval(t[i], B, bw);
-    for (size_t j = 0; j < ncoef; j++) gsl_matrix_set(X, row, j, gsl_vector_get(B, j));
-    gsl_vector_set(yv, row, phi[i]);
-    row++;
+  gsl_multifit_linear_workspace *mw = gsl_multifit_linear_alloc(s->n, ncoef);
+  gsl_vector_const_view bv = gsl_vector_const_view_array(breaks, (size_t)nb);
+  int status = AB_ERR_NOMEM;
+  if (!bw || !X || !cov || !yv || !c || !B || !dB || !mw) goto done;
+  gsl_bspline_knots(&bv.vector, bw);
+  for (size_t i = 0; i < s->n; i++) {
+    gsl_bspline_eval(s->t[i], B, bw);
+    for (size_t j = 0; j < ncoef; j++) gsl_matrix_set(X, i, j, gsl_vector_get(B, j));
+    gsl_vector_set(yv, i, s->y[i]);
   }
   double chisq;
-  if (gsl_multifit_linear(X, yv, c, cov, &chisq, mw) != 0) {
-    status = ab_fail(ctx, AB_ERR_RECORDING, "drive spline: least-squares fit failed");
-    goto done;
+  status = AB_ERR_RECORDING;
+  if (gsl_multifit_linear(X, yv, c, cov, &chisq, mw) != 0) goto done;
+  for (size_t i = 0; i < s->n; i++) {
+    double fit = 0;
+    for (size_t j = 0; j < ncoef; j++) fit += gsl_matrix_get(X, i, j) * gsl_vector_get(c, j);
+    residual[i] = s->y[i] - fit;
   }
   for (int k = 0; k < intervals; k++) {
-    double mid = t_lo + (k + 0.5) * h;
-    gsl_bspline_deriv_eval(mid, 3, dB, bw);
+    gsl_bspline_deriv_eval(0.5 * (breaks[k] + breaks[k + 1]), 3, dB, bw);
     double d[4] = {0, 0, 0, 0};
     for (size_t j = 0; j < ncoef; j++)
       for (int q = 0; q < 4; q++) d[q] += gsl_vector_get(c, j) * gsl_matrix_get(dB, j, (size_t)q);
@@ -67,15 +67,8 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
     coef[4 * k + 2] = d[2] / 2.0;
     coef[4 * k + 3] = d[3] / 6.0;
   }
-  drive->kind = MDL_DRIVE_PIECEWISE;
-  drive->n = intervals;
-  drive->t0 = t_lo;
-  drive->h = h;
-  drive->coef = coef;
-  *coef_out = coef;
-  coef = NULL;
+  status = AB_OK;
 done:
-  free(coef);
   if (mw) gsl_multifit_linear_free(mw);
   if (dB) gsl_matrix_free(dB);
   if (B) gsl_vector_free(B);
@@ -87,8 +80,101 @@ done:
   return status;
 }
 
+/* Halve every interval (and its neighbours) whose residual is systematic;
+ * returns the new number of breaks (nb if none was split). */
+static int refine(const samples *s, const double *residual, double min_width, double *breaks,
+                  int nb, int cap) {
+  int intervals = nb - 1;
+  double *abs_res = malloc(s->n * sizeof *abs_res);
+  double *sum = calloc((size_t)intervals, sizeof *sum);
+  int *count = calloc((size_t)intervals, sizeof *count), *split = calloc((size_t)intervals, sizeof *split);
+  int out = nb;
+  if (!abs_res || !sum || !count || !split) goto done;
+  for (size_t i = 0; i < s->n; i++) abs_res[i] = fabs(residual[i]);
+  gsl_sort(abs_res, 1, s->n);
+  double sigma = 1.4826 * gsl_stats_median_from_sorted_data(abs_res, 1, s->n);
+  int k = 0;
+  for (size_t i = 0; i < s->n; i++) {
+    while (k < intervals - 1 && s->t[i] >= breaks[k + 1]) k++;
+    sum[k] += residual[i] * residual[i];
+    count[k]++;
+  }
+  for (k = 0; k < intervals; k++)
+    if (count[k] >= 3 && sum[k] / count[k] > 3 * sigma * sigma)
+      for (int q = k - 1; q <= k + 1; q++)
+        if (q >= 0 && q < intervals && breaks[q + 1] - breaks[q] >= 2 * min_width) split[q] = 1;
+  int extra = 0;
+  for (k = 0; k < intervals; k++) extra += split[k];
+  if (extra == 0 || nb + extra > cap) goto done;
+  for (k = intervals - 1; k >= 0; k--) { /* insert midpoints from the back */
+    if (!split[k]) continue;
+    memmove(&breaks[k + 2], &breaks[k + 1], (size_t)(out - k - 1) * sizeof *breaks);
+    breaks[k + 1] = 0.5 * (breaks[k] + breaks[k + 2]);
+    out++;
+  }
+done:
+  free(abs_res), free(sum), free(count), free(split);
+  return out;
+}
+
+int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
+                         double knot_dt, mdl_drive *drive, double **coef_out) {
+  if (!(knot_dt > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive spline: knot spacing must be positive");
+  samples s = {0, malloc(n * sizeof(double)), malloc(n * sizeof(double))};
+  double *residual = malloc(n * sizeof(double));
+  if (!s.t || !s.y || !residual) {
+    free(s.t), free(s.y), free(residual);
+    return ab_fail(ctx, AB_ERR_NOMEM, "drive spline of %zu samples", n);
+  }
+  for (size_t i = 0; i < n; i++)
+    if (isfinite(t[i]) && isfinite(phi[i])) s.t[s.n] = t[i], s.y[s.n] = phi[i], s.n++;
+  int status = AB_OK;
+  double *block = NULL;
+  if (s.n < 8) {
+    status = ab_fail(ctx, AB_ERR_RECORDING, "drive spline: %zu valid rotor frames, need at least 8", s.n);
+    goto done;
+  }
+  double t_lo = s.t[0], t_hi = s.t[s.n - 1];
+  double min_width = 2.5 * (t_hi - t_lo) / (double)(s.n - 1);
+  int intervals = (int)ceil((t_hi - t_lo) / knot_dt - 1e-9);
+  if (intervals < 1) intervals = 1;
+  /* one allocation: breaks (cap) then coefficients (4 per interval) */
+  int cap = 8 * intervals + 8;
+  block = malloc((size_t)(cap + 4 * cap) * sizeof *block);
+  if (!block) {
+    status = ab_fail(ctx, AB_ERR_NOMEM, "drive spline");
+    goto done;
+  }
+  double *breaks = block, *coef = block + cap;
+  int nb = intervals + 1;
+  for (int k = 0; k < nb; k++) breaks[k] = t_lo + (t_hi - t_lo) * k / intervals;
+  for (int pass = 0; pass <= MAX_REFINEMENTS; pass++) {
+    status = fit_on_breaks(&s, breaks, nb, coef, residual);
+    if (status != AB_OK) {
+      status = ab_fail(ctx, status, "drive spline: least-squares fit on %d intervals failed (%zu frames)",
+                       nb - 1, s.n);
+      goto done;
+    }
+    int grown = pass < MAX_REFINEMENTS ? refine(&s, residual, min_width, breaks, nb, cap) : nb;
+    if (grown == nb) break;
+    nb = grown;
+  }
+  /* coefficients follow the final breaks directly */
+  memmove(breaks + nb, coef, (size_t)(4 * (nb - 1)) * sizeof *coef);
+  drive->kind = MDL_DRIVE_PIECEWISE;
+  drive->n = nb - 1;
+  drive->breaks = block;
+  drive->coef = block + nb;
+  *coef_out = block;
+  block = NULL;
+done:
+  free(block);
+  free(s.t), free(s.y), free(residual);
+  return status;
+}
+
 int sim_smooth_angle(ab_ctx *ctx, size_t n, const double *t, const double *angle,
-                     double knot_dt, double *speed, double *accel) {
+                     double knot_dt, double *smooth, double *speed, double *accel) {
   mdl_drive spline;
   double *coef = NULL;
   int status = sim_fit_drive_spline(ctx, n, t, angle, knot_dt, &spline, &coef);
@@ -96,6 +182,7 @@ int sim_smooth_angle(ab_ctx *ctx, size_t n, const double *t, const double *angle
   for (size_t i = 0; i < n; i++) {
     double phi, omega, alpha;
     mdl_drive_eval(&spline, t[i], &phi, &omega, &alpha);
+    if (smooth) smooth[i] = phi;
     if (speed) speed[i] = omega;
     if (accel) accel[i] = alpha;
   }

@@ -7,9 +7,10 @@
 
 #include "autobal.h"
 
-/* speed[i], accel[i] (either may be NULL) of the spline through the finite
- * (t, angle) samples, at every t[i]. */
+/* smooth[i], speed[i], accel[i] (any may be NULL) of the spline through the
+ * finite (t, angle) samples, at every t[i]; the same spline a sim builds
+ * from these samples with ab_sim_set_drive_samples. */
 int sim_smooth_angle(ab_ctx *ctx, size_t n, const double *t, const double *angle,
-                     double knot_dt, double *speed, double *accel);
+                     double knot_dt, double *smooth, double *speed, double *accel);
 
 #endif
