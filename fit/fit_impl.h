@@ -20,6 +20,7 @@ typedef struct fit_data {
   double *ball_speed;    /* measured (column, or central differences), NAN if unknown */
   double *rotor_speed;
   double sigma_psi, sigma_speed;
+  double sigma_rotor;    /* frame noise of the rotor angle */
   int use_speed;
   double *grid;          /* simulation output times: 0 (if the first frame is later), frames */
   size_t offset;         /* index of frame 0 in grid */
@@ -39,9 +40,11 @@ typedef struct fit_eval {
   double cvodes_time_s;
 } fit_eval;
 
-/* Measured side from a recording; psi aligned to start_psi (a 2 pi shift). */
-int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int use_speed,
-                   double knot_dt, fit_data *out);
+/* Measured side from a recording; psi aligned to start_psi (a 2 pi shift).
+ * rotor_override, if not NULL, replaces the recorded (unwrapped) rotor angle:
+ * the drive bootstrap perturbs it. */
+int fit_data_build(ab_ctx *ctx, const ab_recording *rec, const double *rotor_override,
+                   double start_psi, int use_speed, double knot_dt, fit_data *out);
 void fit_data_free(fit_data *d);
 /* Robust noise level of a smooth signal sampled at uniform frames: MAD of
  * fourth differences, which cancel any cubic trend (sigma, or NAN). */
@@ -56,5 +59,22 @@ int fit_eval_set_horizon(fit_eval *e, double horizon);
 size_t fit_eval_n_residuals(const fit_eval *e);
 /* fit_residual_fn for the Ceres adapter. */
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian);
+
+/* What the drive bootstrap needs of the fit. */
+typedef struct fit_drive_setup {
+  int n_params;
+  const char *const *names;
+  const double *scale;
+  const double *x;       /* fitted, scaled */
+  const double *cov_x;   /* least-squares covariance of x, n_params^2 */
+  double start_psi, knot_dt;
+  int n_boot, n_threads;
+} fit_drive_setup;
+
+/* Covariance of x caused by the rotor angle's noise through the drive
+ * (drive_bootstrap.c); e0 evaluates the original recording. */
+int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const ab_recording *rec,
+                         const fit_data *base, fit_eval *e0, const fit_drive_setup *s,
+                         double *cov_drive);
 
 #endif

@@ -29,6 +29,7 @@ struct ab_fit {
   int n;
   char *name[AB_FIT_MAX_PARAMS];
   double initial[AB_FIT_MAX_PARAMS], value[AB_FIT_MAX_PARAMS], stderr_[AB_FIT_MAX_PARAMS];
+  double stderr_ls[AB_FIT_MAX_PARAMS]; /* least-squares part only, without the drive's */
   double corr[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
   ab_fit_summary summary;
   ab_design *fitted;
@@ -42,7 +43,8 @@ void ab_fit_options_default(ab_fit_options *o) {
   o->params[0] = "fluid.beta_fl";
   o->params[1] = "friction.mu";
   o->loss_scale = 3.0;
-  o->knot_dt_s = 0.25;
+  o->knot_dt_s = 1.0;
+  o->drive_bootstrap = 24;
   o->first_horizon_s = 8.0;
   o->horizon_growth = 1.5;
   o->n_starts = 5;
@@ -69,14 +71,29 @@ static void bounds_of(int key, double start, double *lo, double *hi) {
   }
 }
 
-/* Start s of n: the design's values, then points spread in log space over
- * a factor 0.5 .. 2 of them (Halton points in [-1, 1] per parameter). */
-static double start_multiplier(int s, int j) {
+/* Halton point s (s >= 1) in [0, 1) for parameter j. */
+static double halton(int s, int j) {
   static const int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53};
-  if (s == 0) return 1.0;
   double f = 1, h = 0;
   for (int i = s; i > 0; i /= primes[j]) f /= primes[j], h += f * (i % primes[j]);
-  return exp2(2 * h - 1);
+  return h;
+}
+
+/* An angle's cost is periodic: its starts are spread over a turn. */
+static int is_angle(int key) {
+  const char *name = ab_keys[key].name;
+  size_t n = strlen(name);
+  return n > 4 && strcmp(name + n - 4, "_rad") == 0;
+}
+
+/* Start s (scaled x) of parameter j: the design's value for s = 0, then
+ * Halton points spread over a factor 0.5 .. 2 in log space, or over a
+ * whole turn for an angle. */
+static double start_value(int s, int j, int key, double x0) {
+  if (s == 0) return x0;
+  double h = halton(s + 1, j); /* from index 2: index 1 is the midpoint, i.e. s = 0 again */
+  if (is_angle(key)) return x0 + 2 * M_PI * h;
+  return x0 * exp2(2 * h - 1);
 }
 
 typedef struct stage_result {
@@ -222,7 +239,7 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
       status = ab_fail(ctx, AB_ERR_ARG, "residuals on ball speed need a ball_speed_rad_s column");
   }
   if (status == AB_OK)
-    status = fit_data_build(ctx, rec, f->fitted->value[AB_KEY_BALL_START_PSI], o->use_speed,
+    status = fit_data_build(ctx, rec, NULL, f->fitted->value[AB_KEY_BALL_START_PSI], o->use_speed,
                             o->knot_dt_s, &data);
   if (status != AB_OK) goto done;
   f->n = np;
@@ -260,7 +277,7 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
   for (int s = 0; s < n_starts; s++) {
     fit_eval *e = &evals[omp_get_thread_num()];
     for (int j = 0; j < np; j++)
-      starts[s].x[j] = fmin(fmax(start_multiplier(s, j), lower[j]), upper[j]);
+      starts[s].x[j] = fmin(fmax(start_value(s, j, key[j], start[j] / scale[j]), lower[j]), upper[j]);
     solve_stage(e, lower, upper, horizon, o, &starts[s]);
   }
   int best = -1;
@@ -298,16 +315,30 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
   }
   f->summary.cost_final = current.outcome.cost_final;
   f->summary.converged = current.outcome.converged;
+  if (!current.outcome.covariance_ok) {
+    status = ab_fail(ctx, AB_ERR_FIT, "fit converged but its covariance is singular: "
+                     "the parameters are not identifiable from this recording");
+    goto done;
+  }
+  double cov[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS], cov_drive[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
+  memcpy(cov, current.outcome.covariance, (size_t)(np * np) * sizeof *cov);
+  progress(o, "drive bootstrap: %d replicates", o->drive_bootstrap);
+  fit_drive_setup setup = {.n_params = np, .names = (const char *const *)f->name, .scale = scale,
+                           .x = current.x, .cov_x = cov,
+                           .start_psi = f->fitted->value[AB_KEY_BALL_START_PSI],
+                           .knot_dt = o->knot_dt_s, .n_boot = o->drive_bootstrap, .n_threads = n_threads};
+  status = fit_drive_covariance(ctx, f->fitted, rec, &data, &evals[0], &setup, cov_drive);
+  if (status != AB_OK) goto done;
+  for (int k = 0; k < np * np; k++) cov[k] += cov_drive[k];
   for (int j = 0; j < np; j++) {
     f->value[j] = current.x[j] * scale[j];
-    double var = current.outcome.covariance[j * np + j];
-    f->stderr_[j] = current.outcome.covariance_ok && var >= 0 ? sqrt(var) * scale[j] : NAN;
+    f->stderr_[j] = sqrt(cov[j * np + j]) * scale[j];
+    f->stderr_ls[j] = sqrt(current.outcome.covariance[j * np + j]) * scale[j];
   }
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) {
-      double cij = current.outcome.covariance[i * np + j];
-      double den = sqrt(current.outcome.covariance[i * np + i] * current.outcome.covariance[j * np + j]);
-      f->corr[i * AB_FIT_MAX_PARAMS + j] = current.outcome.covariance_ok && den > 0 ? cij / den : NAN;
+      double den = sqrt(cov[i * np + i] * cov[j * np + j]);
+      f->corr[i * AB_FIT_MAX_PARAMS + j] = den > 0 ? cov[i * np + j] / den : NAN;
     }
 
   /* cost at the start values over the whole recording, then the fitted run */
@@ -315,7 +346,7 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
     fit_eval *e = &evals[0];
     size_t nr = fit_eval_n_residuals(e);
     double *r = malloc(nr * sizeof *r), x1[AB_FIT_MAX_PARAMS];
-    for (int j = 0; j < np; j++) x1[j] = 1.0;
+    for (int j = 0; j < np; j++) x1[j] = start[j] / scale[j];
     if (!r) {
       status = ab_fail(ctx, AB_ERR_NOMEM, "residuals");
       goto done;
@@ -365,6 +396,9 @@ const char *ab_fit_param_name(const ab_fit *f, int i) { return f && i >= 0 && i 
 double ab_fit_value(const ab_fit *f, int i) { return f && i >= 0 && i < f->n ? f->value[i] : NAN; }
 double ab_fit_initial_value(const ab_fit *f, int i) { return f && i >= 0 && i < f->n ? f->initial[i] : NAN; }
 double ab_fit_stderr(const ab_fit *f, int i) { return f && i >= 0 && i < f->n ? f->stderr_[i] : NAN; }
+double ab_fit_stderr_least_squares(const ab_fit *f, int i) {
+  return f && i >= 0 && i < f->n ? f->stderr_ls[i] : NAN;
+}
 double ab_fit_correlation(const ab_fit *f, int i, int j) {
   if (!f || i < 0 || j < 0 || i >= f->n || j >= f->n) return NAN;
   return f->corr[i * AB_FIT_MAX_PARAMS + j];

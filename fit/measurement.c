@@ -55,12 +55,13 @@ static void difference_speed(size_t n, const double *t, const double *angle, dou
   }
 }
 
-int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int use_speed,
-                   double knot_dt, fit_data *out) {
+int fit_data_build(ab_ctx *ctx, const ab_recording *rec, const double *rotor_override,
+                   double start_psi, int use_speed, double knot_dt, fit_data *out) {
   memset(out, 0, sizeof *out);
   size_t n = ab_recording_n_frames(rec);
   const double *t = ab_recording_time(rec), *psi = ab_recording_psi(rec);
-  const double *rotor = ab_recording_rotor_angle(rec), *ball = ab_recording_ball_angle(rec);
+  const double *ball = ab_recording_ball_angle(rec);
+  const double *rotor = rotor_override ? rotor_override : ab_recording_rotor_angle(rec);
   if (n < 10) return ab_fail(ctx, AB_ERR_RECORDING, "recording has %zu frames; a fit needs at least 10", n);
   if (t[0] < 0) return ab_fail(ctx, AB_ERR_RECORDING, "recording starts at t = %g s < 0", t[0]);
   out->n = n;
@@ -107,6 +108,7 @@ int fit_data_build(ab_ctx *ctx, const ab_recording *rec, double start_psi, int u
   else difference_speed(n, t, rotor, out->rotor_speed);
 
   out->sigma_psi = fit_noise_sigma(n, t, out->psi);
+  out->sigma_rotor = fit_noise_sigma(n, t, rotor);
   out->sigma_speed = fit_noise_sigma(n, t, out->ball_speed);
   out->use_speed = use_speed;
   if (!(out->sigma_psi > 0)) {

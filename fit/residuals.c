@@ -26,7 +26,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double 
   if (!e->ctx) return AB_ERR_NOMEM;
   int status = ab_design_copy(e->ctx, d, &e->work);
   if (status == AB_OK) status = ab_sim_create(e->ctx, e->work, &e->sim);
-  if (status == AB_OK && !getenv("AB_TRUE_DRIVE"))
+  if (status == AB_OK)
     status = ab_sim_set_drive_samples(e->sim, data->n, data->t, data->rotor_angle, knot_dt);
   return status;
 }

@@ -210,7 +210,8 @@ typedef struct ab_fit_options {
   int use_speed;          /* also residuals on ball speed (needs the column) */
   int loss;               /* 0 none, 1 Huber, 2 Cauchy (robust loss) */
   double loss_scale;      /* in noise sigmas */
-  double knot_dt_s;       /* drive spline knot spacing (default 0.25 s) */
+  double knot_dt_s;       /* drive spline knot spacing before refinement (default 1 s) */
+  int drive_bootstrap;    /* replicates for the drive's share of the covariance (24; 0 off) */
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */
@@ -241,7 +242,9 @@ int ab_fit_n_params(const ab_fit *f);
 const char *ab_fit_param_name(const ab_fit *f, int i);
 double ab_fit_value(const ab_fit *f, int i);
 double ab_fit_initial_value(const ab_fit *f, int i);
+/* Standard error: least squares plus the drive's share (drive_bootstrap). */
 double ab_fit_stderr(const ab_fit *f, int i);
+double ab_fit_stderr_least_squares(const ab_fit *f, int i);
 double ab_fit_correlation(const ab_fit *f, int i, int j);
 int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s);
 /* The design with the fitted values (owned by the fit). */

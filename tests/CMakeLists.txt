@@ -17,3 +17,7 @@ foreach(script ${AUTOBAL_CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:autobal> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES TIMEOUT 900)
 endforeach()
+
+# Statistical checks that fit the same rig many times: too slow under the
+# sanitizers, which the ASan run skips with -LE slow.
+set_tests_properties(test_fit_covariance test_fit PROPERTIES LABELS slow)

@@ -1,10 +1,280 @@
-/* cmd_fit.c -- placeholder until the subcommand lands. */
+/* cmd_fit.c -- `autobal fit DESIGN REC.csv`: identify design parameters from
+ * a camera recording (ab_fit_run), print them as a table or JSON, and
+ * optionally write the HTML report (src/report/fit_report.c). */
+#include <getopt.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
+#include "core/design.h"
+#include "io/json.h"
+#include "report/fit_report.h"
+
+static const char *help =
+    "usage: autobal fit DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--speed]\n"
+    "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--threads N]\n"
+    "                   [--json] [--report DIR]\n"
+    "\n"
+    "Identify parameters of DESIGN from a recording REC.csv (MODEL.md §7: rotor and ball angles\n"
+    "at the frame times). The rotor of the model is driven by the recorded rotor angle, smoothed\n"
+    "by a cubic B-spline; residuals are on the unwrapped psi, the ball angle relative to that\n"
+    "smoothed rotor angle, at every frame where both angles were detected, weighted by the noise\n"
+    "of psi estimated from the data, and (--speed) also on the ball speed. Levenberg-Marquardt\n"
+    "(Ceres) with CVODES sensitivities fits a short first stretch of the recording from several\n"
+    "starting points, then lengthens the stretch until it covers the whole recording. Fluid\n"
+    "density and viscosity stated in the recording's metadata override the design's. The start\n"
+    "values are the design's (after --set); each parameter is bounded to its key's physical range\n"
+    "and, for positive keys, to a factor 50 of its start.\n"
+    "\n"
+    "  --params K1,K2   design keys to fit, comma-separated (default fluid.beta_fl,friction.mu);\n"
+    "                   any real-valued key of 'autobal keys' can be named, at most 16\n"
+    "  --set KEY=VALUE  override a design key (repeatable); sets the start of a fitted key\n"
+    "  --speed          also fit the ball speed (needs a ball_speed_rad_s column, see\n"
+    "                   'autobal record --speeds')\n"
+    "  --loss L         none (least squares, default), huber or cauchy: a robust loss that\n"
+    "                   down-weights outlier frames (mis-detections)\n"
+    "  --loss-scale S   where the robust loss starts, in noise sigmas (default 3)\n"
+    "  --starts N       starting points of the first stage (default 5): the design's values and\n"
+    "                   points spread over a factor 0.5..2 of them\n"
+    "  --threads N      starts run in parallel on N threads (default: OpenMP's choice)\n"
+    "  --json           print one JSON object: params (name, value, stderr, initial),\n"
+    "                   correlation (matrix), cost_initial, cost_final (1/2 chi^2), rms_speed_rad_s,\n"
+    "                   rms_angle_rad, sigma_psi_rad, n_frames, iterations, converged, stages,\n"
+    "                   n_simulations, cvodes_time_s, wall_time_s\n"
+    "  --report DIR     write DIR/index.html: a self-contained page with the fit's numbers,\n"
+    "                   measured and fitted speeds and psi, residuals, and C_D* against Re*\n"
+    "Without --json a table is printed: parameter, fitted value +- standard error, relative\n"
+    "standard error, start value; then costs, RMS residuals and the solver's effort.\n"
+    "Standard errors come from the Jacobian at the fit (scaled by the estimated noise) and are\n"
+    "only meaningful when the model describes the recording.\n"
+    "Exit status: 0 success, 1 bad design, recording or parameter, or a failed fit, 2 bad usage.\n";
+
+static void progress(void *user, const char *what) {
+  (void)user;
+  cli_progress("fit: %s", what);
+}
+
+/* Split the comma-separated --params list into o (pointers into buf). */
+static int parse_params(const char *cmd, char *buf, ab_fit_options *o) {
+  o->n_params = 0;
+  for (char *save = NULL, *k = strtok_r(buf, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
+    while (*k == ' ') k++;
+    if (!*k) continue;
+    if (o->n_params == AB_FIT_MAX_PARAMS)
+      return cli_usage(cmd, "--params: at most %d parameters", AB_FIT_MAX_PARAMS);
+    o->params[o->n_params++] = k;
+  }
+  if (o->n_params == 0) return cli_usage(cmd, "--params: no parameter named");
+  return CLI_OK;
+}
+
+/* Positive integer option; usage error otherwise. */
+static int parse_count(const char *cmd, const char *option, const char *text, int min, int *out) {
+  double v;
+  if (cli_number(cmd, option, text, &v) != CLI_OK) return CLI_USAGE;
+  if (!(v >= min && v <= 100000 && v == floor(v)))
+    return cli_usage(cmd, "%s: '%s' is not an integer >= %d", option, text, min);
+  *out = (int)v;
+  return CLI_OK;
+}
+
+/* Every named key must be a real-valued design key: checked before the
+ * recording is read, so a typo is reported at once and names the key. */
+static int check_params(ab_ctx *ctx, const char *cmd, const ab_fit_options *o) {
+  for (int j = 0; j < o->n_params; j++) {
+    int id = des_key_id(o->params[j]);
+    if (id < 0) {
+      des_fail_unknown(ctx, "--params", o->params[j]);
+      return cli_report(ctx, cmd);
+    }
+    if (ab_keys[id].type != AB_T_NUM) {
+      fprintf(stderr, "autobal %s: error: --params: key '%s' has type %s; only number keys can be fitted\n", cmd,
+              o->params[j], ab_schema_type(id));
+      return CLI_FAILED;
+    }
+  }
+  return CLI_OK;
+}
+
+static void print_json(const char *design, const char *rec, const ab_fit *fit,
+                       const ab_fit_summary *s) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  int np = ab_fit_n_params(fit);
+  json_begin_object(&w, NULL);
+  json_string(&w, "design", design);
+  json_string(&w, "recording", rec);
+  json_begin_array(&w, "params");
+  for (int i = 0; i < np; i++) {
+    json_begin_object(&w, NULL);
+    json_string(&w, "name", ab_fit_param_name(fit, i));
+    json_number(&w, "value", ab_fit_value(fit, i));
+    json_number(&w, "stderr", ab_fit_stderr(fit, i));
+    json_number(&w, "initial", ab_fit_initial_value(fit, i));
+    json_end_object(&w);
+  }
+  json_end_array(&w);
+  json_begin_array(&w, "correlation");
+  for (int i = 0; i < np; i++) {
+    json_begin_array(&w, NULL);
+    for (int j = 0; j < np; j++) json_number(&w, NULL, ab_fit_correlation(fit, i, j));
+    json_end_array(&w);
+  }
+  json_end_array(&w);
+  json_number(&w, "cost_initial", s->cost_initial);
+  json_number(&w, "cost_final", s->cost_final);
+  json_number(&w, "rms_angle_rad", s->rms_angle_rad);
+  json_number(&w, "rms_speed_rad_s", s->rms_speed_rad_s);
+  json_number(&w, "sigma_psi_rad", s->sigma_psi_rad);
+  json_number(&w, "sigma_speed_rad_s", s->sigma_speed_rad_s);
+  json_int(&w, "n_frames", s->n_frames);
+  json_int(&w, "iterations", s->iterations);
+  json_bool(&w, "converged", s->converged);
+  json_int(&w, "stages", s->n_stages);
+  json_int(&w, "n_simulations", s->n_simulations);
+  json_number(&w, "cvodes_time_s", s->cvodes_time_s);
+  json_number(&w, "wall_time_s", s->wall_time_s);
+  json_end_object(&w);
+  if (b.p) fputs(b.p, stdout);
+  ab_buf_free(&b);
+}
+
+static void print_text(const char *design, const char *rec, const ab_fit *fit,
+                       const ab_fit_summary *s) {
+  int np = ab_fit_n_params(fit), w = 9;
+  for (int i = 0; i < np; i++) {
+    int l = (int)strlen(ab_fit_param_name(fit, i));
+    if (l > w) w = l;
+  }
+  printf("%s fitted to %s: %ld frames, %s\n\n", design, rec, s->n_frames,
+         s->converged ? "converged" : "NOT converged");
+  printf("  %-*s  %25s  %9s  %12s\n", w, "parameter", "value +- stderr", "rel. err", "start");
+  for (int i = 0; i < np; i++) {
+    double v = ab_fit_value(fit, i), e = ab_fit_stderr(fit, i);
+    char vt[48], et[48], ve[128], rel[32];
+    int ex = rp_fit_format(v, e, vt, et, sizeof vt);
+    if (ex) snprintf(ve, sizeof ve, "(%s +- %s)e%d", vt, et, ex);
+    else snprintf(ve, sizeof ve, "%s +- %s", vt, et);
+    if (isfinite(e) && v != 0)
+      snprintf(rel, sizeof rel, "%.2g %%", 100 * e / fabs(v));
+    else
+      snprintf(rel, sizeof rel, "-");
+    char st[48], dummy[48], start[64];
+    int sx = rp_fit_format(ab_fit_initial_value(fit, i), NAN, st, dummy, sizeof st);
+    snprintf(start, sizeof start, sx ? "%se%d" : "%s", st, sx);
+    printf("  %-*s  %25s  %9s  %12s\n", w, ab_fit_param_name(fit, i), ve, rel, start);
+  }
+  if (np == 2) {
+    printf("\n  correlation %s / %s: %+.3f\n", ab_fit_param_name(fit, 0), ab_fit_param_name(fit, 1),
+           ab_fit_correlation(fit, 0, 1));
+  } else if (np > 2) {
+    printf("\n  %-*s", w + 6, "correlation");
+    for (int j = 0; j < np; j++) printf("   [%2d]", j + 1);
+    printf("\n");
+    for (int i = 0; i < np; i++) {
+      printf("  %-*s  [%2d]", w, ab_fit_param_name(fit, i), i + 1);
+      for (int j = 0; j < np; j++) printf(" %+6.3f", ab_fit_correlation(fit, i, j));
+      printf("\n");
+    }
+  }
+  printf("\n  cost (1/2 chi^2)  %.6g at the start -> %.6g at the fit\n", s->cost_initial,
+         s->cost_final);
+  printf("  RMS residual      psi %.4g rad (noise estimated %.4g rad)", s->rms_angle_rad,
+         s->sigma_psi_rad);
+  if (isfinite(s->rms_speed_rad_s)) printf(", ball speed %.4g rad/s", s->rms_speed_rad_s);
+  printf("\n  effort            %d stages, %d iterations, %ld simulations, CVODES %.2f s (all "
+         "threads), wall %.2f s\n",
+         s->n_stages, s->iterations, s->n_simulations, s->cvodes_time_s, s->wall_time_s);
+}
 
 int cmd_fit(int argc, char **argv) {
-  (void)argc, (void)argv;
-  fprintf(stderr, "autobal fit: not available yet\n");
-  return CLI_FAILED;
+  const char *cmd = "fit", *report = NULL;
+  int json = 0;
+  cli_sets sets = {0};
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  char *params_buf = NULL;
+  static const struct option options[] = {{"params", required_argument, 0, 'p'},
+                                          {"set", required_argument, 0, 's'},
+                                          {"speed", no_argument, 0, 'v'},
+                                          {"loss", required_argument, 0, 'l'},
+                                          {"loss-scale", required_argument, 0, 'L'},
+                                          {"starts", required_argument, 0, 'n'},
+                                          {"threads", required_argument, 0, 't'},
+                                          {"json", no_argument, 0, 'j'},
+                                          {"report", required_argument, 0, 'r'},
+                                          {"help", no_argument, 0, 'h'},
+                                          {0, 0, 0, 0}};
+  optind = 1;
+  int c, bad = CLI_OK;
+  while (bad == CLI_OK && (c = getopt_long(argc, argv, "", options, NULL)) != -1) {
+    switch (c) {
+    case 'p':
+      free(params_buf);
+      params_buf = strdup(optarg);
+      bad = params_buf ? parse_params(cmd, params_buf, &o) : CLI_FAILED;
+      break;
+    case 's': bad = cli_add_set(&sets, optarg, cmd); break;
+    case 'v': o.use_speed = 1; break;
+    case 'l':
+      if (strcmp(optarg, "none") == 0) o.loss = 0;
+      else if (strcmp(optarg, "huber") == 0) o.loss = 1;
+      else if (strcmp(optarg, "cauchy") == 0) o.loss = 2;
+      else bad = cli_usage(cmd, "--loss: '%s' is not none, huber or cauchy", optarg);
+      break;
+    case 'L':
+      bad = cli_number(cmd, "--loss-scale", optarg, &o.loss_scale);
+      if (bad == CLI_OK && !(o.loss_scale > 0)) bad = cli_usage(cmd, "--loss-scale must be positive");
+      break;
+    case 'n': bad = parse_count(cmd, "--starts", optarg, 1, &o.n_starts); break;
+    case 't': bad = parse_count(cmd, "--threads", optarg, 1, &o.n_threads); break;
+    case 'j': json = 1; break;
+    case 'r': report = optarg; break;
+    case 'h': fputs(help, stdout); free(params_buf); return CLI_OK;
+    default: bad = cli_usage(cmd, "unknown option"); break;
+    }
+  }
+  if (bad == CLI_OK && optind != argc - 2) bad = cli_usage(cmd, "expected DESIGN and REC.csv");
+  if (bad != CLI_OK) {
+    free(params_buf);
+    return bad;
+  }
+  const char *design_path = argv[optind], *rec_path = argv[optind + 1];
+
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = ctx ? cli_load_design(ctx, cmd, design_path, &sets) : NULL;
+  ab_recording *rec = NULL;
+  ab_fit *fit = NULL;
+  int rc = d ? check_params(ctx, cmd, &o) : CLI_FAILED;
+  if (rc == CLI_OK && ab_recording_load(ctx, rec_path, &rec) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
+  if (rc == CLI_OK) {
+    o.progress = progress;
+    int status = ab_fit_run(ctx, d, rec, &o, &fit);
+    cli_progress("%s", "");
+    if (status != AB_OK) rc = cli_report(ctx, cmd);
+  }
+  ab_fit_summary s;
+  if (rc == CLI_OK && ab_fit_get_summary(fit, &s) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && report) {
+    cli_progress("fit: writing %s/index.html", report);
+    int status = rp_fit_report_write(ctx, fit, design_path, rec_path, report);
+    cli_progress("%s", "");
+    if (status != AB_OK) rc = cli_report(ctx, cmd);
+  }
+  if (rc == CLI_OK) {
+    if (json)
+      print_json(design_path, rec_path, fit, &s);
+    else
+      print_text(design_path, rec_path, fit, &s);
+  }
+  ab_fit_destroy(fit);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+  free(params_buf);
+  return rc;
 }

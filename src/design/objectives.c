@@ -1,0 +1,193 @@
+/* objectives.c -- evaluate one fluid on a design (MODEL.md §4 transfer, §5
+ * objectives): copy of the design with the fluid's density, viscosity and
+ * transferred beta_fl, one run-up, its metrics, the constraints checked.
+ */
+#include "objectives.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/ctx.h"
+#include "core/design.h"
+#include "model/fluid.h"
+#include "model/params.h"
+
+/* Hypervolume reference J1: the steady resonance amplitude of the rotor
+ * with the balls' full capacity (at the lowest density searched) on the
+ * heavy side, (m_u r_u + sum m_e R_b) omega_1 / c. A run-up passes the
+ * resonance in finite time, so its peak stays below this worst case. */
+static int reference_peak(ab_ctx *ctx, const ab_design *d, double rho_min, double *out) {
+  double value[AB_N_KEYS];
+  memcpy(value, d->value, sizeof value);
+  value[AB_KEY_FLUID_DENSITY] = rho_min;
+  value[AB_KEY_DRAG_LAW] = AB_DRAG_CONSTANT; /* no table needed for masses */
+  mdl_params p;
+  char err[256];
+  if (mdl_params_build(value, NULL, &p, err, sizeof err) != 0)
+    return ab_fail(ctx, AB_ERR_UNPHYSICAL, "%s: %s", ab_design_path(d), err);
+  double capacity = 0;
+  for (int k = 0; k < p.n_balls; k++) capacity += p.ball[k].m_e * p.ball[k].R;
+  double w1 = sqrt(p.k / p.M_tot);
+  *out = p.c > 0 ? (p.unbalance + capacity) * w1 / p.c : INFINITY;
+  return AB_OK;
+}
+
+int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem *pb) {
+  memset(pb, 0, sizeof *pb);
+  if (!d) return ab_fail(ctx, AB_ERR_ARG, "fluid design: design is NULL");
+  int status = ab_design_validate(ctx, d);
+  if (status != AB_OK) return status;
+  const double *v = d->value;
+  const char *path = ab_design_path(d);
+  double accel0 = v[AB_KEY_DRIVE_ACCEL], nominal = v[AB_KEY_DRIVE_NOMINAL];
+  pb->hold_s = v[AB_KEY_DRIVE_END] - nominal / accel0;
+  if (!(pb->hold_s > 0))
+    return ab_fail(ctx, AB_ERR_ARG,
+                   "%s: key 'drive.end_s': the run ends at %.6g s, before nominal speed (%.6g s): "
+                   "no time to synchronise",
+                   path, v[AB_KEY_DRIVE_END], nominal / accel0);
+  if (isnan(accel)) accel = accel0;
+  if (!(accel > 0) || !isfinite(accel))
+    return ab_fail(ctx, AB_ERR_ARG, "fluid design: acceleration %g rad/s^2 is not positive", accel);
+  pb->accel_rad_s2 = accel;
+  pb->rho_ref = v[AB_KEY_FLUID_DENSITY];
+  pb->nu_ref = v[AB_KEY_FLUID_VISCOSITY];
+  pb->beta_ref = v[AB_KEY_FLUID_BETA];
+  pb->rho_min = v[AB_KEY_SEARCH_RHO_MIN], pb->rho_max = v[AB_KEY_SEARCH_RHO_MAX];
+  pb->nu_min = v[AB_KEY_SEARCH_NU_MIN], pb->nu_max = v[AB_KEY_SEARCH_NU_MAX];
+  pb->ball_density = v[AB_KEY_BALL_DENSITY];
+  pb->max_residual_m = v[AB_KEY_SEARCH_MAX_RESIDUAL];
+  pb->max_pos_err_rad = v[AB_KEY_SEARCH_MAX_POS_ERR];
+  /* The validator rejects these; a design built in memory may not have been validated. */
+  if (!(pb->rho_min <= pb->rho_max) || !(pb->nu_min <= pb->nu_max))
+    return ab_fail(ctx, AB_ERR_SCHEMA, "%s: search bounds: lower above upper", path);
+  if (!(pb->rho_max < pb->ball_density))
+    return ab_fail(ctx, AB_ERR_UNPHYSICAL, "%s: search.density_max_kg_m3 not below the ball density", path);
+  if (!(pb->nu_ref > 0) || !(pb->rho_ref > 0))
+    return ab_fail(ctx, AB_ERR_UNPHYSICAL,
+                   "%s: the reference fluid needs a positive density and viscosity", path);
+  status = reference_peak(ctx, d, pb->rho_min, &pb->ref_peak_m);
+  if (status != AB_OK) return status;
+  pb->ref_delay_s = pb->hold_s;
+
+  status = ab_design_copy(ctx, d, &pb->base);
+  if (status == AB_OK) status = ab_design_set_number(ctx, pb->base, "drive.accel_rad_s2", accel);
+  if (status == AB_OK)
+    status = ab_design_set_number(ctx, pb->base, "drive.end_s", nominal / accel + pb->hold_s);
+  if (status != AB_OK) dsg_problem_free(pb);
+  return status;
+}
+
+void dsg_problem_free(dsg_problem *pb) {
+  if (!pb) return;
+  ab_design_destroy(pb->base);
+  pb->base = NULL;
+}
+
+double dsg_beta_for(const dsg_problem *pb, double rho, double nu) {
+  return fluid_beta_transfer(pb->beta_ref, pb->rho_ref, pb->nu_ref, rho, nu);
+}
+
+int dsg_evaluator_init(ab_ctx *ctx, dsg_evaluator *ev, const dsg_problem *pb) {
+  memset(ev, 0, sizeof *ev);
+  ev->pb = pb;
+  ev->ctx = ab_ctx_create();
+  if (!ev->ctx) return ab_fail(ctx, AB_ERR_NOMEM, "fluid design: evaluator context");
+  int status = ab_design_copy(ev->ctx, pb->base, &ev->d);
+  if (status == AB_OK) status = ab_sim_create(ev->ctx, ev->d, &ev->sim);
+  if (status != AB_OK) {
+    ab_fail(ctx, status, "%s", ab_ctx_errmsg(ev->ctx));
+    dsg_evaluator_free(ev);
+  }
+  return status;
+}
+
+void dsg_evaluator_free(dsg_evaluator *ev) {
+  if (!ev) return;
+  ab_sim_destroy(ev->sim);
+  ab_design_destroy(ev->d);
+  ab_ctx_destroy(ev->ctx);
+  ev->sim = NULL, ev->d = NULL, ev->ctx = NULL;
+}
+
+/* Set the fluid on d (density, viscosity, transferred beta). */
+static int set_fluid(ab_ctx *ctx, const dsg_problem *pb, ab_design *d, double rho, double nu) {
+  int status = ab_design_set_number(ctx, d, "fluid.density_kg_m3", rho);
+  if (status == AB_OK) status = ab_design_set_number(ctx, d, "fluid.viscosity_mm2_s", nu);
+  if (status == AB_OK) status = ab_design_set_number(ctx, d, "fluid.beta_fl", dsg_beta_for(pb, rho, nu));
+  return status;
+}
+
+static void classify(const dsg_problem *pb, const ab_metrics *m, dsg_point *p) {
+  p->peak_amplitude_m = m->peak_amplitude_m;
+  p->sync_delay_s = m->sync_delay_s;
+  p->residual_amplitude_m = m->residual_amplitude_m;
+  p->positioning_error_rad = m->positioning_error_rad;
+  p->synchronised = m->synchronised;
+  p->infeasible = 0;
+  if (!m->synchronised) p->infeasible |= DSG_NOT_SYNCHRONISED;
+  if (!(m->residual_amplitude_m <= pb->max_residual_m)) p->infeasible |= DSG_RESIDUAL;
+  if (!(fabs(m->positioning_error_rad) <= pb->max_pos_err_rad)) p->infeasible |= DSG_POSITIONING;
+}
+
+static void failed_point(dsg_point *p) {
+  p->peak_amplitude_m = p->sync_delay_s = NAN;
+  p->residual_amplitude_m = p->positioning_error_rad = NAN;
+  p->synchronised = 0;
+  p->infeasible = DSG_FAILED;
+}
+
+int dsg_evaluate(dsg_evaluator *ev, double rho, double nu, dsg_point *out) {
+  memset(out, 0, sizeof *out);
+  out->density_kg_m3 = rho;
+  out->viscosity_mm2_s = nu;
+  out->beta_fl = dsg_beta_for(ev->pb, rho, nu);
+  ev->n_evals++;
+  ab_metrics m;
+  int status = set_fluid(ev->ctx, ev->pb, ev->d, rho, nu);
+  if (status == AB_OK) status = ab_sim_update(ev->sim, ev->d);
+  if (status == AB_OK) status = ab_sim_run(ev->sim);
+  if (status == AB_OK) status = ab_sim_metrics(ev->sim, &m);
+  if (status == AB_OK) classify(ev->pb, &m, out);
+  else failed_point(out);
+  ab_ctx_clear(ev->ctx);
+  return AB_OK;
+}
+
+int dsg_trace_run(ab_ctx *ctx, const dsg_problem *pb, double rho, double nu, dsg_trace *out) {
+  memset(out, 0, sizeof *out);
+  out->point.density_kg_m3 = rho;
+  out->point.viscosity_mm2_s = nu;
+  out->point.beta_fl = dsg_beta_for(pb, rho, nu);
+  ab_design *d = NULL;
+  ab_sim *sim = NULL;
+  ab_metrics m;
+  int status = ab_design_copy(ctx, pb->base, &d);
+  if (status == AB_OK) status = set_fluid(ctx, pb, d, rho, nu);
+  if (status == AB_OK) status = ab_sim_create(ctx, d, &sim);
+  if (status == AB_OK) status = ab_sim_run(sim);
+  if (status == AB_OK) status = ab_sim_metrics(sim, &m);
+  if (status == AB_OK) {
+    classify(pb, &m, &out->point);
+    size_t n = out->n = ab_sim_n_samples(sim);
+    double **dst[4] = {&out->t, &out->rotor_speed, &out->ball_speed, &out->amplitude};
+    const int col[4] = {AB_COL_T, AB_COL_ROTOR_SPEED, AB_COL_BALL_SPEED, AB_COL_AMPLITUDE};
+    for (int i = 0; i < 4 && status == AB_OK; i++) {
+      *dst[i] = malloc(n * sizeof(double));
+      if (!*dst[i]) status = ab_fail(ctx, AB_ERR_NOMEM, "fluid design: trace");
+      else memcpy(*dst[i], ab_sim_column(sim, col[i]), n * sizeof(double));
+    }
+  }
+  ab_sim_destroy(sim);
+  ab_design_destroy(d);
+  if (status != AB_OK) dsg_trace_free(out);
+  return status;
+}
+
+void dsg_trace_free(dsg_trace *tr) {
+  if (!tr) return;
+  free(tr->t), free(tr->rotor_speed), free(tr->ball_speed), free(tr->amplitude);
+  tr->t = tr->rotor_speed = tr->ball_speed = tr->amplitude = NULL;
+  tr->n = 0;
+}

@@ -1,0 +1,99 @@
+/* objectives.h -- one fluid on one design: the objectives of MODEL.md §5.
+ *
+ * A fluid design problem (dsg_problem) is a design at one run-up
+ * acceleration with the search bounds, constraints and the reference fluid
+ * its beta_fl is carried from. An evaluator (dsg_evaluator, one per thread:
+ * its own ab_ctx, design copy and ab_sim) turns a fluid (density, viscosity)
+ * into a dsg_point: the objectives J1 = peak whirl amplitude until nominal
+ * speed and J2 = synchronisation delay, and the constrained quantities.
+ *
+ * Invariants: an evaluation depends only on the problem and the fluid (the
+ * simulation handle keeps no solver state between runs), so the same fluid
+ * gives the same bits on any thread, in any order. A run that does not
+ * synchronise, that breaks a constraint, or whose simulation fails is
+ * infeasible: it is kept (with its numbers) but never joins a front.
+ */
+#ifndef AB_DESIGN_OBJECTIVES_H
+#define AB_DESIGN_OBJECTIVES_H
+
+#include "autobal.h"
+
+typedef struct dsg_problem {
+  ab_design *base;        /* owned: the design with the acceleration and end time applied */
+  double accel_rad_s2;    /* run-up acceleration of this problem */
+  double hold_s;          /* time at nominal speed after the ramp (kept from the design), s */
+  double rho_ref, nu_ref; /* reference fluid: kg/m^3, mm^2/s */
+  double beta_ref;        /* its beta_fl, N m s/rad */
+  double rho_min, rho_max;/* search bounds, kg/m^3 */
+  double nu_min, nu_max;  /* search bounds, mm^2/s */
+  double ball_density;    /* kg/m^3 */
+  double max_residual_m, max_pos_err_rad; /* constraints (INFINITY = none) */
+  double ref_peak_m;      /* hypervolume reference point: J1, m */
+  double ref_delay_s;     /* and J2 (= hold_s, "never synchronised"), s */
+} dsg_problem;
+
+/* Why a point is infeasible (0 = feasible). */
+enum dsg_infeasible {
+  DSG_FEASIBLE = 0,
+  DSG_NOT_SYNCHRONISED = 1,
+  DSG_RESIDUAL = 2,    /* residual vibration above search.max_residual_m */
+  DSG_POSITIONING = 4, /* |positioning error| above search.max_positioning_error_rad */
+  DSG_FAILED = 8,      /* the fluid is not valid on this design or the solver failed */
+};
+
+typedef struct dsg_point {
+  double density_kg_m3, viscosity_mm2_s; /* the fluid */
+  double beta_fl;                        /* transferred spin-up coefficient, N m s/rad */
+  double peak_amplitude_m;               /* J1 */
+  double sync_delay_s;                   /* J2; hold_s when never synchronised */
+  double residual_amplitude_m, positioning_error_rad;
+  int synchronised;
+  int infeasible;                        /* dsg_infeasible bits, 0 = feasible */
+} dsg_point;
+
+/* Build the problem from a validated design: accel_rad_s2 (NAN: the
+ * design's drive.accel_rad_s2) replaces the ramp acceleration and the run
+ * ends hold_s after nominal speed, hold_s = drive.end_s - nominal / design
+ * accel, so every acceleration has the same time to synchronise. Bounds
+ * and constraints come from search.*; the reference fluid is the design's
+ * fluid (beta_fl as set, e.g. by --set fluid.beta_fl=). Fails (message in
+ * ctx) on bounds the validator would reject or a ramp that does not end
+ * before drive.end_s. pb owns a design copy: free with dsg_problem_free. */
+int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel_rad_s2, dsg_problem *pb);
+void dsg_problem_free(dsg_problem *pb); /* NULL-safe, idempotent */
+
+/* beta_fl of a fluid by the Ekman transfer of MODEL.md §4. */
+double dsg_beta_for(const dsg_problem *pb, double rho, double nu);
+
+/* Is the point feasible? */
+static inline int dsg_feasible(const dsg_point *p) { return p->infeasible == 0; }
+
+typedef struct dsg_evaluator {
+  ab_ctx *ctx;           /* owned */
+  ab_design *d;          /* owned copy of pb->base */
+  ab_sim *sim;           /* owned; reused run to run */
+  const dsg_problem *pb; /* borrowed */
+  long n_evals;          /* simulations run */
+} dsg_evaluator;
+
+/* One evaluator per thread. Returns AB_OK or AB_ERR_NOMEM/the failure of
+ * creating the simulation (message in ctx, which may be NULL). */
+int dsg_evaluator_init(ab_ctx *ctx, dsg_evaluator *ev, const dsg_problem *pb);
+void dsg_evaluator_free(dsg_evaluator *ev); /* NULL-safe, idempotent */
+
+/* Evaluate a fluid. A fluid the design rejects or a failing simulation is
+ * not an error: the point comes back with DSG_FAILED and J1, J2 = NAN.
+ * Always fills *out and returns AB_OK. */
+int dsg_evaluate(dsg_evaluator *ev, double rho, double nu, dsg_point *out);
+
+/* A run's time series for plots (malloc'd, n each; free with dsg_trace_free). */
+typedef struct dsg_trace {
+  dsg_point point;
+  size_t n;
+  double *t, *rotor_speed, *ball_speed, *amplitude; /* s, rad/s, rad/s, m */
+} dsg_trace;
+
+int dsg_trace_run(ab_ctx *ctx, const dsg_problem *pb, double rho, double nu, dsg_trace *out);
+void dsg_trace_free(dsg_trace *tr);
+
+#endif

@@ -1,0 +1,288 @@
+/* sweep.c -- the fluid catalogue reader and the catalogue sweep.
+ *
+ * The reader takes the file line by line (libcsv for quoting), so every
+ * message can name the line; a row must have exactly the header's fields.
+ */
+#include "sweep.h"
+
+#include <csv.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/atomic_file.h"
+#include "core/ctx.h"
+#include "front.h"
+#include "search.h"
+
+/* ---- reading ------------------------------------------------------------ */
+
+#define MAX_FIELDS 32
+enum { COL_NAME, COL_DENSITY, COL_VISCOSITY, COL_SOURCE, N_REQUIRED, COL_IGNORED = -1 };
+static const char *const required[N_REQUIRED] = {"name", "density_kg_m3", "viscosity_mm2_s",
+                                                 "source"};
+
+typedef struct row {
+  ab_buf text;
+  size_t off[MAX_FIELDS + 1], n; /* n = MAX_FIELDS + 1: too many */
+  int nomem;
+} row;
+
+static void on_field(void *s, size_t len, void *data) {
+  row *rw = data;
+  if (rw->nomem || rw->n > MAX_FIELDS) return;
+  rw->off[rw->n++] = rw->text.len;
+  if (ab_buf_append(&rw->text, s ? s : "", s ? len : 0) || ab_buf_append(&rw->text, "", 1))
+    rw->nomem = 1;
+}
+
+static const char *field(const row *rw, size_t j) { return rw->text.p + rw->off[j]; }
+
+static char *trim(char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  size_t n = strlen(s);
+  while (n && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
+  return s;
+}
+
+typedef struct reader {
+  ab_ctx *ctx;
+  const char *path;
+  struct csv_parser csv;
+  row rw;
+  int col[MAX_FIELDS]; /* header column -> COL_* */
+  size_t ncol;
+  dsg_catalogue *cat;
+  size_t cap;
+} reader;
+
+static int rfail(reader *R, size_t line, const char *fmt, ...) AB_PRINTF(3, 4);
+static int rfail(reader *R, size_t line, const char *fmt, ...) {
+  char msg[768];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return ab_fail(R->ctx, AB_ERR_PARSE, "%s:%zu: %s", R->path, line, msg);
+}
+
+/* Split line s into R->rw. 0, or an ab_status. */
+static int split(reader *R, size_t line, const char *s, size_t len) {
+  R->rw.n = 0;
+  R->rw.text.len = 0;
+  if (csv_parse(&R->csv, s, len, on_field, NULL, &R->rw) != len ||
+      csv_fini(&R->csv, on_field, NULL, &R->rw) != 0)
+    return rfail(R, line, "malformed CSV (%s)", csv_strerror(csv_error(&R->csv)));
+  if (R->rw.nomem) return ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
+  if (R->rw.n > MAX_FIELDS) return rfail(R, line, "more than %d fields", MAX_FIELDS);
+  return AB_OK;
+}
+
+static int header(reader *R, size_t line) {
+  int seen[N_REQUIRED] = {0};
+  R->ncol = R->rw.n;
+  for (size_t j = 0; j < R->rw.n; j++) {
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", field(&R->rw, j));
+    const char *name = trim(buf);
+    R->col[j] = COL_IGNORED;
+    int known = strncmp(name, "note_", 5) == 0;
+    for (int k = 0; k < N_REQUIRED; k++)
+      if (strcmp(name, required[k]) == 0) {
+        if (seen[k]) return rfail(R, line, "column '%s' appears twice", name);
+        seen[k] = 1, R->col[j] = k, known = 1;
+      }
+    if (!known)
+      return rfail(R, line,
+                   "unknown column '%s' (a fluid catalogue has name,density_kg_m3,"
+                   "viscosity_mm2_s,source; extra columns must start with note_)",
+                   name);
+  }
+  for (int k = 0; k < N_REQUIRED; k++)
+    if (!seen[k])
+      return rfail(R, line, "header lacks column '%s' (expected name,density_kg_m3,viscosity_mm2_s,source)",
+                   required[k]);
+  return AB_OK;
+}
+
+static int number(reader *R, size_t line, const char *column, const char *text, double *out) {
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", text);
+  char *s = trim(buf), *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (!*s || *end || errno || !isfinite(v))
+    return rfail(R, line, "column '%s': '%s' is not a number", column, s);
+  if (!(v > 0)) return rfail(R, line, "column '%s': %g is not positive", column, v);
+  *out = v;
+  return AB_OK;
+}
+
+static char *dup_trimmed(const char *s) {
+  char *copy = strdup(s);
+  if (!copy) return NULL;
+  char *t = trim(copy);
+  memmove(copy, t, strlen(t) + 1);
+  return copy;
+}
+
+static int fluid_row(reader *R, size_t line) {
+  if (R->rw.n != R->ncol)
+    return rfail(R, line, "%zu fields, the header has %zu", R->rw.n, R->ncol);
+  if (R->cat->n == R->cap) {
+    size_t cap = R->cap ? 2 * R->cap : 32;
+    dsg_fluid *f = realloc(R->cat->fluid, cap * sizeof *f);
+    if (!f) return ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
+    R->cat->fluid = f, R->cap = cap;
+  }
+  dsg_fluid fl = {0};
+  fl.line = (int)line;
+  for (size_t j = 0; j < R->ncol; j++) {
+    const char *text = field(&R->rw, j);
+    int status = AB_OK;
+    switch (R->col[j]) {
+    case COL_NAME: status = (fl.name = dup_trimmed(text)) ? AB_OK : AB_ERR_NOMEM; break;
+    case COL_SOURCE: status = (fl.source = dup_trimmed(text)) ? AB_OK : AB_ERR_NOMEM; break;
+    case COL_DENSITY: status = number(R, line, "density_kg_m3", text, &fl.density_kg_m3); break;
+    case COL_VISCOSITY: status = number(R, line, "viscosity_mm2_s", text, &fl.viscosity_mm2_s); break;
+    default: break;
+    }
+    if (status == AB_ERR_NOMEM) status = ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
+    if (status != AB_OK) {
+      free(fl.name), free(fl.source);
+      return status;
+    }
+  }
+  if (!fl.name[0]) {
+    free(fl.name), free(fl.source);
+    return rfail(R, line, "column 'name' is empty");
+  }
+  R->cat->fluid[R->cat->n++] = fl;
+  return AB_OK;
+}
+
+static int blank(const char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  return *s == '\0';
+}
+
+int dsg_catalogue_load(ab_ctx *ctx, const char *path, dsg_catalogue *out) {
+  memset(out, 0, sizeof *out);
+  if (!path) return ab_fail(ctx, AB_ERR_ARG, "fluid catalogue: no path");
+  FILE *f = fopen(path, "r");
+  if (!f) return ab_fail_io(ctx, path, errno);
+  reader R = {.ctx = ctx, .path = path, .cat = out};
+  csv_init(&R.csv, CSV_STRICT | CSV_STRICT_FINI);
+  out->path = strdup(path);
+  int status = out->path ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
+  char *line = NULL;
+  size_t cap = 0, ln = 0;
+  int have_header = 0;
+  ssize_t len;
+  while (status == AB_OK && (len = getline(&line, &cap, f)) >= 0) {
+    ln++;
+    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
+    if (blank(line) || line[strspn(line, " \t")] == '#') continue;
+    status = split(&R, ln, line, (size_t)len);
+    if (status != AB_OK) break;
+    if (!have_header) status = header(&R, ln), have_header = 1;
+    else status = fluid_row(&R, ln);
+  }
+  if (status == AB_OK && ferror(f)) status = ab_fail_io(ctx, path, errno ? errno : EIO);
+  if (status == AB_OK && !have_header)
+    status = rfail(&R, ln ? ln : 1, "no header (expected name,density_kg_m3,viscosity_mm2_s,source)");
+  else if (status == AB_OK && out->n == 0)
+    status = rfail(&R, ln, "no fluids after the header");
+  free(line);
+  fclose(f);
+  csv_free(&R.csv);
+  ab_buf_free(&R.rw.text);
+  if (status != AB_OK) dsg_catalogue_free(out);
+  return status;
+}
+
+void dsg_catalogue_free(dsg_catalogue *c) {
+  if (!c) return;
+  for (size_t i = 0; i < c->n; i++) free(c->fluid[i].name), free(c->fluid[i].source);
+  free(c->fluid);
+  free(c->path);
+  memset(c, 0, sizeof *c);
+}
+
+/* ---- the sweep ------------------------------------------------------------ */
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
+                          const dsg_point *points, dsg_sweep *s) {
+  memset(s, 0, sizeof *s);
+  size_t n = c->n;
+  s->n = n;
+  s->accel_rad_s2 = pb->accel_rad_s2;
+  s->ref_peak_m = pb->ref_peak_m, s->ref_delay_s = pb->ref_delay_s;
+  s->points = malloc(n * sizeof *s->points);
+  s->in_bounds = malloc(n);
+  s->front = malloc(n * sizeof *s->front);
+  s->front_in_bounds = malloc(n * sizeof *s->front_in_bounds);
+  dsg_point *inside = malloc(n * sizeof *inside);
+  size_t *map = malloc(n * sizeof *map);
+  int status = AB_OK;
+  if (!s->points || !s->in_bounds || !s->front || !s->front_in_bounds || !inside || !map)
+    status = ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  if (status == AB_OK) {
+    memcpy(s->points, points, n * sizeof *points);
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+      const dsg_fluid *f = &c->fluid[i];
+      s->in_bounds[i] = f->density_kg_m3 >= pb->rho_min && f->density_kg_m3 <= pb->rho_max &&
+                        f->viscosity_mm2_s >= pb->nu_min && f->viscosity_mm2_s <= pb->nu_max;
+      if (s->in_bounds[i]) inside[m] = points[i], map[m++] = i;
+    }
+    s->n_front = dsg_front_filter(s->points, n, s->front);
+    s->n_front_in_bounds = dsg_front_filter(inside, m, s->front_in_bounds);
+    s->hypervolume_m_s = dsg_hypervolume(s->points, NULL, n, s->ref_peak_m, s->ref_delay_s);
+    s->hypervolume_in_bounds_m_s = dsg_hypervolume(inside, NULL, m, s->ref_peak_m, s->ref_delay_s);
+    if (s->n_front == (size_t)-1 || s->n_front_in_bounds == (size_t)-1 || s->hypervolume_m_s < 0 ||
+        s->hypervolume_in_bounds_m_s < 0)
+      status = ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+    else
+      for (size_t j = 0; j < s->n_front_in_bounds; j++)
+        s->front_in_bounds[j] = map[s->front_in_bounds[j]];
+    s->hypervolume_normalised = s->hypervolume_m_s / (s->ref_peak_m * s->ref_delay_s);
+  }
+  free(inside), free(map);
+  if (status != AB_OK) dsg_sweep_free(s);
+  return status;
+}
+
+int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, int n_threads,
+                  dsg_sweep *out) {
+  memset(out, 0, sizeof *out);
+  double t0 = now_s();
+  size_t n = c->n;
+  double *rho = malloc(n * sizeof *rho), *nu = malloc(n * sizeof *nu);
+  dsg_point *pts = malloc(n * sizeof *pts);
+  int status = rho && nu && pts ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  for (size_t i = 0; status == AB_OK && i < n; i++)
+    rho[i] = c->fluid[i].density_kg_m3, nu[i] = c->fluid[i].viscosity_mm2_s;
+  if (status == AB_OK) status = dsg_evaluate_batch(ctx, pb, n_threads, n, rho, nu, pts);
+  if (status == AB_OK) status = dsg_sweep_from_points(ctx, pb, c, pts, out);
+  free(rho), free(nu), free(pts);
+  out->wall_time_s = now_s() - t0;
+  return status;
+}
+
+void dsg_sweep_free(dsg_sweep *s) {
+  if (!s) return;
+  free(s->points), free(s->in_bounds), free(s->front), free(s->front_in_bounds);
+  memset(s, 0, sizeof *s);
+}

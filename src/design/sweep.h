@@ -1,0 +1,63 @@
+/* sweep.h -- a catalogue of real fluids, and every fluid of it evaluated on
+ * a design (one dsg_problem, i.e. one run-up acceleration).
+ *
+ * A catalogue is a CSV file: '#' comment lines, then the header
+ * name,density_kg_m3,viscosity_mm2_s,source (any order; columns named
+ * note_* are ignored), one fluid per row. Errors name the file and line.
+ */
+#ifndef AB_DESIGN_SWEEP_H
+#define AB_DESIGN_SWEEP_H
+
+#include <stddef.h>
+
+#include "objectives.h"
+
+typedef struct dsg_fluid {
+  char *name;             /* malloc'd */
+  double density_kg_m3;
+  double viscosity_mm2_s; /* kinematic */
+  char *source;           /* malloc'd, may be "" */
+  int line;               /* line in the file */
+} dsg_fluid;
+
+typedef struct dsg_catalogue {
+  dsg_fluid *fluid;
+  size_t n;
+  char *path;             /* malloc'd */
+} dsg_catalogue;
+
+/* Read a catalogue. Fails with AB_ERR_IO, AB_ERR_PARSE ("FILE:LINE: ...":
+ * missing header or column, unknown column, wrong field count, a number
+ * that is not one, density or viscosity not positive, empty name) or
+ * AB_ERR_NOMEM; *out is then empty. */
+int dsg_catalogue_load(ab_ctx *ctx, const char *path, dsg_catalogue *out);
+void dsg_catalogue_free(dsg_catalogue *c); /* NULL-safe, idempotent */
+
+typedef struct dsg_sweep {
+  double accel_rad_s2;
+  size_t n;               /* = catalogue size */
+  dsg_point *points;      /* one per fluid, catalogue order */
+  unsigned char *in_bounds; /* 1: inside the design's search.* bounds */
+  size_t *front;          /* indices of non-dominated feasible fluids, J2 ascending */
+  size_t n_front;
+  size_t *front_in_bounds;/* the same among fluids inside the bounds */
+  size_t n_front_in_bounds;
+  double hypervolume_m_s;           /* of all feasible fluids */
+  double hypervolume_in_bounds_m_s; /* of those inside the search bounds */
+  double hypervolume_normalised;    /* all, over the reference box area */
+  double ref_peak_m, ref_delay_s;
+  double wall_time_s;
+} dsg_sweep;
+
+/* Evaluate every fluid (a parallel batch, n_threads 0: OpenMP's default).
+ * Fluids the design rejects (e.g. denser than the ball) come back as
+ * DSG_FAILED points, not errors. *out owns its arrays (dsg_sweep_free). */
+int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, int n_threads,
+                  dsg_sweep *out);
+/* The same from points already evaluated elsewhere (an MPI gather):
+ * takes a copy of points[0..c->n) and computes bounds, fronts, hypervolumes. */
+int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
+                          const dsg_point *points, dsg_sweep *out);
+void dsg_sweep_free(dsg_sweep *s); /* NULL-safe, idempotent */
+
+#endif

@@ -1,0 +1,173 @@
+/* diagnose_report.c -- the diagnosis as one self-contained HTML page: the
+ * verdict first, then where the mismatch was (residual over time with the
+ * systematic windows shaded and the phases marked), the fit before and
+ * after, and the candidates with their evidence. */
+#include "diagnose_report.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+
+#include "core/ctx.h"
+#include "html.h"
+#include "svg_plot.h"
+
+static void add_svg(rp_html *h, char *svg, const char *caption) {
+  if (svg) rp_html_svg(h, svg, caption);
+  free(svg);
+}
+
+static void mark_phases(rp_plot *p, const dx_mismatch *m) {
+  for (int ph = 1; ph < DX_N_PHASES; ph++)
+    if (m->phase[ph].n_frames > 0) rp_plot_add_vline(p, m->phase[ph].t_start_s, dx_phase_name(ph));
+}
+
+/* psi residual before and after, in rad, with the located windows. */
+static char *residual_plot(const dx_result *r) {
+  const ab_fit *before = r->base_fit, *after = r->final_fit;
+  size_t n = ab_fit_n_series(before);
+  rp_plot *p = rp_plot_create("Residual of psi: where the base model misses", "time t [s]",
+                              "psi measured - model [rad]");
+  if (!p) return NULL;
+  for (int i = 0; i < r->mismatch.n_windows; i++)
+    rp_plot_add_band(p, r->mismatch.window[i].t_start_s, r->mismatch.window[i].t_end_s,
+                     i == 0 ? "systematic" : NULL, NULL);
+  mark_phases(p, &r->mismatch);
+  const double *t = ab_fit_series(before, AB_FS_T);
+  rp_plot_add_points(p, "base model", n, t, ab_fit_series(before, AB_FS_PSI_RESIDUAL), "#999999", 1.6);
+  if (after != before)
+    rp_plot_add_points(p, "with the added effects", n, t, ab_fit_series(after, AB_FS_PSI_RESIDUAL), "#0072b2", 1.6);
+  double band[2] = {2 * r->mismatch.sigma_psi, -2 * r->mismatch.sigma_psi}, ends[2] = {t[0], t[n - 1]};
+  double upper[2] = {band[0], band[0]}, lower[2] = {band[1], band[1]};
+  rp_plot_add_line(p, "\u00b12\u03c3 noise", 2, ends, upper, "#d55e00", 1);
+  rp_plot_add_line(p, NULL, 2, ends, lower, "#d55e00", 1);
+  rp_plot_set_size(p, 1000, 380);
+  char *svg = rp_plot_svg(p);
+  rp_plot_destroy(p);
+  return svg;
+}
+
+static char *speed_plot(const dx_result *r) {
+  const ab_fit *before = r->base_fit, *after = r->final_fit;
+  size_t n = ab_fit_n_series(before);
+  const double *t = ab_fit_series(before, AB_FS_T);
+  rp_plot *p = rp_plot_create("Ball speed: measured, base model, final model", "time t [s]",
+                              "angular speed [rad/s]");
+  if (!p) return NULL;
+  mark_phases(p, &r->mismatch);
+  rp_plot_add_line(p, "rotor", n, t, ab_fit_series(before, AB_FS_ROTOR_SPEED_FIT), "#000000", 1);
+  rp_plot_add_points(p, "ball, measured", n, t, ab_fit_series(before, AB_FS_BALL_SPEED_MEAS), "#bbbbbb", 1.5);
+  rp_plot_add_line(p, "ball, base model", n, t, ab_fit_series(before, AB_FS_BALL_SPEED_FIT), "#e69f00", 0);
+  if (after != before)
+    rp_plot_add_line(p, "ball, final model", n, t, ab_fit_series(after, AB_FS_BALL_SPEED_FIT), "#0072b2", 0);
+  rp_plot_set_size(p, 1000, 380);
+  char *svg = rp_plot_svg(p);
+  rp_plot_destroy(p);
+  return svg;
+}
+
+static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
+  static const char *header[] = {"phase", "from [s]", "to [s]", "frames", "share of residual",
+                                 "\u03c7\u00b2 per frame", "runs z", "verdict"};
+  char cells[DX_N_PHASES][8][64];
+  const char *ptr[DX_N_PHASES * 8];
+  for (int p = 0; p < DX_N_PHASES; p++) {
+    const dx_phase_stats *s = &m->phase[p];
+    snprintf(cells[p][0], 64, "%s", dx_phase_name(p));
+    snprintf(cells[p][1], 64, "%.2f", s->t_start_s);
+    snprintf(cells[p][2], 64, "%.2f", s->t_end_s);
+    snprintf(cells[p][3], 64, "%ld", s->n_frames);
+    snprintf(cells[p][4], 64, "%.1f %%", 100 * s->share);
+    snprintf(cells[p][5], 64, "%.2f", s->chi2_per_frame);
+    snprintf(cells[p][6], 64, "%.1f", s->runs_z);
+    snprintf(cells[p][7], 64, "%s", s->systematic ? "systematic" : "noise");
+    for (int c = 0; c < 8; c++) ptr[p * 8 + c] = cells[p][c];
+  }
+  rp_html_table(h, caption, 8, header, DX_N_PHASES, ptr);
+}
+
+static void candidate_table(rp_html *h, const dx_round *round, int k) {
+  static const char *header[] = {"effect", "signature", "score", "\u0394BIC", "LR p", "fitted parameters", "added"};
+  int n = round->n_candidates;
+  char (*cells)[7][512] = calloc((size_t)n, sizeof *cells);
+  const char **ptr = calloc((size_t)n * 7, sizeof *ptr);
+  if (!cells || !ptr) {
+    free(cells), free(ptr);
+    return;
+  }
+  for (int i = 0; i < n; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    snprintf(cells[i][0], 512, "%s", c->effect);
+    snprintf(cells[i][1], 512, "%s", c->signature);
+    snprintf(cells[i][2], 512, "%.2f", c->score);
+    snprintf(cells[i][3], 512, c->fitted ? "%+.1f" : "fit failed", c->delta_bic);
+    snprintf(cells[i][4], 512, isnan(c->lr_p_value) ? "not nested" : "%.2g", c->lr_p_value);
+    cells[i][5][0] = '\0';
+    for (int j = 0; j < c->n_params; j++) {
+      char part[128];
+      snprintf(part, sizeof part, "%s%s = %.4g \u00b1 %.2g", j ? "; " : "", c->param_name[j],
+               c->param_value[j], c->param_stderr[j]);
+      strncat(cells[i][5], part, 511 - strlen(cells[i][5]));
+    }
+    snprintf(cells[i][6], 512, "%s", i == round->chosen ? "yes" : "");
+    for (int col = 0; col < 7; col++) ptr[i * 7 + col] = cells[i][col];
+  }
+  char caption[96];
+  snprintf(caption, sizeof caption, "Round %d: every candidate switched on and fitted", k + 1);
+  rp_html_table(h, caption, 7, header, n, ptr);
+  free(cells), free(ptr);
+}
+
+int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design_path,
+                             const char *recording_path, const char *dir) {
+  rp_html *h = rp_html_create("autobal diagnosis");
+  if (!h) return ab_fail(ctx, AB_ERR_NOMEM, "report");
+  char text[1024];
+  rp_html_keyvalue(h, "verdict", r->n_added ? "effects added" : "base model adequate");
+  snprintf(text, sizeof text, "%.4g \u2192 %.4g rad", r->base.rms_angle_rad, r->final.rms_angle_rad);
+  rp_html_keyvalue(h, "RMS \u03c8", text);
+  snprintf(text, sizeof text, "%.1f \u2192 %.1f", r->base.bic, r->final.bic);
+  rp_html_keyvalue(h, "BIC", text);
+  snprintf(text, sizeof text, "%.4g rad", r->mismatch.sigma_psi);
+  rp_html_keyvalue(h, "noise \u03c3(\u03c8)", text);
+  text[0] = '\0';
+  for (int i = 0; i < r->n_added; i++) {
+    strncat(text, i ? ", " : "", sizeof text - strlen(text) - 1);
+    strncat(text, r->added[i].effect, sizeof text - strlen(text) - 1);
+  }
+  rp_html_keyvalue(h, "added", r->n_added ? text : "nothing");
+  snprintf(text, sizeof text, "%.1f s, %ld fits", r->wall_time_s, r->n_fits);
+  rp_html_keyvalue(h, "diagnosis", text);
+
+  rp_html_heading(h, 1, "Diagnosis");
+  snprintf(text, sizeof text, "Design %s, recording %s.", design_path, recording_path);
+  rp_html_paragraph(h, text);
+  rp_html_paragraph(h, r->verdict);
+
+  rp_html_heading(h, 2, "Where the mismatch is");
+  add_svg(h, residual_plot(r),
+          "The residual of the unwrapped relative angle \u03c8 over the run-up. Noise scatters inside "
+          "the \u00b12\u03c3 lines; shaded windows are where the base model's residual is systematic "
+          "(\u03c7\u00b2 far above the noise, or too few sign changes). Dashed lines mark the phases.");
+  phase_table(h, &r->mismatch, "Base model, by phase of the run-up");
+  if (r->n_added) phase_table(h, &r->final_mismatch, "Final model, by phase of the run-up");
+
+  rp_html_heading(h, 2, "The fit before and after");
+  add_svg(h, speed_plot(r),
+          "Ball speed from the recording (central differences of the angles, points), the base model "
+          "and the model with the added effects (lines), as the seed paper's fig. 9 shows it.");
+
+  rp_html_heading(h, 2, "Candidates");
+  rp_html_paragraph(h, "Each effect the design leaves off, switched on and fitted together with the base "
+                       "parameters. An effect is added when BIC falls by more than 10, the likelihood-"
+                       "ratio test rejects the smaller model (when nested), and its size is more than 3 "
+                       "standard errors from zero.");
+  for (int k = 0; k < r->n_rounds; k++) candidate_table(h, &r->round[k], k);
+
+  char path[4096], err[512];
+  snprintf(path, sizeof path, "%s/index.html", dir);
+  int status = rp_html_write(h, path, err, sizeof err) == 0 ? AB_OK : ab_fail(ctx, AB_ERR_IO, "%s", err);
+  rp_html_destroy(h);
+  return status;
+}

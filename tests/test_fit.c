@@ -1,0 +1,82 @@
+/* test_fit.c -- beta_fl and mu recovered from synthetic recordings of the
+ * reference rig, starting 30 % off: three value pairs at two noise levels,
+ * and with 5 % of frames dropped. Each estimate lies within 3 standard
+ * errors of the truth and beta_fl within 5 %. (Recordings are always
+ * wrapped to (-pi, pi], as a camera gives them.) */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "fit_helpers.h"
+
+static ab_ctx *ctx;
+
+static void recover(double beta, double mu, double noise, double dropout, unsigned long seed) {
+  ab_design *d = load_reference(ctx);
+  ab_recording *rec = synthetic(ctx, d, beta, mu, noise, dropout, seed);
+  ab_fit *f = fit_from_off(ctx, d, rec, beta, mu);
+  double truth[2] = {beta, mu};
+  ab_fit_summary s;
+  ab_fit_get_summary(f, &s);
+  printf("beta %.4g mu %.4g noise %.3g dropout %.2g: ", beta, mu, noise, dropout);
+  for (int j = 0; j < 2; j++) {
+    double v = ab_fit_value(f, j), se = ab_fit_stderr(f, j);
+    printf("%s = %.6g +- %.2g (%+.2f se) ", ab_fit_param_name(f, j), v, se, (v - truth[j]) / se);
+    assert_true(isfinite(se) && se > 0);
+    assert_true(fabs(v - truth[j]) <= 3 * se);
+  }
+  printf("rms %.4g rad, %ld frames, %.2f s\n", s.rms_angle_rad, s.n_frames, s.wall_time_s);
+  assert_true(fabs(ab_fit_value(f, 0) / beta - 1) < 0.05);
+  assert_true(s.cost_final < s.cost_initial);
+  ab_fit_destroy(f);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+}
+
+static void test_reference_pair(void **state) {
+  (void)state;
+  recover(720e-6, 1.5e-4, 0.004, 0, 101);
+  recover(720e-6, 1.5e-4, 0.008, 0, 102);
+}
+
+static void test_low_beta_high_mu(void **state) {
+  (void)state;
+  recover(500e-6, 4e-4, 0.004, 0, 103);
+  recover(500e-6, 4e-4, 0.008, 0, 104);
+}
+
+static void test_high_beta_low_mu(void **state) {
+  (void)state;
+  recover(1000e-6, 0.8e-4, 0.004, 0, 105);
+  recover(1000e-6, 0.8e-4, 0.008, 0, 106);
+}
+
+static void test_dropped_frames(void **state) {
+  (void)state;
+  recover(720e-6, 1.5e-4, 0.004, 0.05, 107);
+}
+
+static int setup(void **state) {
+  (void)state;
+  ctx = ab_ctx_create();
+  return ctx ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  ab_ctx_destroy(ctx);
+  return 0;
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_reference_pair),
+      cmocka_unit_test(test_low_beta_high_mu),
+      cmocka_unit_test(test_high_beta_low_mu),
+      cmocka_unit_test(test_dropped_frames),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -1,0 +1,72 @@
+/* test_sensitivity.c -- CVODES forward sensitivities of psi and the ball
+ * speed agree with central differences of whole runs to 1e-4 (relative to
+ * the largest sensitivity), for beta_fl, mu and a geometric key. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "fit_helpers.h"
+
+static void run_psi(ab_ctx *ctx, ab_design *d, double *psi, double *speed, size_t n) {
+  ab_sim *sim = NULL;
+  if (ab_sim_create(ctx, d, &sim) != AB_OK || ab_sim_run(sim) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  assert_int_equal(ab_sim_n_samples(sim), n);
+  for (size_t i = 0; i < n; i++)
+    psi[i] = ab_sim_column(sim, AB_COL_PSI)[i], speed[i] = ab_sim_column(sim, AB_COL_BALL_SPEED)[i];
+  ab_sim_destroy(sim);
+}
+
+static void test_sensitivities_match_differences(void **state) {
+  (void)state;
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = load_reference(ctx);
+  set_number(ctx, d, "drive.end_s", 12);
+  set_number(ctx, d, "solver.rtol", 1e-8);
+  set_number(ctx, d, "solver.atol_rad", 1e-9);
+  set_number(ctx, d, "solver.atol_m", 1e-12);
+  set_number(ctx, d, "solver.output_dt_s", 0.1);
+  const char *keys[] = {"fluid.beta_fl", "friction.mu", "ball.track_radius_mm"};
+  ab_sim *sim = NULL;
+  assert_int_equal(ab_sim_create(ctx, d, &sim), AB_OK);
+  assert_int_equal(ab_sim_set_sensitivity(sim, 3, keys), AB_OK);
+  if (ab_sim_run(sim) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  size_t n = ab_sim_n_samples(sim);
+  const double *sp = ab_sim_sens_psi(sim), *sv = ab_sim_sens_ball_speed(sim);
+  double *plus = malloc(4 * n * sizeof(double)), *minus = plus + n, *vplus = plus + 2 * n, *vminus = plus + 3 * n;
+  for (int j = 0; j < 3; j++) {
+    double p0;
+    ab_design_get_number(ctx, d, keys[j], &p0);
+    /* steps large against the integration error (rtol 1e-8 on psi of tens of
+     * rad), small against the curvature */
+    double h = (j == 1 ? 1e-2 : 1e-4) * p0;
+    set_number(ctx, d, keys[j], p0 + h);
+    run_psi(ctx, d, plus, vplus, n);
+    set_number(ctx, d, keys[j], p0 - h);
+    run_psi(ctx, d, minus, vminus, n);
+    set_number(ctx, d, keys[j], p0);
+    double worst = 0, scale = 0, worst_v = 0, scale_v = 0;
+    for (size_t i = 0; i < n; i++) {
+      double fd = (plus[i] - minus[i]) / (2 * h), fdv = (vplus[i] - vminus[i]) / (2 * h);
+      worst = fmax(worst, fabs(sp[i * 3 + j] - fd));
+      scale = fmax(scale, fabs(fd));
+      worst_v = fmax(worst_v, fabs(sv[i * 3 + j] - fdv));
+      scale_v = fmax(scale_v, fabs(fdv));
+    }
+    printf("%s: max |dpsi/dp| %.4g, CVODES vs central difference %.2e relative; speed %.2e\n",
+           keys[j], scale, worst / scale, worst_v / scale_v);
+    assert_true(worst / scale < 1e-4);
+    assert_true(worst_v / scale_v < 1e-4);
+  }
+  free(plus);
+  ab_sim_destroy(sim);
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_sensitivities_match_differences)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
