@@ -22,6 +22,8 @@ typedef struct fit_data {
   double sigma_psi, sigma_speed;
   double sigma_rotor;    /* frame noise of the rotor angle */
   int use_speed;
+  int loss;              /* enum fit_loss, applied per frame in residuals.c */
+  double loss_scale;     /* in sigmas */
   double *grid;          /* simulation output times: 0 (if the first frame is later), frames */
   size_t offset;         /* index of frame 0 in grid */
   long n_valid;

@@ -45,6 +45,7 @@ void ab_fit_options_default(ab_fit_options *o) {
   o->loss_scale = 3.0;
   o->knot_dt_s = 1.0;
   o->drive_bootstrap = 24;
+  o->max_iterations = 40;
   o->first_horizon_s = 8.0;
   o->horizon_growth = 1.5;
   o->n_starts = 5;
@@ -113,7 +114,8 @@ static void solve_stage(fit_eval *e, const double *lower, const double *upper, d
   }
   fit_problem p = {.n_params = e->n_params, .n_residuals = (int)fit_eval_n_residuals(e),
                    .lower = lower, .upper = upper, .residuals = fit_eval_residuals, .user = e,
-                   .loss = o->loss, .loss_scale = o->loss_scale, .max_iterations = 40};
+                   .loss = FIT_LOSS_NONE,
+                   .max_iterations = o->max_iterations > 0 ? o->max_iterations : 40};
   long sims0 = e->n_sims;
   double cv0 = e->cvodes_time_s;
   res->status = fit_ceres_solve(&p, res->x, &res->outcome);
@@ -207,12 +209,15 @@ static int check_params(ab_ctx *ctx, const ab_design *d, const ab_fit_options *o
   return AB_OK;
 }
 
-/* The recording's fluid, when its metadata states one, overrides the design's. */
+/* The recording's fluid, when its metadata states one, overrides the design
+ * file's (the recording knows what was in the rig); a --set still wins. */
 static int apply_metadata(ab_ctx *ctx, ab_design *d, const ab_recording *rec) {
   static const char *const meta[][2] = {{"fluid_density_kg_m3", "fluid.density_kg_m3"},
                                         {"fluid_viscosity_mm2_s", "fluid.viscosity_mm2_s"}};
   for (int i = 0; i < 2; i++) {
     const char *v = ab_recording_meta(rec, meta[i][0]);
+    int key = des_key_id(meta[i][1]);
+    if (d->line[key] == -1) continue; /* a --set on the command line wins */
     if (v && ab_design_set(ctx, d, meta[i][1], v) != AB_OK) return ctx->errcode;
   }
   return ab_design_validate(ctx, d);
@@ -242,6 +247,8 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
     status = fit_data_build(ctx, rec, NULL, f->fitted->value[AB_KEY_BALL_START_PSI], o->use_speed,
                             o->knot_dt_s, &data);
   if (status != AB_OK) goto done;
+  data.loss = o->loss;
+  data.loss_scale = o->loss_scale > 0 ? o->loss_scale : 3.0;
   f->n = np;
   for (int j = 0; j < np; j++) {
     f->name[j] = strdup(o->params[j]);

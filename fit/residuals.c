@@ -13,6 +13,7 @@
 #include <math.h>
 
 #include "core/ctx.h"
+#include "ceres_adapter.h"
 #include "fit_impl.h"
 
 int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double knot_dt,
@@ -50,6 +51,29 @@ size_t fit_eval_n_residuals(const fit_eval *e) {
   return e->n_frames * (e->data->use_speed ? 2 : 1);
 }
 
+/* A robust loss rho(z), z = r^2, applied per frame by rewriting the
+ * residual as sign(r) sqrt(rho(r^2)) (so 1/2 sum of squares is Ceres's
+ * robust cost), with its derivative d r~ / d r. Ceres's own loss functions
+ * act per residual block, and here the whole recording is one block. */
+static double robust(int loss, double scale, double r, double *slope) {
+  double z = r * r, s2 = scale * scale, rho, drho;
+  switch (loss) {
+  case FIT_LOSS_HUBER:
+    if (z <= s2) rho = z, drho = 1;
+    else rho = 2 * scale * sqrt(z) - s2, drho = scale / sqrt(z);
+    break;
+  case FIT_LOSS_CAUCHY:
+    rho = s2 * log1p(z / s2), drho = 1 / (1 + z / s2);
+    break;
+  default:
+    *slope = 1;
+    return r;
+  }
+  double out = copysign(sqrt(rho), r);
+  *slope = out != 0 ? drho * r / out : 1;
+  return out;
+}
+
 /* Residual and Jacobian row of one measured quantity. */
 static void fill(const fit_eval *e, double model, double measured, double sigma,
                  const double *sens_row, double *r, double *jac_row) {
@@ -61,9 +85,10 @@ static void fill(const fit_eval *e, double model, double measured, double sigma,
     if (jac_row) memset(jac_row, 0, (size_t)np * sizeof(double));
     return;
   }
-  *r = (model - measured) / sigma;
+  double slope;
+  *r = robust(e->data->loss, e->data->loss_scale, (model - measured) / sigma, &slope);
   if (jac_row)
-    for (int j = 0; j < np; j++) jac_row[j] = sens_row[j] * e->scale[j] / sigma;
+    for (int j = 0; j < np; j++) jac_row[j] = slope * sens_row[j] * e->scale[j] / sigma;
 }
 
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {

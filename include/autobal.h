@@ -212,6 +212,7 @@ typedef struct ab_fit_options {
   double loss_scale;      /* in noise sigmas */
   double knot_dt_s;       /* drive spline knot spacing before refinement (default 1 s) */
   int drive_bootstrap;    /* replicates for the drive's share of the covariance (24; 0 off) */
+  int max_iterations;     /* Levenberg-Marquardt iterations per stage (default 40) */
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */

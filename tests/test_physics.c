@@ -229,6 +229,30 @@ static void test_table1_order(void **state) {
   ab_design_destroy(d);
 }
 
+/* The table law, fed the wall law sampled at 12 points per decade, gives
+ * the wall law's run-up: same Delta t to 1 %, same peak to 0.5 %. */
+static void test_table_law_matches_wall(void **state) {
+  (void)state;
+  ab_design *d = reference();
+  ab_sim *wall = run(d);
+  char path[1024];
+  const char *src = getenv("AUTOBAL_SOURCE_DIR");
+  snprintf(path, sizeof path, "drag.table=%s/data/drag/wall-standin.csv", src ? src : ".");
+  set(d, "drag.law=table");
+  set(d, path);
+  ab_sim *table = run(d);
+  ab_metrics a, b;
+  ab_sim_metrics(wall, &a);
+  ab_sim_metrics(table, &b);
+  printf("wall law dt %.3f s peak %.4g m; table law dt %.3f s peak %.4g m\n", a.sync_delay_s,
+         a.peak_amplitude_m, b.sync_delay_s, b.peak_amplitude_m);
+  assert_true(fabs(b.sync_delay_s / a.sync_delay_s - 1) < 0.01);
+  assert_true(fabs(b.peak_amplitude_m / a.peak_amplitude_m - 1) < 0.005);
+  ab_sim_destroy(wall);
+  ab_sim_destroy(table);
+  ab_design_destroy(d);
+}
+
 /* Status codes: unique values, distinct messages (STYLE.md). */
 static void test_status_codes(void **state) {
   (void)state;
@@ -267,6 +291,7 @@ int main(void) {
       cmocka_unit_test(test_friction_holds_ball),
       cmocka_unit_test(test_self_balancing),
       cmocka_unit_test(test_table1_order),
+      cmocka_unit_test(test_table_law_matches_wall),
       cmocka_unit_test(test_status_codes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -39,16 +39,18 @@ static const char *help =
     "  --starts N       starting points of the first stage (default 5): the design's values and\n"
     "                   points spread over a factor 0.5..2 of them\n"
     "  --threads N      starts run in parallel on N threads (default: OpenMP's choice)\n"
-    "  --json           print one JSON object: params (name, value, stderr, initial),\n"
-    "                   correlation (matrix), cost_initial, cost_final (1/2 chi^2), rms_speed_rad_s,\n"
-    "                   rms_angle_rad, sigma_psi_rad, n_frames, iterations, converged, stages,\n"
-    "                   n_simulations, cvodes_time_s, wall_time_s\n"
+    "  --json           print one JSON object: design, recording, params (name, value, stderr,\n"
+    "                   initial), correlation (matrix), cost_initial, cost_final (1/2 chi^2),\n"
+    "                   rms_angle_rad, rms_speed_rad_s, sigma_psi_rad, sigma_speed_rad_s,\n"
+    "                   n_frames, iterations, converged, stages, n_simulations, cvodes_time_s\n"
+    "                   (summed over threads), wall_time_s\n"
     "  --report DIR     write DIR/index.html: a self-contained page with the fit's numbers,\n"
     "                   measured and fitted speeds and psi, residuals, and C_D* against Re*\n"
     "Without --json a table is printed: parameter, fitted value +- standard error, relative\n"
     "standard error, start value; then costs, RMS residuals and the solver's effort.\n"
-    "Standard errors come from the Jacobian at the fit (scaled by the estimated noise) and are\n"
-    "only meaningful when the model describes the recording.\n"
+    "Standard errors come from the fit's covariance with the noise estimated from the data;\n"
+    "they hold when the model describes the recording, i.e. when the psi residual (see\n"
+    "--report) scatters like noise, and are optimistic when it shows a pattern.\n"
     "Exit status: 0 success, 1 bad design, recording or parameter, or a failed fit, 2 bad usage.\n";
 
 static void progress(void *user, const char *what) {
@@ -90,8 +92,8 @@ static int check_params(ab_ctx *ctx, const char *cmd, const ab_fit_options *o) {
       return cli_report(ctx, cmd);
     }
     if (ab_keys[id].type != AB_T_NUM) {
-      fprintf(stderr, "autobal %s: error: --params: key '%s' has type %s; only number keys can be fitted\n", cmd,
-              o->params[j], ab_schema_type(id));
+      fprintf(stderr, "autobal %s: error: --params: key '%s' has type %s; only number keys "
+                      "can be fitted\n", cmd, o->params[j], ab_schema_type(id));
       return CLI_FAILED;
     }
   }
@@ -259,17 +261,18 @@ int cmd_fit(int argc, char **argv) {
   }
   ab_fit_summary s;
   if (rc == CLI_OK && ab_fit_get_summary(fit, &s) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) { /* the numbers first: a report that cannot be written does not lose them */
+    if (json)
+      print_json(design_path, rec_path, fit, &s);
+    else
+      print_text(design_path, rec_path, fit, &s);
+    fflush(stdout);
+  }
   if (rc == CLI_OK && report) {
     cli_progress("fit: writing %s/index.html", report);
     int status = rp_fit_report_write(ctx, fit, design_path, rec_path, report);
     cli_progress("%s", "");
     if (status != AB_OK) rc = cli_report(ctx, cmd);
-  }
-  if (rc == CLI_OK) {
-    if (json)
-      print_json(design_path, rec_path, fit, &s);
-    else
-      print_text(design_path, rec_path, fit, &s);
   }
   ab_fit_destroy(fit);
   ab_recording_destroy(rec);

@@ -37,21 +37,21 @@ static int rolling_applicable(const ab_design *d) {
 }
 static int rolling_apply(ab_ctx *ctx, ab_design *d, const dx_mismatch *m, int *n, const char **extra, int *drops_mu) {
   (void)m;
-  double mu = friction_is(d, AB_FRICTION_COULOMB) ? value(d, AB_KEY_FRICTION_MU) : 1e-4;
+  /* A typical rolling resistance, not the Coulomb fit's mu: fitted with the
+   * wrong law, mu is biased, and its bounds would exclude the answer. */
   *n = 1;
   extra[0] = "friction.mu_r";
   *drops_mu = 1;
   int s = set_text(ctx, d, "friction.model", "rolling");
-  return s ? s : set(ctx, d, "friction.mu_r", fmax(mu, 1e-5));
+  return s ? s : set(ctx, d, "friction.mu_r", 1e-3);
 }
 
 /* ---- static_rolling_friction: rolling with a break-away peak ---- */
 static int static_applicable(const ab_design *d) { return !friction_is(d, AB_FRICTION_STATIC_ROLLING); }
 static int static_apply(ab_ctx *ctx, ab_design *d, const dx_mismatch *m, int *n, const char **extra, int *drops_mu) {
   (void)m;
-  double mu_r = friction_is(d, AB_FRICTION_ROLLING) ? value(d, AB_KEY_FRICTION_MU_R)
-                : friction_is(d, AB_FRICTION_COULOMB) ? value(d, AB_KEY_FRICTION_MU) : 1e-4;
-  mu_r = fmax(mu_r, 1e-5);
+  /* from a fitted rolling model its mu_r, else a typical value (see above) */
+  double mu_r = friction_is(d, AB_FRICTION_ROLLING) ? value(d, AB_KEY_FRICTION_MU_R) : 1e-3;
   *n = 2;
   extra[0] = "friction.mu_r";
   extra[1] = "friction.mu_s";

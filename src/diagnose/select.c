@@ -39,6 +39,14 @@ typedef struct model {
 static int fit_with(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const ab_fit_options *base,
                     int n, char params[][64], int n_threads, int n_starts, ab_fit **out) {
   ab_fit_options o = *base;
+  if (n_starts > 0) {
+    /* a candidate starts next to the current optimum: two horizons do */
+    o.first_horizon_s = 12;
+    o.horizon_growth = 2.1;
+    o.max_iterations = 15; /* a wrong candidate is not worth a long search */
+    o.drive_bootstrap = 12;
+    o.progress = NULL;
+  }
   o.n_params = n;
   for (int j = 0; j < n; j++) o.params[j] = params[j];
   o.n_threads = n_threads;
@@ -73,7 +81,7 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
   const char *extra[4];
   int n_extra = 0, drops_mu = 0, n = 0;
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(current->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = e->apply(ctx, d, m, &n_extra, extra, &drops_mu);
+  if (status == AB_OK && e) status = e->apply(ctx, d, m, &n_extra, extra, &drops_mu);
   if (status == AB_OK) {
     for (int j = 0; j < current->n_params; j++) {
       if (drops_mu && (strcmp(current->params[j], "friction.mu") == 0 ||
@@ -87,7 +95,7 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
      * Angles get three starts a third of a turn apart in either case. */
     int angle = 0;
     for (int j = 0; j < n_extra; j++) angle |= strstr(extra[j], "_rad") != NULL;
-    int starts = e->nested && !angle ? 1 : 3;
+    int starts = !e || (e->nested && !angle) ? 1 : angle ? 3 : 2;
     ab_fit *f = NULL;
     if (fit_with(ctx, d, rec, &o->fit, n, params, 1, starts, &f) != AB_OK)
       snprintf(c->failure, sizeof c->failure, "%s", ab_ctx_errmsg(ctx));
@@ -102,9 +110,9 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
     c->delta_bic = c->stats.bic - current->stats.bic;
     int df = c->stats.n_params - current->stats.n_params;
     double gain = current->stats.chi2 - c->stats.chi2;
-    c->lr_p_value = e->nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
+    c->lr_p_value = e && e->nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
     c->n_params = ab_fit_n_params(*out);
-    c->magnitude = e->nested && n_extra > 0 ? n - n_extra : -1;
+    c->magnitude = e && e->nested && n_extra > 0 ? n - n_extra : -1;
     for (int j = 0; j < c->n_params; j++) {
       snprintf(c->param_name[j], sizeof c->param_name[j], "%s", ab_fit_param_name(*out, j));
       c->param_value[j] = ab_fit_value(*out, j);
@@ -201,21 +209,54 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
         idx[round->n_candidates++] = e;
       }
     if (round->n_candidates == 0) break;
-    ab_fit *fits[DX_N_EFFECTS] = {0};
+    ab_fit *fits[DX_N_EFFECTS + 1] = {0};
+    dx_candidate refit;
+    memset(&refit, 0, sizeof refit);
     if (o->fit.progress) {
       char text[96];
       snprintf(text, sizeof text, "round %d: fitting %d candidate effects", r->n_rounds, round->n_candidates);
       o->fit.progress(o->fit.progress_user, text);
     }
+    /* The current model is refitted by the candidates' procedure too: a
+     * candidate is then compared with the same model fitted the same way,
+     * not credited with a better optimum of the parameters it shares. */
 #pragma omp parallel for num_threads(n_threads) schedule(dynamic, 1)
-    for (int i = 0; i < round->n_candidates; i++)
-      fit_candidate(&dx_effects[idx[i]], &current, &located, rec, o, &round->candidate[i], &fits[i]);
-    r->n_fits += round->n_candidates;
+    for (int i = 0; i <= round->n_candidates; i++) {
+      if (i == round->n_candidates) fit_candidate(NULL, &current, &located, rec, o, &refit, &fits[i]);
+      else fit_candidate(&dx_effects[idx[i]], &current, &located, rec, o, &round->candidate[i], &fits[i]);
+    }
+    r->n_fits += round->n_candidates + 1;
+    if (refit.fitted && refit.stats.bic < current.stats.bic) {
+      adopt(&current, fits[round->n_candidates], r->base_fit);
+      fits[round->n_candidates] = NULL;
+      for (int i = 0; i < round->n_candidates; i++) {
+        dx_candidate *c = &round->candidate[i];
+        if (!c->fitted) continue;
+        c->delta_bic = c->stats.bic - current.stats.bic;
+        int df = c->stats.n_params - current.stats.n_params;
+        if (!isnan(c->lr_p_value) && df > 0)
+          c->lr_p_value = gsl_cdf_chisq_Q(fmax(current.stats.chi2 - c->stats.chi2, 0), df);
+      }
+      if (r->n_rounds == 1) { /* the better-fitted base model is the base */
+        ab_fit_destroy(r->base_fit);
+        r->base_fit = current.fit;
+        r->base = current.stats;
+        status = dx_locate(ctx, current.fit, &r->mismatch);
+        located = r->mismatch;
+      }
+    }
     int best = -1;
     for (int i = 0; i < round->n_candidates; i++)
       if (significant(&round->candidate[i], o) &&
           (best < 0 || round->candidate[i].delta_bic < round->candidate[best].delta_bic))
         best = i;
+    /* Static rolling friction contains rolling resistance (mu_s = mu_r):
+     * it must beat the simpler model by the threshold too. */
+    if (best >= 0 && strcmp(round->candidate[best].effect, "static_rolling_friction") == 0)
+      for (int i = 0; i < round->n_candidates; i++)
+        if (strcmp(round->candidate[i].effect, "rolling_friction") == 0 && significant(&round->candidate[i], o) &&
+            round->candidate[i].stats.bic < round->candidate[best].stats.bic + o->bic_threshold)
+          best = i;
     if (best >= 0) {
       round->chosen = best;
       r->added[r->n_added++] = round->candidate[best];
@@ -228,7 +269,7 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
       fits[best] = NULL;
       status = dx_locate(ctx, current.fit, &located);
     }
-    for (int i = 0; i < round->n_candidates; i++) ab_fit_destroy(fits[i]);
+    for (int i = 0; i <= round->n_candidates; i++) ab_fit_destroy(fits[i]);
     if (best < 0 || r->n_added == DX_MAX_ADDED) break;
   }
   r->final_fit = current.fit;

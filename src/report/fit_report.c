@@ -313,7 +313,7 @@ static int params_table(rp_html *h, const ab_fit *fit) {
       for (int c = 0; c < NC; c++) cells[(size_t)i * NC + c] = row[c];
     }
     rc = rp_html_table(h, "Fitted parameters: start values are the design's (after --set); "
-                          "standard errors from the Jacobian at the fit, with the noise "
+                          "standard errors from the fit's covariance, with the noise "
                           "estimated from the data", NC, header, np, cells);
   }
   free(txt);
@@ -430,9 +430,11 @@ static int intro(rp_html *h, const ab_fit *fit, const ab_fit_summary *s, const r
   int k = snprintf(text, sizeof text,
                    "The model of %s is driven by the rotor angle recorded in %s (smoothed) and "
                    "its parameters", design_path, recording_path);
-  for (int i = 0; i < ab_fit_n_params(fit) && k < (int)sizeof text; i++)
-    k += snprintf(text + k, sizeof text - (size_t)k, "%s %s", i == 0 ? "" : i + 1 == ab_fit_n_params(fit) ? " and" : ",",
-                  ab_fit_param_name(fit, i));
+  int np = ab_fit_n_params(fit);
+  for (int i = 0; i < np && k < (int)sizeof text; i++) {
+    const char *sep = i == 0 ? "" : i + 1 == np ? " and" : ",";
+    k += snprintf(text + k, sizeof text - (size_t)k, "%s %s", sep, ab_fit_param_name(fit, i));
+  }
   if (k < (int)sizeof text)
     k += snprintf(text + k, sizeof text - (size_t)k,
                   " are adjusted until its psi, the ball angle relative to the smoothed rotor angle, "

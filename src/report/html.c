@@ -9,6 +9,8 @@
 
 #include "html.h"
 
+#include "core/atomic_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -258,66 +260,11 @@ static void set_err(char *err, size_t errlen, const char *path, int e) {
   if (err && errlen) snprintf(err, errlen, "%s: %s", path ? path : "(null)", strerror(e));
 }
 
-/* Flush the rename itself; failure only weakens durability, so ignored. */
-static void sync_dir(const char *path) {
-  const char *slash = strrchr(path, '/');
-  size_t n = slash ? (size_t)(slash - path) : 0;
-  char *dir = malloc(n + 2);
-  if (!dir) return;
-  if (!slash)
-    strcpy(dir, ".");
-  else if (n == 0)
-    strcpy(dir, "/");
-  else
-    memcpy(dir, path, n), dir[n] = '\0';
-  int fd = open(dir, O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) fsync(fd), close(fd);
-  free(dir);
-}
-
+/* One implementation of atomic writes serves the whole project. */
 int rp_write_file_atomic(const char *path, const char *data, size_t len, char *err, size_t errlen) {
-  if (!path || !*path || (!data && len)) {
-    set_err(err, errlen, path, EINVAL);
-    return -1;
-  }
-  size_t n = strlen(path);
-  char *tmp = malloc(n + sizeof ".tmp.XXXXXX");
-  if (!tmp) {
-    set_err(err, errlen, path, ENOMEM);
-    return -1;
-  }
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, ".tmp.XXXXXX", sizeof ".tmp.XXXXXX");
-  int fd = mkstemp(tmp); /* same directory as path, so rename cannot cross filesystems */
-  if (fd < 0) {
-    int e = errno;
-    free(tmp);
-    set_err(err, errlen, path, e);
-    return -1;
-  }
-  struct stat st;
-  mode_t mode = 0644; /* mkstemp's 0600 would hide a report from its readers */
-  if (stat(path, &st) == 0 && S_ISREG(st.st_mode)) mode = st.st_mode & 07777;
-  if (fchmod(fd, mode) != 0) goto fail;
-  for (size_t off = 0; off < len;) {
-    ssize_t w = write(fd, data + off, len - off);
-    if (w < 0 && errno == EINTR) continue;
-    if (w < 0) goto fail;
-    off += (size_t)w;
-  }
-  if (fsync(fd) != 0) goto fail;
-  int rc = close(fd);
-  fd = -1;
-  if (rc != 0 || rename(tmp, path) != 0) goto fail;
-  free(tmp);
-  sync_dir(path);
-  return 0;
-fail:;
-  int e = errno;
-  if (fd >= 0) close(fd);
-  unlink(tmp);
-  free(tmp);
-  set_err(err, errlen, path, e);
+  ab_ctx ctx = {0};
+  if (ab_file_write_atomic(&ctx, path, data, len) == AB_OK) return 0;
+  if (err && errlen) snprintf(err, errlen, "%s", ctx.errmsg);
   return -1;
 }
 

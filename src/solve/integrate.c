@@ -153,6 +153,9 @@ static int setup(run_t *run) {
     if (flag == CV_SUCCESS) flag = CVodeSetSensParams(run->cvode, sim->value, run->pbar, run->plist);
     if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(run->cvode);
     if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(run->cvode, SUNTRUE);
+    /* one-sided quotients: half the right-hand sides of centred ones, and
+     * still far more accurate than the 1e-4 a fit's Jacobian needs */
+    if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(run->cvode, CV_FORWARD, 0.0);
     if (flag != CV_SUCCESS) return cv_fail(run, flag, "CVODES sensitivity setup", sim->t_out[0]);
   }
   return AB_OK;

@@ -1,0 +1,131 @@
+/* optimise.c -- fronts over several run-up accelerations, the catalogue at
+ * each, and the knee explained in words (see optimise.h).
+ */
+#include "optimise.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/ctx.h"
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void dsg_knee_explain(const dsg_search *s, char *buf, size_t n) {
+  if (!buf || n == 0) return;
+  if (s->knee < 0 || s->n_front == 0) {
+    snprintf(buf, n, "No feasible fluid was found, so there is no front and no knee.");
+    return;
+  }
+  const dsg_point *k = &s->archive[s->front[s->knee]];
+  const dsg_point *lo = &s->archive[s->front[0]];              /* shortest delay */
+  const dsg_point *hi = &s->archive[s->front[s->n_front - 1]]; /* lowest peak */
+  if (s->n_front == 1) {
+    snprintf(buf, n,
+             "The only non-dominated fluid: no fluid found has a lower peak whirl amplitude "
+             "(%.3g mm) or a shorter synchronisation delay (%.3g s), so at this acceleration "
+             "there is no trade-off to make.",
+             1e3 * k->peak_amplitude_m, k->sync_delay_s);
+    return;
+  }
+  size_t len = 0;
+  if (strncmp(s->knee_rule, "farthest", 8) == 0)
+    len = (size_t)snprintf(buf, n,
+                           "Farthest (%.2f, objectives scaled to the front's range) below the "
+                           "straight line between the front's ends: the best compromise. ",
+                           s->knee_distance);
+  else
+    len = (size_t)snprintf(buf, n,
+                           "No front point lies below the straight line between the front's "
+                           "ends (the front bends away from the ideal corner), so this is the "
+                           "point nearest the ideal corner (lowest peak, shortest delay) with "
+                           "both objectives scaled to the front's range. ");
+  if (len >= n) return;
+  if (k != lo)
+    len += (size_t)snprintf(buf + len, n - len,
+                            "Going to the shortest-delay end saves %.3g s of delay for %.3g mm "
+                            "more peak whirl. ",
+                            k->sync_delay_s - lo->sync_delay_s,
+                            1e3 * (lo->peak_amplitude_m - k->peak_amplitude_m));
+  if (len >= n) return;
+  if (k != hi)
+    snprintf(buf + len, n - len,
+             "Going to the lowest-peak end saves %.3g mm of peak whirl for %.3g s more delay.",
+             1e3 * (k->peak_amplitude_m - hi->peak_amplitude_m), hi->sync_delay_s - k->sync_delay_s);
+}
+
+int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
+                  const dsg_catalogue *cat, const dsg_search_options *opts, dsg_study *out) {
+  memset(out, 0, sizeof *out);
+  if (n < 1 || n > DSG_MAX_ACCELS)
+    return ab_fail(ctx, AB_ERR_ARG, "fluid design: %d accelerations (1 to %d)", n, DSG_MAX_ACCELS);
+  double t0 = now_s();
+  dsg_search_options o;
+  if (opts) o = *opts;
+  else dsg_search_options_default(&o);
+  double *rho = NULL, *nu = NULL;
+  if (cat && cat->n) {
+    rho = malloc(cat->n * sizeof *rho), nu = malloc(cat->n * sizeof *nu);
+    if (!rho || !nu) {
+      free(rho), free(nu);
+      return ab_fail(ctx, AB_ERR_NOMEM, "fluid design: seeds");
+    }
+    for (size_t i = 0; i < cat->n; i++)
+      rho[i] = cat->fluid[i].density_kg_m3, nu[i] = cat->fluid[i].viscosity_mm2_s;
+    o.n_seeds = cat->n, o.seed_rho = rho, o.seed_nu = nu;
+  }
+  int status = AB_OK;
+  for (int i = 0; i < n && status == AB_OK; i++) {
+    dsg_study_front *f = &out->front[i];
+    status = dsg_problem_init(ctx, d, accels ? accels[i] : NAN, &f->problem);
+    if (status != AB_OK) break;
+    out->n = i + 1;
+    status = dsg_search_run(ctx, &f->problem, &o, &f->search);
+    if (status != AB_OK) break;
+    out->evaluations += f->search.evaluations;
+    dsg_knee_explain(&f->search, f->knee_why, sizeof f->knee_why);
+    if (f->search.knee >= 0) {
+      const dsg_point *k = &f->search.archive[f->search.front[f->search.knee]];
+      double r2[2] = {k->density_kg_m3, k->density_kg_m3};
+      double n2[2] = {0.9 * k->viscosity_mm2_s, 1.1 * k->viscosity_mm2_s};
+      dsg_point p2[2];
+      status = dsg_evaluate_batch(ctx, &f->problem, o.n_threads, 2, r2, n2, p2);
+      if (status != AB_OK) break;
+      f->knee_lo = p2[0], f->knee_hi = p2[1];
+      out->evaluations += 2;
+      size_t len = strlen(f->knee_why);
+      snprintf(f->knee_why + len, sizeof f->knee_why - len,
+               "%sWith the viscosity 10 %% lower or higher (about 5 K on a silicone oil) the peak "
+               "would be %.3g or %.3g mm%s.",
+               len ? " " : "", 1e3 * p2[0].peak_amplitude_m, 1e3 * p2[1].peak_amplitude_m,
+               fmax(p2[0].peak_amplitude_m, p2[1].peak_amplitude_m) > 1.5 * k->peak_amplitude_m
+                   ? ": the knee sits on a narrow minimum, check the fluid's temperature range"
+                   : "");
+    }
+    if (cat && cat->n) {
+      status = dsg_sweep_run(ctx, &f->problem, cat, o.n_threads, &f->sweep);
+      if (status != AB_OK) break;
+      f->have_sweep = 1;
+      out->evaluations += (long)cat->n;
+    }
+  }
+  free(rho), free(nu);
+  out->wall_time_s = now_s() - t0;
+  return status;
+}
+
+void dsg_study_free(dsg_study *s) {
+  if (!s) return;
+  for (int i = 0; i < s->n; i++) {
+    dsg_search_free(&s->front[i].search);
+    dsg_sweep_free(&s->front[i].sweep);
+    dsg_problem_free(&s->front[i].problem);
+  }
+  s->n = 0;
+}
