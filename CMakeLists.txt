@@ -58,6 +58,15 @@ target_link_libraries(autobal PRIVATE autobal_core)
 
 install(TARGETS autobal)
 
+# The MPI sweep runner (issue 5): a separate program, so autobal itself never needs MPI.
+if(AUTOBAL_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  add_executable(autobal-mpi-sweep src/design/mpi/mpi_sweep.c)
+  target_include_directories(autobal-mpi-sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(autobal-mpi-sweep PRIVATE autobal_core MPI::MPI_C)
+  install(TARGETS autobal-mpi-sweep)
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)

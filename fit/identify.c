@@ -25,6 +25,8 @@
 #include "model/params.h"
 #include "solve/smooth.h"
 
+#define FIT_BEAM_MAX 8
+
 struct ab_fit {
   int n;
   char *name[AB_FIT_MAX_PARAMS];
@@ -46,6 +48,7 @@ void ab_fit_options_default(ab_fit_options *o) {
   o->knot_dt_s = 1.0;
   o->drive_bootstrap = 24;
   o->max_iterations = 40;
+  o->beam = 3;
   o->first_horizon_s = 8.0;
   o->horizon_growth = 1.5;
   o->n_starts = 5;
@@ -287,38 +290,90 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
       starts[s].x[j] = fmin(fmax(start_value(s, j, key[j], start[j] / scale[j]), lower[j]), upper[j]);
     solve_stage(e, lower, upper, horizon, o, &starts[s]);
   }
-  int best = -1;
+  /* Keep a beam of the best distinct stage-1 optima: a parameter the first
+   * window hardly sees (friction) can sit in any of several valleys of the
+   * later ones, so each is carried through every stage and the best wins. */
   for (int s = 0; s < n_starts; s++) {
     f->summary.n_simulations += starts[s].n_sims;
     f->summary.cvodes_time_s += starts[s].cvodes_time_s;
     f->summary.iterations += starts[s].outcome.iterations;
-    if (starts[s].status == 0 && (best < 0 || starts[s].outcome.cost_final < starts[best].outcome.cost_final))
-      best = s;
   }
-  if (best < 0) {
+  int beam_width = o->beam > 0 ? o->beam : 3, n_beam = 0;
+  stage_result beam[FIT_BEAM_MAX];
+  int taken[64] = {0};
+  while (n_beam < beam_width && n_beam < FIT_BEAM_MAX) {
+    int best = -1;
+    for (int s = 0; s < n_starts && s < 64; s++) {
+      if (taken[s] || starts[s].status != 0) continue;
+      int duplicate = 0;
+      for (int k = 0; k < n_beam; k++) {
+        double dist = 0;
+        for (int j = 0; j < np; j++) dist = fmax(dist, fabs(starts[s].x[j] - beam[k].x[j]) / fmax(fabs(beam[k].x[j]), 1e-3));
+        duplicate |= dist < 1e-3;
+      }
+      if (duplicate) {
+        taken[s] = 1;
+        continue;
+      }
+      if (best < 0 || starts[s].outcome.cost_final < starts[best].outcome.cost_final) best = s;
+    }
+    if (best < 0) break;
+    taken[best] = 1;
+    beam[n_beam++] = starts[best];
+  }
+  if (n_beam == 0) {
     status = fail_stage(ctx, &starts[0], horizon);
     free(starts);
     goto done;
   }
-  stage_result current = starts[best];
   free(starts);
+  if (o->abandon_cost > 0 && beam[0].outcome.cost_final > o->abandon_cost) {
+    status = ab_fail(ctx, AB_ERR_FIT, "abandoned: cost %.4g on t <= %.1f s, worse than %.4g",
+                     beam[0].outcome.cost_final, horizon, o->abandon_cost);
+    goto done;
+  }
   f->summary.n_stages = 1;
-  while (horizon < t_end - 1e-9) {
-    horizon = fmin(horizon * (o->horizon_growth > 1 ? o->horizon_growth : 1.5), t_end);
-    if (t_end - horizon < 1.0) horizon = t_end; /* no sliver of a last stage */
-    progress(o, "stage %d: t <= %.1f s from cost %.4g", f->summary.n_stages + 1, horizon,
-             current.outcome.cost_final);
-    stage_result next = current;
-    solve_stage(&evals[0], lower, upper, horizon, o, &next);
-    f->summary.n_simulations += next.n_sims;
-    f->summary.cvodes_time_s += next.cvodes_time_s;
-    f->summary.iterations += next.outcome.iterations;
-    if (next.status != 0) {
-      status = fail_stage(ctx, &next, horizon);
-      goto done;
+  double stage_horizon = horizon;
+  int failed_stage = 0;
+#pragma omp parallel for num_threads(n_threads < n_beam ? n_threads : n_beam) schedule(dynamic, 1)
+  for (int k = 0; k < n_beam; k++) {
+    fit_eval *e = &evals[omp_get_thread_num()];
+    double h = stage_horizon;
+    while (beam[k].status == 0 && h < t_end - 1e-9) {
+      h = fmin(h * (o->horizon_growth > 1 ? o->horizon_growth : 1.5), t_end);
+      if (t_end - h < 1.0) h = t_end; /* no sliver of a last stage */
+      stage_result next = beam[k];
+      next.n_sims = 0, next.cvodes_time_s = 0;
+      solve_stage(e, lower, upper, h, o, &next);
+      next.n_sims += beam[k].n_sims, next.cvodes_time_s += beam[k].cvodes_time_s;
+      next.outcome.iterations += beam[k].outcome.iterations;
+      beam[k] = next;
+      if (k == 0) {
+#pragma omp atomic
+        f->summary.n_stages++;
+      }
     }
-    current = next;
-    f->summary.n_stages++;
+  }
+  int chosen = -1;
+  for (int k = 0; k < n_beam; k++) {
+    f->summary.n_simulations += beam[k].n_sims;
+    f->summary.cvodes_time_s += beam[k].cvodes_time_s;
+    f->summary.iterations += beam[k].outcome.iterations;
+    if (beam[k].status == 0 && (chosen < 0 || beam[k].outcome.cost_final < beam[chosen].outcome.cost_final))
+      chosen = k;
+  }
+  (void)failed_stage;
+  if (chosen < 0) {
+    status = fail_stage(ctx, &beam[0], t_end);
+    goto done;
+  }
+  stage_result current = beam[chosen];
+  progress(o, "best of %d continued starts: cost %.4g", n_beam, current.outcome.cost_final);
+  horizon = t_end;
+  /* the chosen fit's evaluator must be on the whole recording for what follows */
+  if (fit_eval_set_horizon(&evals[0], t_end) != AB_OK) {
+    status = ab_fail(ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(evals[0].ctx));
+    goto done;
   }
   f->summary.cost_final = current.outcome.cost_final;
   f->summary.converged = current.outcome.converged;

@@ -213,6 +213,8 @@ typedef struct ab_fit_options {
   double knot_dt_s;       /* drive spline knot spacing before refinement (default 1 s) */
   int drive_bootstrap;    /* replicates for the drive's share of the covariance (24; 0 off) */
   int max_iterations;     /* Levenberg-Marquardt iterations per stage (default 40) */
+  int beam;               /* best distinct first-stage optima carried to the end (default 3) */
+  double abandon_cost;    /* stop with AB_ERR_FIT if the first stage's best cost is above (0: never) */
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */

@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
-# main-job.sh -- set up, build, and run the main job on the bundled design:
-# simulate the reference rig and write its plot, CSV and summary to out/.
+# main-job.sh -- set up, build, and run the main job on the bundled design and
+# recording: diagnose data/recordings/lab-centrifuge.csv against
+# designs/lab-centrifuge.yaml (fit, locate the mismatch, try every missing
+# effect) and write the report to out/diagnosis/index.html, with the fit's
+# own report, the reference run-up and the Table 1 comparison beside it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 mkdir -p out
-./build/autobal simulate designs/lab-centrifuge.yaml --out out/run.csv --plot out/run.svg --json > out/summary.json
-./build/autobal drag-compare designs/lab-centrifuge.yaml --plot out/drag-compare.svg > out/table1.txt
-cat out/summary.json out/table1.txt
-echo "main job: wrote out/run.csv, out/run.svg, out/summary.json, out/drag-compare.svg, out/table1.txt"
+D=designs/lab-centrifuge.yaml
+R=data/recordings/lab-centrifuge.csv
+./build/autobal diagnose "$D" "$R" --report out/diagnosis --json > out/diagnosis.json
+./build/autobal fit "$D" "$R" --report out/fit --json > out/fit.json
+./build/autobal simulate "$D" --out out/run.csv --plot out/run.svg --json > out/summary.json
+./build/autobal drag-compare "$D" --plot out/drag-compare.svg > out/table1.txt
+sed -n 's/.*"verdict": "\(.*\)",*/\1/p' out/diagnosis.json
+echo "main job: wrote out/diagnosis/index.html (diagnosis), out/fit/index.html (fit), out/run.svg, out/table1.txt"

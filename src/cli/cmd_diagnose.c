@@ -25,7 +25,7 @@ static const char *help =
     "   bushing_viscoelastic) with its signature, ranked against the mismatch;\n"
     "4. fit each switched on (in parallel), compare by BIC and a likelihood-ratio test;\n"
     "5. add the best significant one (BIC down by more than the threshold, LR test p < 0.01 when\n"
-    "   nested, its size more than 3 standard errors from zero) and repeat until none is.\n"
+    "   nested, its size more than 5 standard errors from zero) and repeat until none is.\n"
     "--json prints base, mismatch, added, final, verdict; --report DIR writes DIR/index.html.\n";
 
 static void json_stats(json_writer *w, const char *key, const dx_model_stats *s) {

@@ -97,6 +97,7 @@ typedef struct dx_options {
   ab_fit_options fit;     /* for every fit (params = the base ones) */
   double bic_threshold;   /* an effect is added when Delta BIC < -this (10) */
   double p_threshold;     /* and, when nested, the LR test p < this (0.01) */
+  double magnitude_sigmas;/* and its size more than this many standard errors (5) */
   int n_threads;
 } dx_options;
 

@@ -21,12 +21,15 @@
 #include "core/design.h"
 #include "diagnose.h"
 
+#define CANDIDATE_HORIZON_S 12.0 /* first window of a candidate's fit */
+
 
 void dx_options_default(dx_options *o) {
   memset(o, 0, sizeof *o);
   ab_fit_options_default(&o->fit);
   o->bic_threshold = 10;
   o->p_threshold = 0.01;
+  o->magnitude_sigmas = 5;
 }
 
 typedef struct model {
@@ -40,9 +43,11 @@ static int fit_with(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, co
                     int n, char params[][64], int n_threads, int n_starts, ab_fit **out) {
   ab_fit_options o = *base;
   if (n_starts > 0) {
-    /* a candidate starts next to the current optimum: two horizons do */
-    o.first_horizon_s = 12;
-    o.horizon_growth = 2.1;
+    /* a candidate starts next to the current optimum, so its first window
+     * can be longer; friction and race effects show from the positioning
+     * phase on, so the window then grows in steps */
+    o.first_horizon_s = CANDIDATE_HORIZON_S;
+    o.horizon_growth = 1.5;
     o.max_iterations = 15; /* a wrong candidate is not worth a long search */
     o.drive_bootstrap = 12;
     o.progress = NULL;
@@ -71,6 +76,17 @@ static double score_of(const dx_effect *e, const dx_mismatch *m) {
   return s;
 }
 
+/* 1/2 chi^2 of a fit's residual over t <= horizon. */
+static double cost_until(const ab_fit *fit, double horizon) {
+  ab_fit_summary s;
+  ab_fit_get_summary(fit, &s);
+  const double *t = ab_fit_series(fit, AB_FS_T), *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
+  double cost = 0;
+  for (size_t i = 0; i < ab_fit_n_series(fit) && t[i] <= horizon; i++)
+    if (isfinite(res[i])) cost += 0.5 * (res[i] / s.sigma_psi_rad) * (res[i] / s.sigma_psi_rad);
+  return cost;
+}
+
 /* Fit one candidate: the current model with effect e switched on. */
 static void fit_candidate(const dx_effect *e, const model *current, const dx_mismatch *m,
                           const ab_recording *rec, const dx_options *o, dx_candidate *c, ab_fit **out) {
@@ -95,9 +111,13 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
      * Angles get three starts a third of a turn apart in either case. */
     int angle = 0;
     for (int j = 0; j < n_extra; j++) angle |= strstr(extra[j], "_rad") != NULL;
-    int starts = !e || (e->nested && !angle) ? 1 : angle ? 3 : 2;
+    int starts = !e ? 2 : e->nested && !angle ? 1 : 3;
+    /* A candidate that fits the first window far worse than the current
+     * model does cannot win on the whole recording: stop it there. */
+    ab_fit_options fo = o->fit;
+    fo.abandon_cost = 3 * cost_until(current->fit, CANDIDATE_HORIZON_S) + 50;
     ab_fit *f = NULL;
-    if (fit_with(ctx, d, rec, &o->fit, n, params, 1, starts, &f) != AB_OK)
+    if (fit_with(ctx, d, rec, &fo, n, params, 1, starts, &f) != AB_OK)
       snprintf(c->failure, sizeof c->failure, "%s", ab_ctx_errmsg(ctx));
     else
       *out = f;
@@ -125,15 +145,26 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
 
 /* Added only if BIC falls by more than the threshold, a nested effect's
  * likelihood-ratio test rejects the smaller model, and its magnitude (its
- * first parameter) is more than 3 standard errors from zero: the standard
- * error includes the drive's share, which chi^2 alone does not see, so a
- * candidate cannot enter by fitting the drive's noise. */
+ * first parameter) is more than magnitude_sigmas (5) standard errors from
+ * zero: the standard error includes the drive's share, which chi^2 alone
+ * does not see. The positioning phase is sensitive enough that a sub-micron
+ * eccentricity can absorb the drive's noise at 3 sigma on a clean
+ * recording; 5 sigma keeps such a candidate out. */
 static int significant(const dx_candidate *c, const dx_options *o) {
   if (!c->fitted || !(c->delta_bic < -o->bic_threshold)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
-    if (!(fabs(c->param_value[j]) > 3 * c->param_stderr[j])) return 0;
+    if (!(fabs(c->param_value[j]) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+  }
+  if (strcmp(c->effect, "static_rolling_friction") == 0) {
+    /* its size is the break-away peak mu_s - mu_r, which must be a peak */
+    double mu_r = NAN, mu_s = NAN, se = NAN;
+    for (int j = 0; j < c->n_params; j++) {
+      if (strcmp(c->param_name[j], "friction.mu_r") == 0) mu_r = c->param_value[j];
+      if (strcmp(c->param_name[j], "friction.mu_s") == 0) mu_s = c->param_value[j], se = c->param_stderr[j];
+    }
+    if (!(mu_s - mu_r > o->magnitude_sigmas * se)) return 0;
   }
   return 1;
 }
@@ -195,13 +226,17 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
   r->base = current.stats;
   status = dx_locate(ctx, base, &r->mismatch);
   int used[DX_N_EFFECTS] = {0};
+  /* After the first round only candidates that improved the fit are tried
+   * again: adding one effect does not rescue one that made it worse. */
+  double previous_delta[DX_N_EFFECTS];
+  for (int e = 0; e < DX_N_EFFECTS; e++) previous_delta[e] = -INFINITY;
   dx_mismatch located = r->mismatch;
   while (status == AB_OK && r->n_rounds <= DX_MAX_ADDED) {
     dx_round *round = &r->round[r->n_rounds++];
     round->chosen = -1;
     int idx[DX_N_EFFECTS];
     for (int e = 0; e < DX_N_EFFECTS; e++)
-      if (!used[e] && dx_effects[e].applicable(ab_fit_design(current.fit))) {
+      if (!used[e] && previous_delta[e] < 0 && dx_effects[e].applicable(ab_fit_design(current.fit))) {
         dx_candidate *c = &round->candidate[round->n_candidates];
         c->effect = dx_effects[e].name;
         c->signature = dx_effects[e].signature;
@@ -245,6 +280,9 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
         located = r->mismatch;
       }
     }
+    for (int e = 0; e < DX_N_EFFECTS; e++) previous_delta[e] = INFINITY;
+    for (int i = 0; i < round->n_candidates; i++)
+      if (round->candidate[i].fitted) previous_delta[idx[i]] = round->candidate[i].delta_bic;
     int best = -1;
     for (int i = 0; i < round->n_candidates; i++)
       if (significant(&round->candidate[i], o) &&

@@ -101,7 +101,8 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
     snprintf(cells[i][0], 512, "%s", c->effect);
     snprintf(cells[i][1], 512, "%s", c->signature);
     snprintf(cells[i][2], 512, "%.2f", c->score);
-    snprintf(cells[i][3], 512, c->fitted ? "%+.1f" : "fit failed", c->delta_bic);
+    if (c->fitted) snprintf(cells[i][3], 512, "%+.1f", c->delta_bic);
+    else snprintf(cells[i][3], 512, "%s", strncmp(c->failure, "abandoned", 9) == 0 ? "not competitive" : "fit failed");
     snprintf(cells[i][4], 512, isnan(c->lr_p_value) ? "not nested" : "%.2g", c->lr_p_value);
     cells[i][5][0] = '\0';
     for (int j = 0; j < c->n_params; j++) {
@@ -161,7 +162,7 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
   rp_html_heading(h, 2, "Candidates");
   rp_html_paragraph(h, "Each effect the design leaves off, switched on and fitted together with the base "
                        "parameters. An effect is added when BIC falls by more than 10, the likelihood-"
-                       "ratio test rejects the smaller model (when nested), and its size is more than 3 "
+                       "ratio test rejects the smaller model (when nested), and its size is more than 5 "
                        "standard errors from zero.");
   for (int k = 0; k < r->n_rounds; k++) candidate_table(h, &r->round[k], k);
 

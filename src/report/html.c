@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L /* mkstemp, fsync, fchmod, O_DIRECTORY */
 
 #include "html.h"
+#include "text_buf.h"
 
 #include "core/atomic_file.h"
 
@@ -19,66 +20,20 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-typedef struct {
-  char *s;
-  size_t len, cap;
-  int oom; /* sticky: once set, nothing more is appended */
-} hbuf;
+typedef rp_text hbuf;
 
 struct rp_html {
   char *title;
   hbuf cards, body;
 };
 
-static void put(hbuf *b, const char *s, size_t n) {
-  if (b->oom) return;
-  if (b->len + n + 1 > b->cap) {
-    size_t cap = b->cap ? b->cap : 4096;
-    while (cap < b->len + n + 1) cap *= 2;
-    char *t = realloc(b->s, cap);
-    if (!t) {
-      b->oom = 1;
-      return;
-    }
-    b->s = t;
-    b->cap = cap;
-  }
-  memcpy(b->s + b->len, s, n);
-  b->len += n;
-  b->s[b->len] = '\0';
-}
-
-static void puts_(hbuf *b, const char *s) {
-  if (s) put(b, s, strlen(s));
-}
-
-/* Escaped text; control characters other than tab/newline are dropped
- * because HTML parsers treat them as errors. */
-static void put_esc(hbuf *b, const char *s) {
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '&')
-      put(b, "&amp;", 5);
-    else if (c == '<')
-      put(b, "&lt;", 4);
-    else if (c == '>')
-      put(b, "&gt;", 4);
-    else if (c == '"')
-      put(b, "&quot;", 6);
-    else if (c == '\'')
-      put(b, "&#39;", 5);
-    else if (c >= 0x20 || c == '\t' || c == '\n')
-      put(b, s, 1);
-  }
-}
-
 /* Appends the scratch buffer to dst, or reports failure leaving dst as is. */
 static int commit(hbuf *dst, hbuf *tmp) {
   int ok = !tmp->oom;
   if (ok && tmp->len) {
-    put(dst, tmp->s, tmp->len);
+    rp_text_put(dst, tmp->s, tmp->len);
     ok = !dst->oom;
-    if (!ok) dst->oom = 0; /* put() appends nothing when it fails */
+    if (!ok) dst->oom = 0; /* rp_text_put() appends nothing when it fails */
   }
   free(tmp->s);
   return ok ? 0 : -1;
@@ -108,32 +63,32 @@ int rp_html_heading(rp_html *h, int level, const char *text) {
   char tag[8];
   snprintf(tag, sizeof tag, "h%d>", level);
   hbuf t = {0};
-  put(&t, "<", 1), puts_(&t, tag), put_esc(&t, text), put(&t, "</", 2), puts_(&t, tag),
-      put(&t, "\n", 1);
+  rp_text_put(&t, "<", 1), rp_text_puts(&t, tag), rp_text_put_escaped(&t, text), rp_text_put(&t, "</", 2), rp_text_puts(&t, tag),
+      rp_text_put(&t, "\n", 1);
   return commit(&h->body, &t);
 }
 
 int rp_html_paragraph(rp_html *h, const char *text) {
   if (!h || !text) return -1;
   hbuf t = {0};
-  puts_(&t, "<p>"), put_esc(&t, text), puts_(&t, "</p>\n");
+  rp_text_puts(&t, "<p>"), rp_text_put_escaped(&t, text), rp_text_puts(&t, "</p>\n");
   return commit(&h->body, &t);
 }
 
 int rp_html_raw(rp_html *h, const char *html) {
   if (!h || !html) return -1;
   hbuf t = {0};
-  puts_(&t, html), put(&t, "\n", 1);
+  rp_text_puts(&t, html), rp_text_put(&t, "\n", 1);
   return commit(&h->body, &t);
 }
 
 int rp_html_svg(rp_html *h, const char *svg, const char *caption) {
   if (!h || !svg) return -1;
   hbuf t = {0};
-  puts_(&t, "<figure>\n"), puts_(&t, svg), put(&t, "\n", 1);
+  rp_text_puts(&t, "<figure>\n"), rp_text_puts(&t, svg), rp_text_put(&t, "\n", 1);
   if (caption && *caption)
-    puts_(&t, "<figcaption>"), put_esc(&t, caption), puts_(&t, "</figcaption>\n");
-  puts_(&t, "</figure>\n");
+    rp_text_puts(&t, "<figcaption>"), rp_text_put_escaped(&t, caption), rp_text_puts(&t, "</figcaption>\n");
+  rp_text_puts(&t, "</figure>\n");
   return commit(&h->body, &t);
 }
 
@@ -170,25 +125,25 @@ int rp_html_table(rp_html *h, const char *caption, int ncols, const char *const 
     num[c] = (char)(any && all);
   }
   hbuf t = {0};
-  puts_(&t, "<div class=\"tbl\"><table>\n");
-  if (caption && *caption) puts_(&t, "<caption>"), put_esc(&t, caption), puts_(&t, "</caption>\n");
+  rp_text_puts(&t, "<div class=\"tbl\"><table>\n");
+  if (caption && *caption) rp_text_puts(&t, "<caption>"), rp_text_put_escaped(&t, caption), rp_text_puts(&t, "</caption>\n");
   if (header) {
-    puts_(&t, "<thead><tr>");
+    rp_text_puts(&t, "<thead><tr>");
     for (int c = 0; c < ncols; c++)
-      puts_(&t, num[c] ? "<th class=\"num\">" : "<th>"), put_esc(&t, header[c]), puts_(&t, "</th>");
-    puts_(&t, "</tr></thead>\n");
+      rp_text_puts(&t, num[c] ? "<th class=\"num\">" : "<th>"), rp_text_put_escaped(&t, header[c]), rp_text_puts(&t, "</th>");
+    rp_text_puts(&t, "</tr></thead>\n");
   }
-  puts_(&t, "<tbody>\n");
+  rp_text_puts(&t, "<tbody>\n");
   for (int r = 0; r < nrows; r++) {
-    puts_(&t, "<tr>");
+    rp_text_puts(&t, "<tr>");
     for (int c = 0; c < ncols; c++) {
-      puts_(&t, num[c] ? "<td class=\"num\">" : "<td>");
-      put_esc(&t, cells[(size_t)r * (size_t)ncols + (size_t)c]);
-      puts_(&t, "</td>");
+      rp_text_puts(&t, num[c] ? "<td class=\"num\">" : "<td>");
+      rp_text_put_escaped(&t, cells[(size_t)r * (size_t)ncols + (size_t)c]);
+      rp_text_puts(&t, "</td>");
     }
-    puts_(&t, "</tr>\n");
+    rp_text_puts(&t, "</tr>\n");
   }
-  puts_(&t, "</tbody></table></div>\n");
+  rp_text_puts(&t, "</tbody></table></div>\n");
   free(num);
   return commit(&h->body, &t);
 }
@@ -196,8 +151,8 @@ int rp_html_table(rp_html *h, const char *caption, int ncols, const char *const 
 int rp_html_keyvalue(rp_html *h, const char *key, const char *value) {
   if (!h || !key) return -1;
   hbuf t = {0};
-  puts_(&t, "<div class=\"card\"><div class=\"k\">"), put_esc(&t, key);
-  puts_(&t, "</div><div class=\"v\">"), put_esc(&t, value), puts_(&t, "</div></div>\n");
+  rp_text_puts(&t, "<div class=\"card\"><div class=\"k\">"), rp_text_put_escaped(&t, key);
+  rp_text_puts(&t, "</div><div class=\"v\">"), rp_text_put_escaped(&t, value), rp_text_puts(&t, "</div></div>\n");
   return commit(&h->cards, &t);
 }
 
@@ -236,19 +191,19 @@ static const char CSS[] =
 char *rp_html_string(const rp_html *h) {
   if (!h) return NULL;
   hbuf t = {0};
-  puts_(&t,
+  rp_text_puts(&t,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
         "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
         "style-src 'unsafe-inline'; img-src data:\">\n<title>");
-  put_esc(&t, h->title);
-  puts_(&t, "</title>\n<style>\n"), puts_(&t, CSS),
-      puts_(&t, "</style>\n</head>\n<body>\n<main>\n");
-  puts_(&t, "<header><h1>"), put_esc(&t, h->title), puts_(&t, "</h1></header>\n");
+  rp_text_put_escaped(&t, h->title);
+  rp_text_puts(&t, "</title>\n<style>\n"), rp_text_puts(&t, CSS),
+      rp_text_puts(&t, "</style>\n</head>\n<body>\n<main>\n");
+  rp_text_puts(&t, "<header><h1>"), rp_text_put_escaped(&t, h->title), rp_text_puts(&t, "</h1></header>\n");
   if (h->cards.len)
-    puts_(&t, "<section class=\"cards\">\n"), puts_(&t, h->cards.s), puts_(&t, "</section>\n");
-  if (h->body.len) puts_(&t, h->body.s);
-  puts_(&t, "<footer>Generated by autobal.</footer>\n</main>\n</body>\n</html>\n");
+    rp_text_puts(&t, "<section class=\"cards\">\n"), rp_text_puts(&t, h->cards.s), rp_text_puts(&t, "</section>\n");
+  if (h->body.len) rp_text_puts(&t, h->body.s);
+  rp_text_puts(&t, "<footer>Generated by autobal.</footer>\n</main>\n</body>\n</html>\n");
   if (t.oom) {
     free(t.s);
     return NULL;

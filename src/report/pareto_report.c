@@ -591,7 +591,7 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
   page pg = {rp_html_create(title), 0};
   if (!pg.h) return ab_fail(ctx, AB_ERR_NOMEM, "fluid design report");
   int status = AB_OK;
-  char buf[1024], v[256];
+  char buf[1600], v[256];
 
   /* summary cards */
   chk(&pg, rp_html_keyvalue(pg.h, "design", design_path));

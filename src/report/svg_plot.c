@@ -13,6 +13,7 @@
  * definitions.  Pixel units are CSS px; y grows downwards.
  */
 #include "svg_plot.h"
+#include "text_buf.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -36,47 +37,7 @@ static const char *const PALETTE[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7"
 
 /* ---------------------------------------------------------------- output */
 
-typedef struct {
-  char *s;
-  size_t len, cap;
-  int oom; /* sticky: once set, nothing more is appended */
-} sbuf;
-
-static void put(sbuf *b, const char *s, size_t n) {
-  if (b->oom) return;
-  if (b->len + n + 1 > b->cap) {
-    size_t cap = b->cap ? b->cap : 8192;
-    while (cap < b->len + n + 1) cap *= 2;
-    char *t = realloc(b->s, cap);
-    if (!t) {
-      b->oom = 1;
-      return;
-    }
-    b->s = t;
-    b->cap = cap;
-  }
-  memcpy(b->s + b->len, s, n);
-  b->len += n;
-  b->s[b->len] = '\0';
-}
-
-static void put_esc(sbuf *b, const char *s) {
-  for (; s && *s; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c == '&')
-      put(b, "&amp;", 5);
-    else if (c == '<')
-      put(b, "&lt;", 4);
-    else if (c == '>')
-      put(b, "&gt;", 4);
-    else if (c == '"')
-      put(b, "&quot;", 6);
-    else if (c == '\'')
-      put(b, "&#39;", 5);
-    else if (c >= 0x20 || c == '\t' || c == '\n')
-      put(b, s, 1); /* XML bans other controls */
-  }
-}
+typedef rp_text sbuf;
 
 /* Pixel value with at most one decimal, written without printf's locale. */
 static void put_px(sbuf *b, double v) {
@@ -88,7 +49,7 @@ static void put_px(sbuf *b, double v) {
   if (t < 0) t = -t;
   int k = snprintf(o, sizeof o, "%s%lld", sign, t / 10);
   if (t % 10) k += snprintf(o + k, sizeof o - (size_t)k, ".%lld", t % 10);
-  put(b, o, (size_t)k);
+  rp_text_put(b, o, (size_t)k);
 }
 
 /* Mini printf: %d int, %f pixel double, %s raw text, %e escaped text. */
@@ -98,26 +59,26 @@ static void out(sbuf *b, const char *fmt, ...) {
   while (*fmt) {
     const char *q = strchr(fmt, '%');
     if (!q) q = fmt + strlen(fmt);
-    put(b, fmt, (size_t)(q - fmt));
+    rp_text_put(b, fmt, (size_t)(q - fmt));
     if (!*q || !q[1]) break;
     char o[24];
     switch (q[1]) {
       case 'd':
-        put(b, o, (size_t)snprintf(o, sizeof o, "%d", va_arg(ap, int)));
+        rp_text_put(b, o, (size_t)snprintf(o, sizeof o, "%d", va_arg(ap, int)));
         break;
       case 'f':
         put_px(b, va_arg(ap, double));
         break;
       case 's': {
         const char *s = va_arg(ap, const char *);
-        if (s) put(b, s, strlen(s));
+        if (s) rp_text_put(b, s, strlen(s));
         break;
       }
       case 'e':
-        put_esc(b, va_arg(ap, const char *));
+        rp_text_put_escaped(b, va_arg(ap, const char *));
         break;
       default:
-        put(b, q + 1, 1);
+        rp_text_put(b, q + 1, 1);
         break;
     }
     fmt = q + 2;
@@ -729,10 +690,10 @@ static void layout_plot(const rp_plot *p, layout *g, double W, const axis *xs, i
 static void put_label(sbuf *b, const char *lab) {
   const char *c = strchr(lab, '^');
   if (!c) {
-    put_esc(b, lab);
+    rp_text_put_escaped(b, lab);
     return;
   }
-  put(b, lab, (size_t)(c - lab));
+  rp_text_put(b, lab, (size_t)(c - lab));
   out(b, "<tspan dy=\"-0.45em\" font-size=\"0.78em\">%e</tspan>", c + 1);
 }
 
@@ -1025,7 +986,7 @@ static void svg_open(sbuf *b, double W, double H, const char *title) {
 }
 
 static char *svg_close(sbuf *b) {
-  put(b, "</svg>", 6);
+  rp_text_put(b, "</svg>", 6);
   if (b->oom) {
     free(b->s);
     return NULL;
