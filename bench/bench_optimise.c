@@ -47,8 +47,8 @@ int main(int argc, char **argv) {
          100 * cpu / (s.wall_time_s * threads), threads);
   printf("plan: %d x %d grid, %d epsilon problems of %d DIRECT-L + %d COBYLA evaluations\n",
          s.plan.n_rho, s.plan.n_nu, s.plan.n_eps, s.plan.global_evals, s.plan.local_evals);
-  printf("front: %zu points, hypervolume %.5g m s (%.4f of the reference box), %ld failed runs\n",
-         s.n_front, s.hypervolume_m_s, s.hypervolume_normalised, s.failed);
+  printf("front: %zu point%s, hypervolume %.5g m s (%.4f of the reference box), %ld failed runs\n",
+         s.n_front, s.n_front == 1 ? "" : "s", s.hypervolume_m_s, s.hypervolume_normalised, s.failed);
   if (s.knee >= 0) {
     const dsg_point *k = &s.archive[s.front[s.knee]];
     printf("knee: %.1f kg/m^3, %.4g mm^2/s: peak %.4g mm, delay %.4g s\n", k->density_kg_m3,

@@ -14,9 +14,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 jobs=$(nproc)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAUTOBAL_MPI=ON >/dev/null
 cmake --build build -j"$jobs"
 if [[ ${1:-} == --sanitize ]]; then
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DAUTOBAL_SANITIZE=ON >/dev/null
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DAUTOBAL_SANITIZE=ON -DAUTOBAL_MPI=ON >/dev/null
   cmake --build build-asan -j"$jobs"
 fi

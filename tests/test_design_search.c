@@ -350,7 +350,8 @@ static double ranks_corr(const double *x, const double *y, size_t n) {
 
 /* Over the silicone oils 0.65 .. 1000 mm^2/s on the reference rig:
  *  - more drag makes the ball follow sooner: the slip behind the rotor
- *    before the peak falls strictly with viscosity (every acceleration);
+ *    when the rotor passes the critical speed falls strictly with viscosity
+ *    (at 2 and 6 rad/s^2);
  *  - it synchronises sooner: Delta t falls with viscosity (rank correlation
  *    below -0.8; not strictly: J2 is a last-crossing time, and 1.5 cSt at
  *    6 rad/s^2 crosses into the band just at nominal speed);

@@ -66,8 +66,8 @@ static void print_summary(const char *path, const dsg_study *s, const dsg_catalo
   for (int i = 0; i < s->n; i++) {
     const dsg_study_front *f = &s->front[i];
     const dsg_search *r = &f->search;
-    printf("\na = %g rad/s^2: front of %zu fluids, hypervolume %.4g m s (%.3f of the reference box)\n",
-           r->accel_rad_s2, r->n_front, r->hypervolume_m_s, r->hypervolume_normalised);
+    printf("\na = %g rad/s^2: front of %zu fluid%s, hypervolume %.4g m s (%.3f of the reference box)\n",
+           r->accel_rad_s2, r->n_front, r->n_front == 1 ? "" : "s", r->hypervolume_m_s, r->hypervolume_normalised);
     if (r->knee >= 0) {
       const dsg_point *k = &r->archive[r->front[r->knee]];
       printf("  knee: density %.0f kg/m^3, viscosity %.3g mm^2/s: peak %.3g mm, delay %.3g s\n",

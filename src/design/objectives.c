@@ -51,6 +51,7 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
   if (!(accel > 0) || !isfinite(accel))
     return ab_fail(ctx, AB_ERR_ARG, "fluid design: acceleration %g rad/s^2 is not positive", accel);
   pb->accel_rad_s2 = accel;
+  pb->design_accel_rad_s2 = accel0;
   pb->rho_ref = v[AB_KEY_FLUID_DENSITY];
   pb->nu_ref = v[AB_KEY_FLUID_VISCOSITY];
   pb->beta_ref = v[AB_KEY_FLUID_BETA];

@@ -21,6 +21,7 @@
 typedef struct dsg_problem {
   ab_design *base;        /* owned: the design with the acceleration and end time applied */
   double accel_rad_s2;    /* run-up acceleration of this problem */
+  double design_accel_rad_s2; /* the design file's own drive.accel_rad_s2 */
   double hold_s;          /* time at nominal speed after the ramp (kept from the design), s */
   double rho_ref, nu_ref; /* reference fluid: kg/m^3, mm^2/s */
   double beta_ref;        /* its beta_fl, N m s/rad */

@@ -602,25 +602,61 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
   chk(&pg, rp_html_keyvalue(pg.h, "run-up accelerations", buf));
   snprintf(buf, sizeof buf, "%ld in %.1f s", s->evaluations, s->wall_time_s);
   chk(&pg, rp_html_keyvalue(pg.h, "simulations", buf));
-  for (int i = 0; i < s->n; i++) {
-    const dsg_search *r = &s->front[i].search;
+  /* the recommendation at the design's own acceleration (else the first) */
+  int home = 0;
+  for (int i = 0; i < s->n; i++)
+    if (s->front[i].search.accel_rad_s2 == pb0->design_accel_rad_s2) home = i;
+  const dsg_search *hr = &s->front[home].search;
+  if (hr->knee >= 0) {
+    const dsg_point *q = &hr->archive[hr->front[hr->knee]];
     char key[96];
-    snprintf(key, sizeof key, "knee at %g rad/s\xc2\xb2", r->accel_rad_s2);
-    if (r->knee >= 0) {
-      const dsg_point *q = &r->archive[r->front[r->knee]];
-      snprintf(buf, sizeof buf, "%.3g mm\xc2\xb2/s, %.0f kg/m\xc2\xb3", q->viscosity_mm2_s, q->density_kg_m3);
-    } else {
-      snprintf(buf, sizeof buf, "none feasible");
-    }
+    snprintf(key, sizeof key, "knee at %g rad/s\xc2\xb2", hr->accel_rad_s2);
+    snprintf(buf, sizeof buf, "%.3g mm\xc2\xb2/s, %.0f kg/m\xc2\xb3", q->viscosity_mm2_s, q->density_kg_m3);
     chk(&pg, rp_html_keyvalue(pg.h, key, buf));
   }
-
   chk(&pg, rp_html_paragraph(pg.h,
       "The fluid sets how fast the ball follows the rotor. J1 is the peak whirl amplitude of the "
       "rotor until it reaches nominal speed (passing the critical speed), J2 the synchronisation "
       "delay \xce\x94t: how long after reaching nominal speed the ball last leaves the 1 % band "
       "around it. Both are minimised. Each front holds the fluids no other evaluated fluid beats "
       "in both; the knee is the recommended compromise."));
+
+  /* at a glance: one row per acceleration */
+  {
+    static const char *const header[] = {"a [rad/s\xc2\xb2]", "front points", "knee \xcf\x81 [kg/m\xc2\xb3]",
+                                         "knee \xce\xbd [mm\xc2\xb2/s]", "J1 [mm]",
+                                         "J1 at 0.9\xce\xbd / 1.1\xce\xbd [mm]", "J2 [s]",
+                                         "hypervolume", "catalogue", "catalogue's knee"};
+    table t = {.ncols = 10};
+    for (int i = 0; i < s->n; i++) {
+      const dsg_study_front *f = &s->front[i];
+      const dsg_search *r = &f->search;
+      cell(&t, "%g", r->accel_rad_s2);
+      cell(&t, "%zu", r->n_front);
+      if (r->knee >= 0) {
+        const dsg_point *k = &r->archive[r->front[r->knee]];
+        cell(&t, "%.0f", k->density_kg_m3);
+        cell(&t, "%.3g", k->viscosity_mm2_s);
+        cell(&t, "%.3f", 1e3 * k->peak_amplitude_m);
+        cell(&t, "%.3f / %.3f", 1e3 * f->knee_lo.peak_amplitude_m, 1e3 * f->knee_hi.peak_amplitude_m);
+        cell(&t, "%.3f", k->sync_delay_s);
+      } else {
+        for (int c = 0; c < 5; c++) cell(&t, "-");
+      }
+      cell(&t, "%.3f", r->hypervolume_normalised);
+      if (f->have_sweep) {
+        int ck = dsg_knee(f->sweep.points, f->sweep.front, f->sweep.n_front, NULL, NULL);
+        cell(&t, "%.3f", f->sweep.hypervolume_normalised);
+        cell(&t, "%s", ck >= 0 ? cat->fluid[f->sweep.front[ck]].name : "-");
+      } else {
+        cell(&t, "-"), cell(&t, "-");
+      }
+    }
+    table_emit(&pg, &t,
+               "At a glance: the knee of each front, its peak if the viscosity is 10 % off, and the "
+               "hypervolumes (fraction of the reference box) of the front and of the catalogue alone",
+               header);
+  }
 
   chk(&pg, rp_html_heading(pg.h, 2, "Trade-off fronts"));
   figure(&pg, fronts_plot(s),

@@ -1,11 +1,13 @@
 /* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver,
- * output on the requested grid, root finding for the synchronisation
- * delay, and optional forward sensitivities by CVODES's difference quotients.
+ * output on the requested grid, and optional forward sensitivities by
+ * CVODES's difference quotients.
  *
  * The run is split at the time the rotor reaches nominal speed (a kink in
- * the ramp; a tstop keeps BDF from stepping across it), and only then are
- * the root functions |omega_b - Omega_n| = 1 % Omega_n switched on, so every
- * root found is a band crossing after nominal speed: the last one is Delta t.
+ * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
+ * delay is read from the samples (metrics.c): CVODES's root finding did the
+ * same more exactly, but refused runs whose ball speed sat on the band edge
+ * at the restart ("root found at and very near t"), about 0.5 % of a design
+ * search at 10 rad/s^2.
  */
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -20,7 +22,6 @@
 #include "core/ctx.h"
 #include "sim_impl.h"
 
-#define SYNC_BAND 0.01 /* MODEL.md §5: 1 % of nominal speed */
 
 typedef struct run {
   ab_sim *sim;
@@ -43,16 +44,6 @@ static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data) {
   int status = mdl_rhs(&sim->params, &sim->drive, t, N_VGetArrayPointer(y),
                        N_VGetArrayPointer(ydot), NULL);
   return status; /* 1 (singular mass matrix) is recoverable */
-}
-
-static int sync_roots(realtype t, N_Vector y, realtype *g, void *user_data) {
-  (void)t;
-  run_t *run = user_data;
-  double omega_n = run->sim->params.nominal;
-  double omega_b = N_VGetArrayPointer(y)[mdl_ball_speed_index(0)];
-  g[0] = omega_b - (1.0 + SYNC_BAND) * omega_n;
-  g[1] = omega_b - (1.0 - SYNC_BAND) * omega_n;
-  return 0;
 }
 
 static void error_handler(int code, const char *module, const char *function, char *msg,
@@ -215,22 +206,13 @@ static double nominal_time(const ab_sim *sim) {
   return t_end;
 }
 
-static int advance(run_t *run, double t_out, double t_nominal, int *roots_on, double *last_crossing) {
+static int advance(run_t *run, double t_out) {
   ab_sim *sim = run->sim;
   double t = 0;
   for (;;) {
     int flag = CVode(run->cvode, t_out, run->y, &t, CV_NORMAL);
     if (flag == CV_SUCCESS) return AB_OK;
-    if (flag == CV_ROOT_RETURN) {
-      *last_crossing = t;
-      continue;
-    }
-    if (flag == CV_TSTOP_RETURN) {
-      if (!*roots_on && t >= t_nominal) {
-        flag = CVodeRootInit(run->cvode, 2, sync_roots);
-        if (flag != CV_SUCCESS) return cv_fail(run, flag, "CVodeRootInit", t);
-        *roots_on = 1;
-      }
+    if (flag == CV_TSTOP_RETURN) { /* past the ramp's kink: no more stops */
       CVodeSetStopTime(run->cvode, sim->t_out[sim->n_out - 1] + 1.0);
       if (t >= t_out) return AB_OK;
       continue;
@@ -255,19 +237,13 @@ int sim_integrate(ab_sim *sim) {
   run_t run = {.sim = sim};
   int status = setup(&run);
   double t_nominal = nominal_time(sim);
-  double last_crossing = NAN;
-  int roots_on = 0;
   if (status == AB_OK) {
     if (t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1])
       CVodeSetStopTime(run.cvode, t_nominal);
-    else if (t_nominal <= sim->t_out[0]) {
-      CVodeRootInit(run.cvode, 2, sync_roots);
-      roots_on = 1;
-    }
     status = store_sample(&run, 0, sim->t_out[0]);
   }
   for (size_t i = 1; status == AB_OK && i < sim->n_out; i++) {
-    status = advance(&run, sim->t_out[i], t_nominal, &roots_on, &last_crossing);
+    status = advance(&run, sim->t_out[i]);
     if (status == AB_OK) {
       if (sim->n_sens > 0) {
         double t;
@@ -284,7 +260,7 @@ int sim_integrate(ab_sim *sim) {
   destroy_run(&run);
   if (status != AB_OK) return status;
   clock_gettime(CLOCK_MONOTONIC, &t1);
-  sim_compute_metrics(sim, t_nominal, last_crossing);
+  sim_compute_metrics(sim, t_nominal);
   sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   return AB_OK;
 }

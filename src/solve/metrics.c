@@ -16,7 +16,25 @@ static double positioning_error(const ab_sim *sim, size_t last) {
   return remainder(atan2(sy, sx) - M_PI, 2.0 * M_PI);
 }
 
-void sim_compute_metrics(ab_sim *sim, double t_nominal, double last_crossing) {
+#define SYNC_BAND 0.01 /* MODEL.md §5: 1 % of nominal speed */
+
+/* The last time after t_nominal the ball speed is outside the band: the
+ * last sample outside, interpolated linearly to the band edge toward the
+ * next sample (inside). NAN if it never leaves the band after t_nominal. */
+static double last_crossing(const double *t, const double *speed, size_t n, double t_nominal,
+                            double omega_n) {
+  double band = SYNC_BAND * omega_n;
+  size_t last_out = n;
+  for (size_t i = 0; i < n; i++)
+    if (t[i] >= t_nominal - 1e-12 && fabs(speed[i] - omega_n) > band) last_out = i;
+  if (last_out == n) return NAN;
+  if (last_out + 1 >= n) return t[n - 1];
+  double a = fabs(speed[last_out] - omega_n) - band, b = fabs(speed[last_out + 1] - omega_n) - band;
+  double w = a / (a - b); /* a > 0 >= b */
+  return t[last_out] + w * (t[last_out + 1] - t[last_out]);
+}
+
+void sim_compute_metrics(ab_sim *sim, double t_nominal) {
   ab_metrics *m = &sim->metrics;
   size_t n = sim->n_out, last = n - 1;
   const double *t = sim->col[AB_COL_T], *amp = sim->col[AB_COL_AMPLITUDE];
@@ -33,10 +51,11 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal, double last_crossing) {
   }
   /* Delta t: the last band crossing after nominal speed. Outside the band
    * at the end means never synchronised: report the whole remaining time. */
-  m->synchronised = fabs(speed[last] - omega_n) <= 0.01 * omega_n;
+  m->synchronised = fabs(speed[last] - omega_n) <= SYNC_BAND * omega_n;
+  double crossing = last_crossing(t, speed, n, t_nominal, omega_n);
   if (!m->synchronised || t_nominal >= t_end) m->sync_delay_s = t_end - t_nominal;
-  else if (isnan(last_crossing)) m->sync_delay_s = 0;
-  else m->sync_delay_s = last_crossing - t_nominal;
+  else if (isnan(crossing)) m->sync_delay_s = 0;
+  else m->sync_delay_s = crossing - t_nominal;
   if (m->sync_delay_s < 0) m->sync_delay_s = 0;
   m->positioning_error_rad = positioning_error(sim, last);
   m->v_eps_m_s = sim->params.v_eps;

@@ -50,8 +50,8 @@ struct ab_sim {
 int sim_refresh_params(ab_sim *sim, char *err, size_t errlen);
 /* Integrate over the output grid, filling the result arrays. */
 int sim_integrate(ab_sim *sim);
-/* Fill metrics from the result arrays and the recorded last sync crossing. */
-void sim_compute_metrics(ab_sim *sim, double t_nominal, double last_crossing);
+/* Fill metrics from the result arrays. */
+void sim_compute_metrics(ab_sim *sim, double t_nominal);
 /* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef);
