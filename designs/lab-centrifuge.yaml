@@ -70,4 +70,4 @@ solver:
   atol_m: 1e-9
   atol_rad: 1e-6
   output_dt_s: 0.01
-  max_steps: 200000
+  max_steps: 100000

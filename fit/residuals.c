@@ -27,6 +27,8 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double 
   if (!e->ctx) return AB_ERR_NOMEM;
   int status = ab_design_copy(e->ctx, d, &e->work);
   if (status == AB_OK) status = ab_sim_create(e->ctx, e->work, &e->sim);
+  /* a Jacobian needs a few per cent, not the state's accuracy: half the cost */
+  if (status == AB_OK) status = ab_sim_set_sensitivity_error_control(e->sim, 0);
   if (status == AB_OK)
     status = ab_sim_set_drive_samples(e->sim, data->n, data->t, data->rotor_angle, knot_dt);
   return status;

@@ -147,6 +147,11 @@ int ab_sim_metrics(const ab_sim *sim, ab_metrics *m);
  * respect to named numeric design keys; run with ab_sim_run afterwards.
  * nparams = 0 switches them off. */
 int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys);
+/* With error control on (the default) the sensitivities pass CVODES's error
+ * test like the state and agree with central differences to ~5e-5; off,
+ * a run costs half as much and they are good to a few per cent, enough
+ * for a Levenberg-Marquardt Jacobian (the fits use it off). */
+int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on);
 /* d psi(t_i) / d p_j at sample i, as n_samples x nparams, row-major. */
 const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);

@@ -1,6 +1,10 @@
 /* test_sensitivity.c -- CVODES forward sensitivities of psi and the ball
  * speed agree with central differences of whole runs to 1e-4 (relative to
- * the largest sensitivity), for beta_fl, mu and a geometric key. */
+ * the largest sensitivity), for beta_fl, mu and a geometric key, with the
+ * sensitivities under error control; without it (as the fits run them, at
+ * half the cost) to 5e-2: a Jacobian column a few per cent off moves a
+ * standard error by as much and the fitted value not at all (the fit's
+ * fixed point is where the residual, not the Jacobian, is balanced). */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -19,8 +23,7 @@ static void run_psi(ab_ctx *ctx, ab_design *d, double *psi, double *speed, size_
   ab_sim_destroy(sim);
 }
 
-static void test_sensitivities_match_differences(void **state) {
-  (void)state;
+static void check_sensitivities(int error_control, double tolerance) {
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = load_reference(ctx);
   set_number(ctx, d, "drive.end_s", 12);
@@ -28,10 +31,12 @@ static void test_sensitivities_match_differences(void **state) {
   set_number(ctx, d, "solver.atol_rad", 1e-9);
   set_number(ctx, d, "solver.atol_m", 1e-12);
   set_number(ctx, d, "solver.output_dt_s", 0.1);
+  set_number(ctx, d, "solver.max_steps", 1e6); /* rtol 1e-8 takes more steps */
   const char *keys[] = {"fluid.beta_fl", "friction.mu", "ball.track_radius_mm"};
   ab_sim *sim = NULL;
   assert_int_equal(ab_sim_create(ctx, d, &sim), AB_OK);
   assert_int_equal(ab_sim_set_sensitivity(sim, 3, keys), AB_OK);
+  assert_int_equal(ab_sim_set_sensitivity_error_control(sim, error_control), AB_OK);
   if (ab_sim_run(sim) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
   size_t n = ab_sim_n_samples(sim);
   const double *sp = ab_sim_sens_psi(sim), *sv = ab_sim_sens_ball_speed(sim);
@@ -55,10 +60,10 @@ static void test_sensitivities_match_differences(void **state) {
       worst_v = fmax(worst_v, fabs(sv[i * 3 + j] - fdv));
       scale_v = fmax(scale_v, fabs(fdv));
     }
-    printf("%s: max |dpsi/dp| %.4g, CVODES vs central difference %.2e relative; speed %.2e\n",
-           keys[j], scale, worst / scale, worst_v / scale_v);
-    assert_true(worst / scale < 1e-4);
-    assert_true(worst_v / scale_v < 1e-4);
+    printf("error control %s: %s: max |dpsi/dp| %.4g, CVODES vs central difference %.2e relative; speed %.2e\n",
+           error_control ? "on" : "off", keys[j], scale, worst / scale, worst_v / scale_v);
+    assert_true(worst / scale < tolerance);
+    assert_true(worst_v / scale_v < tolerance);
   }
   free(plus);
   ab_sim_destroy(sim);
@@ -66,7 +71,18 @@ static void test_sensitivities_match_differences(void **state) {
   ab_ctx_destroy(ctx);
 }
 
+static void test_sensitivities_match_differences(void **state) {
+  (void)state;
+  check_sensitivities(1, 1e-4);
+}
+
+static void test_fit_sensitivities_good_enough(void **state) {
+  (void)state;
+  check_sensitivities(0, 5e-2);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_sensitivities_match_differences)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_sensitivities_match_differences),
+                                     cmocka_unit_test(test_fit_sensitivities_good_enough)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

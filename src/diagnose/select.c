@@ -48,8 +48,9 @@ static int fit_with(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, co
      * phase on, so the window then grows in steps */
     o.first_horizon_s = CANDIDATE_HORIZON_S;
     o.horizon_growth = 1.5;
-    o.max_iterations = 15; /* a wrong candidate is not worth a long search */
-    o.drive_bootstrap = 12;
+    o.max_iterations = 12; /* a wrong candidate is not worth a long search */
+    o.beam = 1;            /* its starts differ in the new effect; the best one goes on */
+    o.drive_bootstrap = 12; /* the chosen effect's errors, not a paper's */
     o.progress = NULL;
   }
   o.n_params = n;
@@ -111,7 +112,7 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
      * Angles get three starts a third of a turn apart in either case. */
     int angle = 0;
     for (int j = 0; j < n_extra; j++) angle |= strstr(extra[j], "_rad") != NULL;
-    int starts = !e ? 2 : e->nested && !angle ? 1 : 3;
+    int starts = !e || (e->nested && !angle) ? 1 : 3;
     /* A candidate that fits the first window far worse than the current
      * model does cannot win on the whole recording: stop it there. */
     ab_fit_options fo = o->fit;

@@ -143,7 +143,7 @@ static int setup(run_t *run) {
     flag = CVodeSensInit1(run->cvode, sim->n_sens, CV_STAGGERED, NULL, run->yS);
     if (flag == CV_SUCCESS) flag = CVodeSetSensParams(run->cvode, sim->value, run->pbar, run->plist);
     if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(run->cvode);
-    if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(run->cvode, SUNTRUE);
+    if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(run->cvode, sim->sens_error_control ? SUNTRUE : SUNFALSE);
     /* one-sided quotients: half the right-hand sides of centred ones, and
      * still far more accurate than the 1e-4 a fit's Jacobian needs */
     if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(run->cvode, CV_FORWARD, 0.0);
@@ -210,6 +210,16 @@ static int advance(run_t *run, double t_out) {
   ab_sim *sim = run->sim;
   double t = 0;
   for (;;) {
+    /* solver.max_steps bounds the whole run, not one output interval: a
+     * fit or a search must not sit for minutes on one stiff trial point */
+    long used = 0;
+    CVodeGetNumSteps(run->cvode, &used);
+    long budget = (long)sim->value[AB_KEY_SOLVER_MAX_STEPS] - used;
+    if (budget <= 0) CVodeGetCurrentTime(run->cvode, &t);
+    if (budget <= 0)
+      return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
+                     sim->design_path, sim->value[AB_KEY_SOLVER_MAX_STEPS], t);
+    CVodeSetMaxNumSteps(run->cvode, budget);
     int flag = CVode(run->cvode, t_out, run->y, &t, CV_NORMAL);
     if (flag == CV_SUCCESS) return AB_OK;
     if (flag == CV_TSTOP_RETURN) { /* past the ramp's kink: no more stops */

@@ -90,6 +90,7 @@ int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out) {
   sim->ctx = ctx;
   sim->design_path = strdup(d->path ? d->path : "(design)");
   sim->drive.kind = MDL_DRIVE_RAMP;
+  sim->sens_error_control = 1;
   sim->value[AB_KEY_DRAG_LAW] = -1; /* nothing loaded yet */
   int status = sim->design_path ? ab_sim_update(sim, d) : AB_ERR_NOMEM;
   if (status != AB_OK) {
@@ -153,6 +154,12 @@ int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys) {
     sim->sens_key[j] = id;
   }
   sim->n_sens = nparams;
+  return AB_OK;
+}
+
+int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on) {
+  if (!sim) return AB_ERR_ARG;
+  sim->sens_error_control = on != 0;
   return AB_OK;
 }
 
