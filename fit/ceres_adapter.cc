@@ -6,10 +6,12 @@
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
+#include <glog/logging.h>
 
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <mutex>
 #include <vector>
 
 namespace {
@@ -42,6 +44,15 @@ void copy_message(fit_outcome *out, const std::string &text) {
   std::snprintf(out->message, sizeof out->message, "%s", text.c_str());
 }
 
+// Ceres reports some failures through glog (LOG(ERROR)) even with
+// logging_type SILENT, and the library must not print: every failure reaches
+// the caller through the outcome's message instead. glog's threshold is
+// process-wide, so it is raised once, to FATAL only.
+void silence_glog() {
+  static std::once_flag once;
+  std::call_once(once, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+}
+
 }  // namespace
 
 extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out) {
@@ -52,6 +63,7 @@ extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out
                   FIT_MAX_PARAMS, p->n_params, p->n_residuals);
     return -1;
   }
+  silence_glog();
   try {
     ceres::Problem::Options problem_options;
     ceres::Problem problem(problem_options);

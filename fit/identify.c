@@ -67,10 +67,16 @@ static void progress(const ab_fit_options *o, const char *fmt, ...) {
 
 /* Bounds on p: within the key's physical range, and a factor 50 of the
  * start for positive quantities (a start of 0 uses the range). */
+static int is_angle(int key);
+
 static void bounds_of(int key, double start, double *lo, double *hi) {
   const ab_key_info *k = &ab_keys[key];
   *lo = k->lo, *hi = k->hi;
-  if (start > 0 && k->lo >= 0) {
+  if (is_angle(key)) {
+    /* a turn and a half either way: the starts cover the turn, and a
+     * periodic parameter has no reason to wander further */
+    *lo = fmax(k->lo, start - 3 * M_PI), *hi = fmin(k->hi, start + 3 * M_PI);
+  } else if (start > 0 && k->lo >= 0) {
     *lo = fmax(k->lo, start / 50), *hi = fmin(k->hi, start * 50);
   }
 }

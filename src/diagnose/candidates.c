@@ -88,7 +88,7 @@ static int lobes_apply(ab_ctx *ctx, ab_design *d, const dx_mismatch *m, int *n, 
   extra[0] = "race_lobes.amplitude_um";
   extra[1] = "race_lobes.phase_rad";
   int s = set_text(ctx, d, "race_lobes.enabled", "true");
-  if (!s) s = set(ctx, d, "race_lobes.amplitude_um", 2);
+  if (!s) s = set(ctx, d, "race_lobes.amplitude_um", 10);
   char order[8];
   snprintf(order, sizeof order, "%d", best + 1);
   return s ? s : ab_design_set(ctx, d, "race_lobes.order", order);
@@ -133,33 +133,33 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
     {"drag_reynolds",
      "ball speed and psi all through the run-up: C_D falls with Re while the ball lags (high Re) and "
      "rises sharply in the positioning phase (low Re), changing the lag and the synchronisation time",
-     {0.8, 0.6, 0.8, 1.0, 0.3}, 0, drag_applicable, drag_apply, 0},
+     {0.8, 0.6, 0.8, 1.0, 0.3}, 0, drag_applicable, drag_apply, 0, 1},
     {"rolling_friction",
      "positioning and synchronous running: the rolling ball's spin inertia and hysteresis damp its "
      "oscillation about the rotor speed",
-     {0.1, 0.2, 0.3, 1.0, 0.7}, 0, rolling_applicable, rolling_apply, 0},
+     {0.1, 0.2, 0.3, 1.0, 0.7}, 0, rolling_applicable, rolling_apply, 0, 1},
     {"static_rolling_friction",
      "positioning and synchronous running: a break-away peak holds the ball short of balance (psi "
      "settles off pi) and stops its slow creep",
-     {0.1, 0.1, 0.2, 1.0, 1.0}, 0, static_applicable, static_apply, 0},
+     {0.1, 0.1, 0.2, 1.0, 1.0}, 0, static_applicable, static_apply, 0, 1},
     {"race_eccentricity",
      "synchronous running: the balancing position moves off psi = pi (a constant psi offset), and "
      "a once-per-slip-turn term while the ball slips",
-     {0.3, 0.3, 0.5, 0.8, 1.0}, 1, ecc_applicable, ecc_apply, 1},
+     {0.3, 0.3, 0.5, 0.8, 1.0}, 1, ecc_applicable, ecc_apply, 1, 0},
     {"race_lobes",
      "while the ball slips relative to the race: a residual periodic in n psi; in synchronous "
      "running the ball parks in a lobe, off pi",
-     {0.7, 0.7, 0.7, 0.8, 0.6}, 1, lobes_applicable, lobes_apply, 1},
+     {0.7, 0.7, 0.7, 0.8, 0.6}, 1, lobes_applicable, lobes_apply, 1, 1},
     {"ekman_spinup",
      "acceleration phase: at low speed the fluid spins up more slowly than a constant beta_fl "
      "says, so the ball lags more early in the ramp",
-     {1.0, 0.6, 0.4, 0.3, 0.1}, 0, ekman_applicable, ekman_apply, 0},
+     {1.0, 0.6, 0.4, 0.3, 0.1}, 0, ekman_applicable, ekman_apply, 0, 1},
     {"virtual_mass",
      "where the ball accelerates relative to the fluid: the passage of the critical speed and the "
      "positioning oscillation (its period)",
-     {0.4, 0.8, 0.6, 0.9, 0.2}, 0, vm_applicable, vm_apply, 1},
+     {0.4, 0.8, 0.6, 0.9, 0.2}, 0, vm_applicable, vm_apply, 1, 0},
     {"bushing_viscoelastic",
      "the passage of the critical speed: stiffer, more damped bushings at whirl frequency shift and "
      "flatten the resonance (strongest in x, y where displacement is recorded)",
-     {0.2, 1.0, 0.6, 0.3, 0.1}, 0, bush_applicable, bush_apply, 1},
+     {0.2, 1.0, 0.6, 0.3, 0.1}, 0, bush_applicable, bush_apply, 1, 0},
 };

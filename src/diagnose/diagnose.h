@@ -123,6 +123,8 @@ typedef struct dx_effect {
   int (*apply)(ab_ctx *ctx, ab_design *d, const dx_mismatch *m, int *n_extra,
                const char **extra, int *drops_mu);
   int nested; /* the base model is this one with a parameter fixed */
+  int fresh;  /* fit it as afresh (from the acceleration phase, all starts):
+                 a different law, or an effect too strong to start small */
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
 

@@ -113,10 +113,23 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
     int angle = 0;
     for (int j = 0; j < n_extra; j++) angle |= strstr(extra[j], "_rad") != NULL;
     int starts = !e || (e->nested && !angle) ? 1 : 3;
-    /* A candidate that fits the first window far worse than the current
-     * model does cannot win on the whole recording: stop it there. */
     ab_fit_options fo = o->fit;
-    fo.abandon_cost = 3 * cost_until(current->fit, CANDIDATE_HORIZON_S) + 50;
+    if (e && e->fresh) {
+      /* A different law (drag, friction, spin-up), or an effect strong
+       * enough to move the base parameters (lobes), leaves them far from
+       * the candidate's optimum: fit it as afresh, from the acceleration
+       * phase on, with the base fit's starts and beam. */
+      starts = 0;
+      fo.beam = 2;
+      fo.max_iterations = 20;
+      fo.drive_bootstrap = 12;
+      fo.progress = NULL;
+      fo.abandon_cost = 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
+    } else {
+      /* A candidate that fits the first window far worse than the current
+       * model does cannot win on the whole recording: stop it there. */
+      fo.abandon_cost = 3 * cost_until(current->fit, CANDIDATE_HORIZON_S) + 50;
+    }
     ab_fit *f = NULL;
     if (fit_with(ctx, d, rec, &fo, n, params, 1, starts, &f) != AB_OK)
       snprintf(c->failure, sizeof c->failure, "%s", ab_ctx_errmsg(ctx));
@@ -151,9 +164,12 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
  * does not see. The positioning phase is sensitive enough that a sub-micron
  * eccentricity can absorb the drive's noise at 3 sigma on a clean
  * recording; 5 sigma keeps such a candidate out. */
-static int significant(const dx_candidate *c, const dx_options *o) {
+static int significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
   if (!c->fitted || !(c->delta_bic < -o->bic_threshold)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
+  /* An effect that halves chi^2 is no absorbed drive noise (that buys a
+   * few tens of per cent at most): its size need not be tested. */
+  if (c->stats.chi2 < 0.5 * current_chi2) return 1;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
     if (!(fabs(c->param_value[j]) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
@@ -286,16 +302,20 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
       if (round->candidate[i].fitted) previous_delta[idx[i]] = round->candidate[i].delta_bic;
     int best = -1;
     for (int i = 0; i < round->n_candidates; i++)
-      if (significant(&round->candidate[i], o) &&
+      if (significant(&round->candidate[i], o, current.stats.chi2) &&
           (best < 0 || round->candidate[i].delta_bic < round->candidate[best].delta_bic))
         best = i;
     /* Static rolling friction contains rolling resistance (mu_s = mu_r):
-     * it must beat the simpler model by the threshold too. */
+     * against a competitive rolling fit it must pass the same test an
+     * effect passes against the current model. */
     if (best >= 0 && strcmp(round->candidate[best].effect, "static_rolling_friction") == 0)
-      for (int i = 0; i < round->n_candidates; i++)
-        if (strcmp(round->candidate[i].effect, "rolling_friction") == 0 && significant(&round->candidate[i], o) &&
-            round->candidate[i].stats.bic < round->candidate[best].stats.bic + o->bic_threshold)
-          best = i;
+      for (int i = 0; i < round->n_candidates; i++) {
+        const dx_candidate *rolling = &round->candidate[i];
+        if (strcmp(rolling->effect, "rolling_friction") != 0 || !significant(rolling, o, current.stats.chi2)) continue;
+        dx_candidate against = round->candidate[best];
+        against.delta_bic = against.stats.bic - rolling->stats.bic;
+        if (!significant(&against, o, rolling->stats.chi2)) best = i;
+      }
     if (best >= 0) {
       round->chosen = best;
       r->added[r->n_added++] = round->candidate[best];
