@@ -481,3 +481,28 @@ size_t ab_fit_n_series(const ab_fit *f) { return f ? f->n_series : 0; }
 const double *ab_fit_series(const ab_fit *f, int which) {
   return f && which >= 0 && which < AB_N_FIT_SERIES ? f->series[which] : NULL;
 }
+
+int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double horizon_s,
+                double knot_dt_s, double *cost) {
+  fit_data data;
+  fit_eval e;
+  memset(&e, 0, sizeof e);
+  *cost = NAN;
+  int status = fit_data_build(ctx, rec, NULL, d->value[AB_KEY_BALL_START_PSI], 0, knot_dt_s > 0 ? knot_dt_s : 1.0, &data);
+  if (status != AB_OK) return status;
+  status = fit_eval_init(&e, d, &data, knot_dt_s > 0 ? knot_dt_s : 1.0, 0, NULL, NULL);
+  if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);
+  size_t nr = status == AB_OK ? fit_eval_n_residuals(&e) : 0;
+  double *r = nr ? malloc(nr * sizeof *r) : NULL;
+  if (status == AB_OK && !r) status = ab_fail(ctx, AB_ERR_NOMEM, "residuals");
+  if (status == AB_OK && fit_eval_residuals(&e, NULL, r, NULL) != 0)
+    status = ab_fail(ctx, AB_ERR_SOLVER, "%s", ab_ctx_errmsg(e.ctx));
+  if (status == AB_OK) {
+    *cost = 0;
+    for (size_t i = 0; i < nr; i++) *cost += 0.5 * r[i] * r[i];
+  }
+  free(r);
+  fit_eval_free(&e);
+  fit_data_free(&data);
+  return status;
+}

@@ -267,6 +267,10 @@ enum ab_fit_series {
 };
 size_t ab_fit_n_series(const ab_fit *f);
 const double *ab_fit_series(const ab_fit *f, int which);
+/* 1/2 chi^2 of the design against the recording over t <= horizon_s, driven
+ * by the recorded rotor angle: one simulation, no fit (for scans). */
+int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double horizon_s,
+                double knot_dt_s, double *cost);
 /* Drag law of a sim's design at Reynolds numbers re[i]. */
 int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd);
 

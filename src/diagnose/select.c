@@ -88,6 +88,33 @@ static double cost_until(const ab_fit *fit, double horizon) {
   return cost;
 }
 
+/* Lobes trap a slipping ball at some amplitudes and not at others, so the
+ * cost has valleys in (order, amplitude, phase) a local fit cannot cross:
+ * a coarse scan of plain simulations over the whole recording picks the
+ * start (over the acceleration phase alone the orders look alike: the
+ * ball slips past the lobes too fast to tell 2 from 3 or 4). */
+static void scan_lobes(ab_ctx *ctx, ab_design *d, const ab_recording *rec, const dx_options *o) {
+  static const double amplitude_um[] = {2, 5, 10, 20, 40};
+  double best = INFINITY, best_n = 3, best_a = 10, best_phase = 0;
+  for (int n = 2; n <= 6; n++)
+    for (int a = 0; a < 5; a++)
+      for (int k = 0; k < 8; k++) {
+        char order[8];
+        snprintf(order, sizeof order, "%d", n);
+        double phase = 2 * M_PI * k / 8, cost;
+        ab_design_set(ctx, d, "race_lobes.order", order);
+        ab_design_set_number(ctx, d, "race_lobes.amplitude_um", amplitude_um[a]);
+        ab_design_set_number(ctx, d, "race_lobes.phase_rad", phase);
+        if (ab_fit_cost(ctx, d, rec, INFINITY, o->fit.knot_dt_s, &cost) == AB_OK && cost < best)
+          best = cost, best_n = n, best_a = amplitude_um[a], best_phase = phase;
+      }
+  char order[8];
+  snprintf(order, sizeof order, "%d", (int)best_n);
+  ab_design_set(ctx, d, "race_lobes.order", order);
+  ab_design_set_number(ctx, d, "race_lobes.amplitude_um", best_a);
+  ab_design_set_number(ctx, d, "race_lobes.phase_rad", best_phase);
+}
+
 /* Fit one candidate: the current model with effect e switched on. */
 static void fit_candidate(const dx_effect *e, const model *current, const dx_mismatch *m,
                           const ab_recording *rec, const dx_options *o, dx_candidate *c, ab_fit **out) {
@@ -99,6 +126,7 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
   int n_extra = 0, drops_mu = 0, n = 0;
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(current->fit), &d) : AB_ERR_NOMEM;
   if (status == AB_OK && e) status = e->apply(ctx, d, m, &n_extra, extra, &drops_mu);
+  if (status == AB_OK && e && strcmp(e->name, "race_lobes") == 0) scan_lobes(ctx, d, rec, o);
   if (status == AB_OK) {
     for (int j = 0; j < current->n_params; j++) {
       if (drops_mu && (strcmp(current->params[j], "friction.mu") == 0 ||
