@@ -154,7 +154,7 @@ static void test_reference_design(void **state) {
   assert_true(d->value[AB_KEY_DRAG_LAW] == AB_DRAG_WALL);
   assert_true(d->value[AB_KEY_FRICTION_MODEL] == AB_FRICTION_COULOMB);
   assert_true(d->value[AB_KEY_VM_ON] == 1);
-  assert_true(d->value[AB_KEY_SOLVER_MAX_STEPS] == 200000);
+  assert_true(d->value[AB_KEY_SOLVER_MAX_STEPS] == 100000);
   assert_true(isnan(d->value[AB_KEY_ROTOR_STIFFNESS])); /* derived from omega_1 */
   assert_non_null(d->text[AB_KEY_NAME]);
   assert_true(d->line[AB_KEY_FLUID_BETA] > 1);

@@ -103,7 +103,8 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
     snprintf(cells[i][2], 512, "%.2f", c->score);
     if (c->fitted) snprintf(cells[i][3], 512, "%+.1f", c->delta_bic);
     else snprintf(cells[i][3], 512, "%s", strncmp(c->failure, "abandoned", 9) == 0 ? "not competitive" : "fit failed");
-    snprintf(cells[i][4], 512, isnan(c->lr_p_value) ? "not nested" : "%.2g", c->lr_p_value);
+    if (!c->fitted) cells[i][4][0] = '\0';
+    else snprintf(cells[i][4], 512, isnan(c->lr_p_value) ? "not nested" : "%.2g", c->lr_p_value);
     cells[i][5][0] = '\0';
     for (int j = 0; j < c->n_params; j++) {
       char part[128];
