@@ -18,30 +18,16 @@
 #include "core/atomic_file.h"
 #include "core/ctx.h"
 #include "front.h"
+#include "io/csv_line.h"
 #include "search.h"
 
 /* ---- reading ------------------------------------------------------------ */
 
-#define MAX_FIELDS 32
 enum { COL_NAME, COL_DENSITY, COL_VISCOSITY, COL_SOURCE, N_REQUIRED, COL_IGNORED = -1 };
 static const char *const required[N_REQUIRED] = {"name", "density_kg_m3", "viscosity_mm2_s",
                                                  "source"};
 
-typedef struct row {
-  ab_buf text;
-  size_t off[MAX_FIELDS + 1], n; /* n = MAX_FIELDS + 1: too many */
-  int nomem;
-} row;
 
-static void on_field(void *s, size_t len, void *data) {
-  row *rw = data;
-  if (rw->nomem || rw->n > MAX_FIELDS) return;
-  rw->off[rw->n++] = rw->text.len;
-  if (ab_buf_append(&rw->text, s ? s : "", s ? len : 0) || ab_buf_append(&rw->text, "", 1))
-    rw->nomem = 1;
-}
-
-static const char *field(const row *rw, size_t j) { return rw->text.p + rw->off[j]; }
 
 static char *trim(char *s) {
   while (isspace((unsigned char)*s)) s++;
@@ -54,8 +40,8 @@ typedef struct reader {
   ab_ctx *ctx;
   const char *path;
   struct csv_parser csv;
-  row rw;
-  int col[MAX_FIELDS]; /* header column -> COL_* */
+  csv_row rw;
+  int col[CSV_MAX_FIELDS]; /* header column -> COL_* */
   size_t ncol;
   dsg_catalogue *cat;
   size_t cap;
@@ -73,13 +59,11 @@ static int rfail(reader *R, size_t line, const char *fmt, ...) {
 
 /* Split line s into R->rw. 0, or an ab_status. */
 static int split(reader *R, size_t line, const char *s, size_t len) {
-  R->rw.n = 0;
-  R->rw.text.len = 0;
-  if (csv_parse(&R->csv, s, len, on_field, NULL, &R->rw) != len ||
-      csv_fini(&R->csv, on_field, NULL, &R->rw) != 0)
+  int split = csv_line_split(&R->csv, &R->rw, s, len);
+  if (split == 1)
     return rfail(R, line, "malformed CSV (%s)", csv_strerror(csv_error(&R->csv)));
   if (R->rw.nomem) return ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
-  if (R->rw.n > MAX_FIELDS) return rfail(R, line, "more than %d fields", MAX_FIELDS);
+  if (R->rw.n > CSV_MAX_FIELDS) return rfail(R, line, "more than %d fields", CSV_MAX_FIELDS);
   return AB_OK;
 }
 
@@ -88,7 +72,7 @@ static int header(reader *R, size_t line) {
   R->ncol = R->rw.n;
   for (size_t j = 0; j < R->rw.n; j++) {
     char buf[256];
-    snprintf(buf, sizeof buf, "%s", field(&R->rw, j));
+    snprintf(buf, sizeof buf, "%s", csv_line_field(&R->rw, j));
     const char *name = trim(buf);
     R->col[j] = COL_IGNORED;
     int known = strncmp(name, "note_", 5) == 0;
@@ -143,7 +127,7 @@ static int fluid_row(reader *R, size_t line) {
   dsg_fluid fl = {0};
   fl.line = (int)line;
   for (size_t j = 0; j < R->ncol; j++) {
-    const char *text = field(&R->rw, j);
+    const char *text = csv_line_field(&R->rw, j);
     int status = AB_OK;
     switch (R->col[j]) {
     case COL_NAME: status = (fl.name = dup_trimmed(text)) ? AB_OK : AB_ERR_NOMEM; break;

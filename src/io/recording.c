@@ -15,6 +15,7 @@
 #define _POSIX_C_SOURCE 200809L /* newlocale/uselocale */
 
 #include "recording.h"
+#include "csv_line.h"
 
 #include <csv.h>
 #include <ctype.h>
@@ -231,34 +232,6 @@ static int fps_ok(const char *key, const char *value) {
 
 /* ---- reading a file ------------------------------------------------------- */
 
-/* Fields of one CSV line, as NUL-separated text in one buffer. Lines of
- * more than MAX_FIELDS fields are refused, so the offsets need no heap. */
-#define MAX_FIELDS 64
-typedef struct row {
-  ab_buf text;
-  size_t off[MAX_FIELDS + 1], n; /* n = MAX_FIELDS + 1: too many */
-  int nomem;
-} row;
-
-static void on_field(void *s, size_t len, void *data) {
-  row *rw = data;
-  if (rw->nomem || rw->n > MAX_FIELDS) return;
-  rw->off[rw->n++] = rw->text.len;
-  if (ab_buf_append(&rw->text, s ? s : "", s ? len : 0) || ab_buf_append(&rw->text, "", 1))
-    rw->nomem = 1;
-}
-
-static const char *field(const row *rw, size_t j) { return rw->text.p + rw->off[j]; }
-
-/* Split one line into rw. 0, 1 (malformed CSV) or AB_ERR_NOMEM. */
-static int split(struct csv_parser *p, row *rw, const char *s, size_t len) {
-  rw->n = 0;
-  rw->text.len = 0;
-  if (csv_parse(p, s, len, on_field, NULL, rw) != len) return 1;
-  if (csv_fini(p, on_field, NULL, rw) != 0) return 1;
-  return rw->nomem ? AB_ERR_NOMEM : 0;
-}
-
 /* Column map of the header: 0..2 required, 3.. optional, -1 note_*. */
 #define COL_NOTE (-1)
 #define COL_OPT0 3
@@ -268,8 +241,8 @@ typedef struct loader {
   const char *path;
   ab_recording *r;
   struct csv_parser csv;
-  row rw;
-  int col[MAX_FIELDS];
+  csv_row rw;
+  int col[CSV_MAX_FIELDS];
   size_t ncol, header_line, cap;
   size_t *line; /* file line of each frame */
 } loader;
@@ -317,17 +290,17 @@ static int read_meta(loader *L, const char *s, size_t n, size_t ln) {
 }
 
 static int read_header(loader *L, const char *s, size_t n, size_t ln) {
-  int rc = split(&L->csv, &L->rw, s, n);
+  int rc = csv_line_split(&L->csv, &L->rw, s, n);
   if (rc == 1) return csv_bad(L, ln);
   if (rc) return nomem(L);
   double v;
-  if (L->rw.n > 0 && parse_num(field(&L->rw, 0), &v) == 0)
+  if (L->rw.n > 0 && parse_num(csv_line_field(&L->rw, 0), &v) == 0)
     return lfail(L, ln, "no header (expected 't_s,rotor_angle_rad,ball_angle_rad,...' "
                         "before the data)");
-  if (L->rw.n > MAX_FIELDS) return lfail(L, ln, "more than %d columns", MAX_FIELDS);
+  if (L->rw.n > CSV_MAX_FIELDS) return lfail(L, ln, "more than %d columns", CSV_MAX_FIELDS);
   int seen[COL_OPT0 + REC_N_OPT] = {0};
   for (size_t j = 0; j < L->rw.n; j++) {
-    const char *name = field(&L->rw, j);
+    const char *name = csv_line_field(&L->rw, j);
     int c = -2;
     for (int k = 0; k < 3; k++)
       if (strcmp(name, req_name[k]) == 0) c = k;
@@ -369,12 +342,12 @@ static int grow(loader *L) {
 }
 
 static int read_frame(loader *L, const char *s, size_t n, size_t ln) {
-  int rc = split(&L->csv, &L->rw, s, n);
+  int rc = csv_line_split(&L->csv, &L->rw, s, n);
   if (rc == 1) return csv_bad(L, ln);
   if (rc) return nomem(L);
   if (L->rw.n != L->ncol)
     return lfail(L, ln, "%s%zu fields, but the header (line %zu) has %zu columns",
-                 L->rw.n > MAX_FIELDS ? "over " : "", L->rw.n - (L->rw.n > MAX_FIELDS),
+                 L->rw.n > CSV_MAX_FIELDS ? "over " : "", L->rw.n - (L->rw.n > CSV_MAX_FIELDS),
                  L->header_line, L->ncol);
   if ((rc = grow(L))) return rc;
   ab_recording *r = L->r;
@@ -383,10 +356,10 @@ static int read_frame(loader *L, const char *s, size_t n, size_t ln) {
     int c = L->col[j];
     if (c == COL_NOTE) continue;
     double v;
-    int pr = parse_num(field(&L->rw, j), &v);
+    int pr = parse_num(csv_line_field(&L->rw, j), &v);
     const char *name = c < COL_OPT0 ? req_name[c] : rec_opt_name[c - COL_OPT0];
     if (pr < 0 || (pr == 1 && c == 0))
-      return lfail(L, ln, "column '%s': '%.40s' is not a number", name, field(&L->rw, j));
+      return lfail(L, ln, "column '%s': '%.40s' is not a number", name, csv_line_field(&L->rw, j));
     double *dst = c == 0 ? r->t : c == 1 ? r->rotor : c == 2 ? r->ball : r->opt[c - COL_OPT0];
     dst[i] = v;
   }
