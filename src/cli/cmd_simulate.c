@@ -53,12 +53,10 @@ int cmd_simulate(int argc, char **argv) {
   if (rc == CLI_OK && (ab_sim_create(ctx, d, &sim) != AB_OK || ab_sim_run(sim) != AB_OK))
     rc = cli_report(ctx, cmd);
   if (rc == CLI_OK && out) {
-    if (strcmp(out, "-") == 0) {
-      /* stdout: through a temporary file keeps one CSV writer */
-      rc = io_write_run_csv(ctx, sim, "/dev/stdout") == AB_OK ? CLI_OK : cli_report(ctx, cmd);
-    } else if (io_write_run_csv(ctx, sim, out) != AB_OK) {
-      rc = cli_report(ctx, cmd);
-    }
+    ab_buf csv = {0};
+    if (io_run_csv_text(ctx, sim, &csv) != AB_OK) rc = cli_report(ctx, cmd);
+    else rc = cli_write(ctx, cmd, out, csv.p, csv.len); /* "-" is stdout */
+    ab_buf_free(&csv);
   }
   if (rc == CLI_OK && plot) {
     char title[512];

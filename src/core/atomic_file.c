@@ -58,6 +58,12 @@ static int write_all(int fd, const char *data, size_t len) {
 int ab_file_write_atomic(ab_ctx *ctx, const char *path, const char *data, size_t len) {
   if (!path || !*path || (!data && len > 0))
     return ab_fail(ctx, AB_ERR_ARG, "ab_file_write_atomic: no path or no data");
+  /* Renaming over a device, a pipe or a symbolic link would replace it with
+   * a plain file (as root, even /dev/stdout): only regular files, or new
+   * ones, are written this way. */
+  struct stat existing;
+  if (lstat(path, &existing) == 0 && !S_ISREG(existing.st_mode))
+    return ab_fail(ctx, AB_ERR_IO, "%s: not a regular file; refusing to replace it", path);
 
   /* Temporary "DIR/.BASE.XXXXXX": same directory, hidden from globs. */
   const char *slash = strrchr(path, '/');

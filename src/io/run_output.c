@@ -4,11 +4,11 @@
 #include "core/atomic_file.h"
 #include "core/ctx.h"
 
-int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path) {
+int io_run_csv_text(ab_ctx *ctx, const ab_sim *sim, ab_buf *out) {
   size_t n = ab_sim_n_samples(sim);
-  if (n == 0) return ab_fail(ctx, AB_ERR_ARG, "%s: nothing simulated to write", path);
+  if (n == 0) return ab_fail(ctx, AB_ERR_ARG, "nothing simulated to write");
   int nb = ab_sim_n_balls(sim);
-  ab_buf b = {0};
+  ab_buf b = *out;
   for (int c = 0; c < AB_N_COLUMNS; c++) ab_buf_printf(&b, "%s%s", c ? "," : "", ab_column_name(c));
   for (int k = 1; k < nb; k++) ab_buf_printf(&b, ",psi%d_rad,ball%d_speed_rad_s", k, k);
   ab_buf_printf(&b, "\n");
@@ -18,11 +18,18 @@ int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path) {
     for (int k = 1; k < nb; k++)
       ab_buf_printf(&b, ",%.9g,%.9g", ab_sim_ball_psi(sim, k)[i], ab_sim_ball_speed(sim, k)[i]);
     if (ab_buf_printf(&b, "\n") != AB_OK) {
-      ab_buf_free(&b);
-      return ab_fail(ctx, AB_ERR_NOMEM, "%s: CSV text", path);
+      *out = b;
+      return ab_fail(ctx, AB_ERR_NOMEM, "CSV text of %zu samples", n);
     }
   }
-  int status = ab_file_write_atomic(ctx, path, b.p, b.len);
+  *out = b;
+  return AB_OK;
+}
+
+int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path) {
+  ab_buf b = {0};
+  int status = io_run_csv_text(ctx, sim, &b);
+  if (status == AB_OK) status = ab_file_write_atomic(ctx, path, b.p, b.len);
   ab_buf_free(&b);
   return status;
 }

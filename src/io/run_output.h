@@ -3,10 +3,13 @@
 #define AB_IO_RUN_OUTPUT_H
 
 #include "autobal.h"
+#include "core/atomic_file.h"
 #include "io/json.h"
 
-/* All columns of the run (ball 0), then psi and speed of further balls;
- * written atomically. */
+/* All columns of the run (ball 0), then psi and speed of further balls,
+ * as CSV text appended to out. */
+int io_run_csv_text(ab_ctx *ctx, const ab_sim *sim, ab_buf *out);
+/* The same, written atomically to path. */
 int io_write_run_csv(ab_ctx *ctx, const ab_sim *sim, const char *path);
 /* The §5 metrics and the CVODES statistics as members of the open object. */
 void io_json_metrics(json_writer *w, const ab_metrics *m);

@@ -20,4 +20,8 @@ head -1 "$TMP/rec.csv" | grep -q '^# abb-recording v1' || fail "recording header
 grep -q '"fluid.beta_fl": 0.00072' "$TMP/truth.json" || fail "truth lacks beta_fl"
 frames=$(grep -vc '^#' "$TMP/rec.csv")
 [[ $frames -gt 560 && $frames -lt 640 ]] || fail "5 % dropout of 626 frames left $frames lines"
+# "-" writes the CSV to standard output; a device is never replaced by a file.
+"$AUTOBAL" simulate "$D" --out - | head -1 | grep -q '^t_s,rotor_angle_rad' || fail "--out - did not print the CSV"
+"$AUTOBAL" simulate "$D" --plot /dev/null 2>/dev/null && fail "--plot /dev/null replaced a device"
+[[ -c /dev/null ]] || fail "/dev/null is no longer a device"
 finish
