@@ -338,9 +338,10 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
                      beam[0].outcome.cost_final, horizon, o->abandon_cost);
     goto done;
   }
+  /* the stage-1 counts are in the summary already: the beam counts on */
+  for (int k = 0; k < n_beam; k++) beam[k].n_sims = 0, beam[k].cvodes_time_s = 0, beam[k].outcome.iterations = 0;
   f->summary.n_stages = 1;
   double stage_horizon = horizon;
-  int failed_stage = 0;
 #pragma omp parallel for num_threads(n_threads < n_beam ? n_threads : n_beam) schedule(dynamic, 1)
   for (int k = 0; k < n_beam; k++) {
     fit_eval *e = &evals[omp_get_thread_num()];
@@ -368,14 +369,12 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
     if (beam[k].status == 0 && (chosen < 0 || beam[k].outcome.cost_final < beam[chosen].outcome.cost_final))
       chosen = k;
   }
-  (void)failed_stage;
   if (chosen < 0) {
     status = fail_stage(ctx, &beam[0], t_end);
     goto done;
   }
   stage_result current = beam[chosen];
   progress(o, "best of %d continued starts: cost %.4g", n_beam, current.outcome.cost_final);
-  horizon = t_end;
   /* the chosen fit's evaluator must be on the whole recording for what follows */
   if (fit_eval_set_horizon(&evals[0], t_end) != AB_OK) {
     status = ab_fail(ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(evals[0].ctx));
