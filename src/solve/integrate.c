@@ -215,10 +215,11 @@ static int advance(run_t *run, double t_out) {
     long used = 0;
     CVodeGetNumSteps(run->cvode, &used);
     long budget = (long)sim->value[AB_KEY_SOLVER_MAX_STEPS] - used;
-    if (budget <= 0) CVodeGetCurrentTime(run->cvode, &t);
-    if (budget <= 0)
+    if (budget <= 0) {
+      CVodeGetCurrentTime(run->cvode, &t);
       return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
                      sim->design_path, sim->value[AB_KEY_SOLVER_MAX_STEPS], t);
+    }
     CVodeSetMaxNumSteps(run->cvode, budget);
     int flag = CVode(run->cvode, t_out, run->y, &t, CV_NORMAL);
     if (flag == CV_SUCCESS) return AB_OK;

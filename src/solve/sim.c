@@ -52,12 +52,17 @@ static int default_grid(ab_sim *sim) {
   return AB_OK;
 }
 
+/* Read the drag table when the law is table and the file named is not the
+ * one already read (fits update the sim many times with the same file). */
 static int load_table(ab_sim *sim, const ab_design *d) {
   if ((int)sim->value[AB_KEY_DRAG_LAW] != AB_DRAG_TABLE) return AB_OK;
   const char *rel = d->text[AB_KEY_DRAG_TABLE];
   if (!rel || !*rel) return ab_fail(sim->ctx, AB_ERR_SCHEMA, "drag.law is table but drag.table is not set");
-  free(sim->table_re), free(sim->table_cd);
+  if (sim->table_re && sim->table_path && strcmp(sim->table_path, rel) == 0) return AB_OK;
+  free(sim->table_re), free(sim->table_cd), free(sim->table_path);
   sim->table_re = sim->table_cd = NULL;
+  sim->table_path = strdup(rel);
+  if (!sim->table_path) return ab_fail(sim->ctx, AB_ERR_NOMEM, "drag table path");
   return drag_table_load(sim->ctx, d, rel, &sim->table_n, &sim->table_re, &sim->table_cd);
 }
 
@@ -65,13 +70,10 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   if (!sim || !d) return AB_ERR_ARG;
   int status = ab_design_validate(sim->ctx, d);
   if (status != AB_OK) return status;
-  int was_table = (int)sim->value[AB_KEY_DRAG_LAW] == AB_DRAG_TABLE;
   double old_end = sim->value[AB_KEY_DRIVE_END], old_dt = sim->value[AB_KEY_SOLVER_OUTPUT_DT];
   memcpy(sim->value, d->value, sizeof sim->value);
-  if (!was_table || !sim->table_re) {
-    status = load_table(sim, d);
-    if (status != AB_OK) return status;
-  }
+  status = load_table(sim, d);
+  if (status != AB_OK) return status;
   char err[256];
   memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
   if (sim_refresh_params(sim, err, sizeof err) != 0)
@@ -91,7 +93,6 @@ int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out) {
   sim->design_path = strdup(d->path ? d->path : "(design)");
   sim->drive.kind = MDL_DRIVE_RAMP;
   sim->sens_error_control = 1;
-  sim->value[AB_KEY_DRAG_LAW] = -1; /* nothing loaded yet */
   int status = sim->design_path ? ab_sim_update(sim, d) : AB_ERR_NOMEM;
   if (status != AB_OK) {
     ab_sim_destroy(sim);
@@ -107,6 +108,7 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim->t_out);
   free(sim->table_re);
   free(sim->table_cd);
+  free(sim->table_path);
   free(sim->spline_coef);
   free(sim->design_path);
   free(sim);

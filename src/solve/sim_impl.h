@@ -25,6 +25,7 @@ struct ab_sim {
 
   double *table_re, *table_cd; /* drag table (ln Re, ln C_D), owned */
   int table_n;
+  char *table_path;           /* drag.table the table was read from, owned */
 
   double *spline_coef;        /* piecewise-cubic drive, owned, or NULL */
 
