@@ -40,41 +40,12 @@ typedef struct model {
 } model;
 
 static int fit_with(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const ab_fit_options *base,
-                    int n, char params[][64], int n_threads, int n_starts, ab_fit **out) {
+                    int n, char params[][64], int n_threads, ab_fit **out) {
   ab_fit_options o = *base;
-  if (n_starts > 0) {
-    /* a candidate starts next to the current optimum, so its first window
-     * can be longer; friction and race effects show from the positioning
-     * phase on, so the window then grows in steps */
-    o.first_horizon_s = CANDIDATE_HORIZON_S;
-    o.horizon_growth = 1.5;
-    o.max_iterations = 12; /* a wrong candidate is not worth a long search */
-    o.beam = 1;            /* its starts differ in the new effect; the best one goes on */
-    o.drive_bootstrap = 12; /* the chosen effect's errors, not a paper's */
-    o.progress = NULL;
-  }
   o.n_params = n;
   for (int j = 0; j < n; j++) o.params[j] = params[j];
   o.n_threads = n_threads;
-  if (n_starts > 0) o.n_starts = n_starts;
   return ab_fit_run(ctx, d, rec, &o, out);
-}
-
-/* Agreement of an effect's signature with the located mismatch. */
-static double score_of(const dx_effect *e, const dx_mismatch *m) {
-  double s = 0;
-  for (int ph = 0; ph < DX_N_PHASES; ph++) {
-    double excess = fmax(0, m->phase[ph].chi2_per_frame - 1) * m->phase[ph].share;
-    s += e->phase_weight[ph] * (m->phase[ph].systematic ? excess : 0.1 * excess);
-  }
-  if (e->harmonic_evidence) {
-    double h = 0;
-    for (int ph = 0; ph < DX_N_PHASES; ph++)
-      for (int k = 0; k < 6; k++)
-        if (isfinite(m->phase[ph].harmonic[k])) h = fmax(h, m->phase[ph].harmonic[k]);
-    s += m->sigma_psi > 0 ? h / m->sigma_psi : 0;
-  }
-  return s;
 }
 
 /* 1/2 chi^2 of a fit's residual over t <= horizon. */
@@ -115,6 +86,53 @@ static void scan_lobes(ab_ctx *ctx, ab_design *d, const ab_recording *rec, const
   ab_design_set_number(ctx, d, "race_lobes.phase_rad", best_phase);
 }
 
+/* How a candidate is fitted (refit of the current model: e NULL). */
+static ab_fit_options candidate_options(const dx_effect *e, int angle, const model *current,
+                                        const dx_options *o) {
+  ab_fit_options fo = o->fit;
+  fo.progress = NULL;
+  fo.drive_bootstrap = 12; /* the chosen effect's errors, not a paper's */
+  if (e && e->fresh) {
+    /* A different law (drag, friction, spin-up), or an effect strong
+     * enough to move the base parameters (lobes), leaves them far from
+     * the candidate's optimum: fit it as afresh, from the acceleration
+     * phase on, with the base fit's starts and a beam of two. */
+    fo.beam = 2;
+    fo.max_iterations = 20;
+  } else {
+    /* Next to the current optimum the first window can be longer; friction
+     * and race effects show from the positioning phase on, so it grows in
+     * steps. Nested effects start with a small magnitude: one start;
+     * angles get three a third of a turn apart; the best one goes on. */
+    fo.first_horizon_s = CANDIDATE_HORIZON_S;
+    fo.horizon_growth = 1.5;
+    fo.max_iterations = 12; /* a wrong candidate is not worth a long search */
+    fo.beam = 1;
+    fo.n_starts = !e || (e->nested && !angle) ? 1 : 3;
+  }
+  /* A candidate that fits the first window far worse than the current
+   * model does cannot win on the whole recording: stop it there. */
+  fo.abandon_cost = 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
+  return fo;
+}
+
+/* Agreement of an effect's signature with the located mismatch. */
+static double score_of(const dx_effect *e, const dx_mismatch *m) {
+  double s = 0;
+  for (int ph = 0; ph < DX_N_PHASES; ph++) {
+    double excess = fmax(0, m->phase[ph].chi2_per_frame - 1) * m->phase[ph].share;
+    s += e->phase_weight[ph] * (m->phase[ph].systematic ? excess : 0.1 * excess);
+  }
+  if (e->harmonic_evidence) {
+    double h = 0;
+    for (int ph = 0; ph < DX_N_PHASES; ph++)
+      for (int k = 0; k < 6; k++)
+        if (isfinite(m->phase[ph].harmonic[k])) h = fmax(h, m->phase[ph].harmonic[k]);
+    s += m->sigma_psi > 0 ? h / m->sigma_psi : 0;
+  }
+  return s;
+}
+
 /* Fit one candidate: the current model with effect e switched on. */
 static void fit_candidate(const dx_effect *e, const model *current, const dx_mismatch *m,
                           const ab_recording *rec, const dx_options *o, dx_candidate *c, ab_fit **out) {
@@ -135,31 +153,11 @@ static void fit_candidate(const dx_effect *e, const model *current, const dx_mis
       snprintf(params[n++], 64, "%s", current->params[j]);
     }
     for (int j = 0; j < n_extra && n < AB_FIT_MAX_PARAMS; j++) snprintf(params[n++], 64, "%s", extra[j]);
-    /* Nested effects start from the current optimum with a small
-     * magnitude: one start; others change the dynamics and get three.
-     * Angles get three starts a third of a turn apart in either case. */
     int angle = 0;
     for (int j = 0; j < n_extra; j++) angle |= strstr(extra[j], "_rad") != NULL;
-    int starts = !e || (e->nested && !angle) ? 1 : 3;
-    ab_fit_options fo = o->fit;
-    if (e && e->fresh) {
-      /* A different law (drag, friction, spin-up), or an effect strong
-       * enough to move the base parameters (lobes), leaves them far from
-       * the candidate's optimum: fit it as afresh, from the acceleration
-       * phase on, with the base fit's starts and beam. */
-      starts = 0;
-      fo.beam = 2;
-      fo.max_iterations = 20;
-      fo.drive_bootstrap = 12;
-      fo.progress = NULL;
-      fo.abandon_cost = 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
-    } else {
-      /* A candidate that fits the first window far worse than the current
-       * model does cannot win on the whole recording: stop it there. */
-      fo.abandon_cost = 3 * cost_until(current->fit, CANDIDATE_HORIZON_S) + 50;
-    }
+    ab_fit_options fo = candidate_options(e, angle, current, o);
     ab_fit *f = NULL;
-    if (fit_with(ctx, d, rec, &fo, n, params, 1, starts, &f) != AB_OK)
+    if (fit_with(ctx, d, rec, &fo, n, params, 1, &f) != AB_OK)
       snprintf(c->failure, sizeof c->failure, "%s", ab_ctx_errmsg(ctx));
     else
       *out = f;
@@ -263,7 +261,7 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
   int n_threads = o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
   if (o->fit.progress) o->fit.progress(o->fit.progress_user, "fitting the base model");
   ab_fit *base = NULL;
-  int status = fit_with(ctx, d, rec, &o->fit, o->fit.n_params, base_params, n_threads, 0, &base);
+  int status = fit_with(ctx, d, rec, &o->fit, o->fit.n_params, base_params, n_threads, &base);
   if (status != AB_OK) return status;
   r->n_fits = 1;
   adopt(&current, base, NULL);
