@@ -12,8 +12,6 @@
  * dx_b = -(J^T J)^-1 J^T (r_b - r_0) the parameter change it would cause.
  * Their second moment is the drive's covariance, added to the fit's.
  */
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,65 +20,35 @@
 #include "core/ctx.h"
 #include "fit_impl.h"
 
-/* r(x) on a replicate whose rotor angles carry extra noise from seed. */
-static int replicate_residuals(const ab_design *d, const ab_recording *rec, const fit_data *base,
-                               const fit_drive_setup *s, unsigned long seed, double *r) {
-  size_t n = base->n;
-  double *rotor = malloc(n * sizeof *rotor);
-  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  int status = rotor && rng ? AB_OK : AB_ERR_NOMEM;
+/* r(x) on replicate b of the prepared measurement. */
+static int replicate_residuals(const ab_design *d, const fit_data *base, const fit_drive_setup *s,
+                               int b, double *r) {
   fit_data data;
   fit_eval e;
-  memset(&data, 0, sizeof data);
   memset(&e, 0, sizeof e);
   ab_ctx *ctx = ab_ctx_create();
-  if (status == AB_OK && !ctx) status = AB_ERR_NOMEM;
+  if (!ctx) return AB_ERR_NOMEM;
+  int status = fit_data_view(ctx, base->m, b, s->start_psi, &data);
   if (status == AB_OK) {
-    gsl_rng_set(rng, seed);
-    for (size_t i = 0; i < n; i++) rotor[i] = base->rotor_angle[i] + gsl_ran_gaussian(rng, base->sigma_rotor);
-    status = fit_data_build(ctx, rec, rotor, s->start_psi, base->use_speed, s->knot_dt, &data);
+    /* weights and options of the original: only the drive changes */
+    data.use_speed = base->use_speed;
+    data.loss = base->loss;
+    data.loss_scale = base->loss_scale;
+    status = fit_eval_init(&e, d, &data, s->n_params, s->names, s->scale);
   }
-  if (status == AB_OK) {
-    /* weights of the original: only the drive changes between replicates */
-    data.sigma_psi = base->sigma_psi;
-    data.sigma_speed = base->sigma_speed;
-    status = fit_eval_init(&e, d, &data, s->knot_dt, s->n_params, s->names, s->scale);
-  }
-  if (status == AB_OK) status = fit_eval_set_horizon(&e, base->t[n - 1]);
+  if (status == AB_OK) status = fit_eval_set_horizon(&e, base->t[base->n - 1]);
   if (status == AB_OK && fit_eval_residuals(&e, s->x, r, NULL) != 0) status = AB_ERR_FIT;
   fit_eval_free(&e);
   fit_data_free(&data);
   ab_ctx_destroy(ctx);
-  gsl_rng_free(rng);
-  free(rotor);
   return status;
 }
 
-int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const ab_recording *rec,
-                         const fit_data *base, fit_eval *e0, const fit_drive_setup *s,
-                         double *cov_drive) {
-  int np = s->n_params;
-  memset(cov_drive, 0, (size_t)(np * np) * sizeof *cov_drive);
-  if (s->n_boot < 2 || !(base->sigma_rotor > 0)) return AB_OK;
-  if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
-    return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));
-  size_t nr = fit_eval_n_residuals(e0);
-  double *r0 = malloc(nr * sizeof *r0), *J = malloc(nr * (size_t)np * sizeof *J);
-  double *rb = malloc((size_t)s->n_boot * nr * sizeof *rb);
-  int *failed = calloc((size_t)s->n_boot, sizeof *failed);
-  if (!r0 || !J || !rb || !failed) {
-    free(r0), free(J), free(rb), free(failed);
-    return ab_fail(ctx, AB_ERR_NOMEM, "drive bootstrap");
-  }
-  int status = AB_OK;
-  if (fit_eval_residuals(e0, s->x, r0, J) != 0)
-    status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: fitted values do not simulate");
-#pragma omp parallel for num_threads(s->n_threads) schedule(dynamic, 1)
-  for (int b = 0; b < s->n_boot; b++)
-    failed[b] = status != AB_OK ||
-                replicate_residuals(d, rec, base, s, 7919UL * (unsigned long)(b + 1), rb + (size_t)b * nr) != AB_OK;
-  int used = 0;
-  for (int b = 0; b < s->n_boot && status == AB_OK; b++) {
+/* One Gauss-Newton step per replicate; their second moment. */
+static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, const double *r0,
+                      const double *rb, const int *failed, double *cov_drive) {
+  int np = s->n_params, used = 0;
+  for (int b = 0; b < s->n_boot; b++) {
     if (failed[b]) continue;
     double g[FIT_MAX_PARAMS] = {0}, dx[FIT_MAX_PARAMS] = {0};
     const double *r = rb + (size_t)b * nr;
@@ -92,8 +60,53 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const ab_recording *re
       for (int j = 0; j < np; j++) cov_drive[i * np + j] += dx[i] * dx[j];
     used++;
   }
-  if (status == AB_OK && used < 2) status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
-  for (int k = 0; status == AB_OK && k < np * np; k++) cov_drive[k] /= used;
+  for (int k = 0; used > 0 && k < np * np; k++) cov_drive[k] /= used;
+  return used;
+}
+
+/* Mean square residual change per frame (psi rows only), in sigma^2. */
+static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
+                        const int *failed, int n_boot, double *drive_var) {
+  int stride = base->use_speed ? 2 : 1;
+  for (size_t i = 0; i < base->n; i++) {
+    double sum = 0;
+    int used = 0;
+    for (int b = 0; b < n_boot; b++) {
+      if (failed[b]) continue;
+      double dr = rb[(size_t)b * nr + i * (size_t)stride] - r0[i * (size_t)stride];
+      sum += dr * dr, used++;
+    }
+    drive_var[i] = used ? sum / used : 0;
+  }
+}
+
+int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
+                         const fit_drive_setup *s, double *cov_drive, double *drive_var) {
+  int np = s->n_params, n_boot = s->n_boot < base->m->n_boot ? s->n_boot : base->m->n_boot;
+  memset(cov_drive, 0, (size_t)(np * np) * sizeof *cov_drive);
+  if (drive_var) memset(drive_var, 0, base->n * sizeof *drive_var);
+  if (n_boot < 2) return AB_OK;
+  if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
+    return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));
+  size_t nr = fit_eval_n_residuals(e0);
+  double *r0 = malloc(nr * sizeof *r0), *J = malloc(nr * (size_t)np * sizeof *J);
+  double *rb = malloc((size_t)n_boot * nr * sizeof *rb);
+  int *failed = calloc((size_t)n_boot, sizeof *failed);
+  if (!r0 || !J || !rb || !failed) {
+    free(r0), free(J), free(rb), free(failed);
+    return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive bootstrap of %d x %zu residuals", n_boot, nr);
+  }
+  int status = AB_OK;
+  if (fit_eval_residuals(e0, s->x, r0, J) != 0)
+    status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: fitted values do not simulate: %s", ab_ctx_errmsg(e0->ctx));
+  fit_drive_setup sb = *s;
+  sb.n_boot = n_boot;
+#pragma omp parallel for num_threads(s->n_threads) schedule(dynamic, 1)
+  for (int b = 0; b < n_boot; b++)
+    failed[b] = status != AB_OK || replicate_residuals(d, base, s, b, rb + (size_t)b * nr) != AB_OK;
+  if (status == AB_OK && accumulate(&sb, nr, J, r0, rb, failed, cov_drive) < 2)
+    status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
+  if (status == AB_OK && drive_var) drive_floor(base, nr, r0, rb, failed, n_boot, drive_var);
   free(r0), free(J), free(rb), free(failed);
   return status;
 }

@@ -11,22 +11,44 @@
 #include "autobal.h"
 #include "ceres_adapter.h"
 
-typedef struct fit_data {
-  size_t n;              /* frames */
-  double *t;             /* frame times, s */
-  double *psi;           /* measured ball angle minus the smoothed rotor angle (the
-                            drive), unwrapped, aligned to the model's start; NAN if missing */
-  double *rotor_angle;   /* unwrapped, NAN if missing */
-  double *ball_speed;    /* measured (column, or central differences), NAN if unknown */
+/* A recording prepared once (measurement.c): what depends on it alone. */
+struct ab_measurement {
+  const ab_recording *rec; /* borrowed */
+  char source[256];        /* for messages */
+  size_t n;                /* frames */
+  double *t;               /* frame times, s */
+  double *rotor_angle;     /* unwrapped, NAN if missing */
+  double *psi;             /* ball angle minus the drive, unwrapped, not yet aligned; NAN if missing */
+  double *ball_speed;      /* measured (column, or central differences), NAN if unknown */
   double *rotor_speed;
+  double *rotor_speed_smooth, *ball_speed_smooth, *ball_accel_smooth; /* for C_D*(Re*) */
+  int has_ball_speed;      /* the recording has a ball_speed_rad_s column */
   double sigma_psi, sigma_speed;
-  double sigma_rotor;    /* frame noise of the rotor angle */
+  double sigma_rotor;      /* frame noise of the rotor angle */
+  double *grid;            /* simulation output times: 0 (if the first frame is later), frames */
+  size_t offset;           /* index of frame 0 in grid */
+  long n_valid;
+  double knot_dt_s;
+  ab_drive *drive;
+  int n_boot;              /* drive bootstrap replicates */
+  ab_drive **boot_drive;
+  double **boot_psi;
+};
+
+/* One fit's view of a measurement: psi aligned to the design (a 2 pi
+ * shift), the drive of the original or of a bootstrap replicate. */
+typedef struct fit_data {
+  const ab_measurement *m;
+  const ab_drive *drive;
+  double *psi;           /* owned */
+  size_t n;
+  const double *t, *grid, *ball_speed;
+  size_t offset;
+  double sigma_psi, sigma_speed;
+  long n_valid;
   int use_speed;
   int loss;              /* enum fit_loss, applied per frame in residuals.c */
   double loss_scale;     /* in sigmas */
-  double *grid;          /* simulation output times: 0 (if the first frame is later), frames */
-  size_t offset;         /* index of frame 0 in grid */
-  long n_valid;
 } fit_data;
 
 typedef struct fit_eval {
@@ -42,19 +64,15 @@ typedef struct fit_eval {
   double cvodes_time_s;
 } fit_eval;
 
-/* Measured side from a recording; psi aligned to start_psi (a 2 pi shift).
- * rotor_override, if not NULL, replaces the recorded (unwrapped) rotor angle:
- * the drive bootstrap perturbs it. */
-int fit_data_build(ab_ctx *ctx, const ab_recording *rec, const double *rotor_override,
-                   double start_psi, int use_speed, double knot_dt, fit_data *out);
+/* The view of replicate (-1: the recording itself) aligned to start_psi. */
+int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, double start_psi, fit_data *out);
 void fit_data_free(fit_data *d);
 /* Robust noise level of a smooth signal sampled at uniform frames: MAD of
  * fourth differences, which cancel any cubic trend (sigma, or NAN). */
 double fit_noise_sigma(size_t n, const double *t, const double *y);
 
 /* A residual evaluator on its own sim, driven by the recorded rotor angle. */
-int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double knot_dt,
-                  int n_params, const char *const *names, const double *scale);
+int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_params, const char *const *names, const double *scale);
 void fit_eval_free(fit_eval *e);
 /* Restrict residuals to frames with t <= horizon. */
 int fit_eval_set_horizon(fit_eval *e, double horizon);
@@ -69,14 +87,34 @@ typedef struct fit_drive_setup {
   const double *scale;
   const double *x;       /* fitted, scaled */
   const double *cov_x;   /* least-squares covariance of x, n_params^2 */
-  double start_psi, knot_dt;
+  double start_psi;
   int n_boot, n_threads;
 } fit_drive_setup;
 
 /* Covariance of x caused by the rotor angle's noise through the drive
- * (drive_bootstrap.c); e0 evaluates the original recording. */
-int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const ab_recording *rec,
-                         const fit_data *base, fit_eval *e0, const fit_drive_setup *s,
-                         double *cov_drive);
+ * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if
+ * not NULL, receives per frame the mean square change of the psi residual
+ * (in sigma^2) across replicates: the floor the drive's noise adds. */
+int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
+                         const fit_drive_setup *s, double *cov_drive, double *drive_var);
+
+/* The result handle (identify.c fills it, fit_result.c reads it). */
+struct ab_fit {
+  int n;
+  char *name[AB_FIT_MAX_PARAMS];
+  double initial[AB_FIT_MAX_PARAMS], value[AB_FIT_MAX_PARAMS], stderr_[AB_FIT_MAX_PARAMS];
+  double stderr_ls[AB_FIT_MAX_PARAMS]; /* least-squares part only, without the drive's */
+  double lower[AB_FIT_MAX_PARAMS], upper[AB_FIT_MAX_PARAMS]; /* search box, in p */
+  int at_bound[AB_FIT_MAX_PARAMS];
+  double corr[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
+  ab_fit_summary summary;
+  ab_design *fitted;
+  size_t n_series;
+  double *series[AB_N_FIT_SERIES];
+};
+
+/* Fill the series of f from the evaluator e at the fitted values (its
+ * sim has just run on the whole recording); drive_var in sigma^2. */
+int fit_fill_series(ab_ctx *ctx, ab_fit *f, const fit_data *data, fit_eval *e, const double *drive_var);
 
 #endif

@@ -1,5 +1,4 @@
-/* measurement.c -- the measured side of a fit: psi aligned to the model,
- * speeds as a video tool derives them, and the noise level from the data.
+/* measurement.c -- a recording prepared for fitting, once.
  *
  * psi is measured as the ball angle relative to the smoothed rotor angle,
  * the very spline that drives the simulation, not to the same frame's noisy
@@ -7,12 +6,19 @@
  * already in the drive), and where the spline misses the rotor (a kink
  * when the motor reaches nominal speed) model and measurement miss it alike.
  *
- * The recording's psi is unwrapped from its first frame, which lies in
- * (-pi, pi]; the model starts at the design's start_psi. Both describe the
- * same ball, so they differ by a whole number of turns, removed here once.
+ * Everything here depends on the recording alone: the drive spline, the
+ * measured psi and speeds, the noise levels, and the drive bootstrap's
+ * replicates (the rotor angle with its own noise added again, seeds fixed),
+ * so a diagnosis builds them once and every fit, candidate and scan point
+ * borrows them. What depends on the design (the 2 pi alignment of psi to
+ * the design's start angle) is a per-fit view, fit_data_view.
  */
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
+#include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
@@ -20,6 +26,8 @@
 #include "core/ctx.h"
 #include "fit_impl.h"
 #include "solve/smooth.h"
+
+#define SPEED_KNOT_DT_S 0.2 /* speeds for the paper's C_D*(Re*): finer than the drive */
 
 double fit_noise_sigma(size_t n, const double *t, const double *y) {
   if (n < 6) return NAN;
@@ -55,72 +63,174 @@ static void difference_speed(size_t n, const double *t, const double *angle, dou
   }
 }
 
-int fit_data_build(ab_ctx *ctx, const ab_recording *rec, const double *rotor_override,
-                   double start_psi, int use_speed, double knot_dt, fit_data *out) {
-  memset(out, 0, sizeof *out);
-  size_t n = ab_recording_n_frames(rec);
-  const double *t = ab_recording_time(rec), *psi = ab_recording_psi(rec);
-  const double *ball = ab_recording_ball_angle(rec);
-  const double *rotor = rotor_override ? rotor_override : ab_recording_rotor_angle(rec);
-  if (n < 10) return ab_fail(ctx, AB_ERR_RECORDING, "recording has %zu frames; a fit needs at least 10", n);
-  if (t[0] < 0) return ab_fail(ctx, AB_ERR_RECORDING, "recording starts at t = %g s < 0", t[0]);
-  out->n = n;
-  out->offset = t[0] > 0 ? 1 : 0;
-  out->t = malloc(n * sizeof(double));
-  out->psi = malloc(n * sizeof(double));
-  out->rotor_angle = malloc(n * sizeof(double));
-  out->ball_speed = malloc(n * sizeof(double));
-  out->rotor_speed = malloc(n * sizeof(double));
-  out->grid = malloc((n + 1) * sizeof(double));
-  if (!out->t || !out->psi || !out->rotor_angle || !out->ball_speed || !out->rotor_speed || !out->grid) {
-    fit_data_free(out);
-    return ab_fail(ctx, AB_ERR_NOMEM, "fit data of %zu frames", n);
+/* A drive from rotor angles and the ball's psi against it (NAN where
+ * either angle is missing). */
+static int drive_and_psi(ab_ctx *ctx, const ab_measurement *m, const double *rotor, ab_drive **drive,
+                         double *psi) {
+  int status = ab_drive_from_samples(ctx, m->n, m->t, rotor, m->knot_dt_s, drive);
+  if (status != AB_OK) return status;
+  const double *ball = ab_recording_ball_angle(m->rec), *psi_rec = ab_recording_psi(m->rec);
+  for (size_t i = 0; i < m->n; i++) {
+    double phi;
+    ab_drive_eval(*drive, m->t[i], &phi, NULL, NULL);
+    psi[i] = isfinite(psi_rec[i]) ? ball[i] - phi : NAN;
   }
-  memcpy(out->t, t, n * sizeof(double));
-  memcpy(out->rotor_angle, rotor, n * sizeof(double));
-  out->grid[0] = 0;
-  memcpy(out->grid + out->offset, t, n * sizeof(double));
+  return AB_OK;
+}
 
-  /* the smoothed rotor angle goes into psi for now, then the ball angle */
-  int status = sim_smooth_angle(ctx, n, t, rotor, knot_dt, out->psi, NULL, NULL);
-  if (status != AB_OK) {
-    fit_data_free(out);
-    return status;
+/* The bootstrap's replicate b: the rotor angle with fresh noise of its own
+ * estimated level (seed fixed by b, so every fit sees the same ones). */
+static int make_replicate(const ab_measurement *m, int b, ab_drive **drive, double *psi) {
+  double *rotor = malloc(m->n * sizeof *rotor);
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  ab_ctx *ctx = ab_ctx_create();
+  int status = rotor && rng && ctx ? AB_OK : AB_ERR_NOMEM;
+  if (status == AB_OK) {
+    gsl_rng_set(rng, 7919UL * (unsigned long)(b + 1));
+    for (size_t i = 0; i < m->n; i++) rotor[i] = m->rotor_angle[i] + gsl_ran_gaussian(rng, m->sigma_rotor);
+    status = drive_and_psi(ctx, m, rotor, drive, psi);
   }
-  for (size_t i = 0; i < n; i++) out->psi[i] = isfinite(psi[i]) ? ball[i] - out->psi[i] : NAN;
-  double first = NAN;
-  for (size_t i = 0; i < n && isnan(first); i++) first = out->psi[i];
-  if (isnan(first)) {
-    fit_data_free(out);
-    return ab_fail(ctx, AB_ERR_RECORDING, "recording has no frame with both angles");
+  ab_ctx_destroy(ctx);
+  gsl_rng_free(rng);
+  free(rotor);
+  return status;
+}
+
+static int prepare_replicates(ab_ctx *ctx, ab_measurement *m, int n_boot) {
+  if (n_boot < 2 || !(m->sigma_rotor > 0)) return AB_OK;
+  m->boot_drive = calloc((size_t)n_boot, sizeof *m->boot_drive);
+  m->boot_psi = calloc((size_t)n_boot, sizeof *m->boot_psi);
+  if (!m->boot_drive || !m->boot_psi) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: %d bootstrap replicates", n_boot);
+  m->n_boot = n_boot;
+  int failed = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : failed)
+  for (int b = 0; b < n_boot; b++) {
+    m->boot_psi[b] = malloc(m->n * sizeof(double));
+    failed += !m->boot_psi[b] || make_replicate(m, b, &m->boot_drive[b], m->boot_psi[b]) != AB_OK;
   }
-  double shift = 2 * M_PI * round((start_psi - first) / (2 * M_PI));
-  out->n_valid = 0;
-  for (size_t i = 0; i < n; i++) {
-    out->psi[i] += shift;
-    if (isfinite(psi[i])) out->n_valid++;
-  }
+  if (failed) return ab_fail(ctx, AB_ERR_RECORDING, "%s: drive bootstrap: %d of %d replicate drives failed",
+                             m->source, failed, n_boot);
+  return AB_OK;
+}
+
+static int allocate(ab_measurement *m, size_t n) {
+  double **arrays[] = {&m->t, &m->rotor_angle, &m->psi, &m->ball_speed, &m->rotor_speed,
+                       &m->rotor_speed_smooth, &m->ball_speed_smooth, &m->ball_accel_smooth};
+  for (size_t k = 0; k < sizeof arrays / sizeof *arrays; k++)
+    if (!(*arrays[k] = malloc(n * sizeof(double)))) return AB_ERR_NOMEM;
+  return (m->grid = malloc((n + 1) * sizeof(double))) ? AB_OK : AB_ERR_NOMEM;
+}
+
+/* Speeds a video tool derives: the column if recorded, else differences;
+ * and the finer splines the paper's C_D* needs. */
+static int prepare_speeds(ab_ctx *ctx, ab_measurement *m) {
+  const ab_recording *rec = m->rec;
+  const double *ball = ab_recording_ball_angle(rec);
   const double *ball_col = ab_recording_column(rec, "ball_speed_rad_s");
   const double *rotor_col = ab_recording_column(rec, "rotor_speed_rad_s");
-  if (ball_col) memcpy(out->ball_speed, ball_col, n * sizeof(double));
-  else difference_speed(n, t, ball, out->ball_speed);
-  if (rotor_col) memcpy(out->rotor_speed, rotor_col, n * sizeof(double));
-  else difference_speed(n, t, rotor, out->rotor_speed);
+  m->has_ball_speed = ball_col != NULL;
+  if (ball_col) memcpy(m->ball_speed, ball_col, m->n * sizeof(double));
+  else difference_speed(m->n, m->t, ball, m->ball_speed);
+  if (rotor_col) memcpy(m->rotor_speed, rotor_col, m->n * sizeof(double));
+  else difference_speed(m->n, m->t, m->rotor_angle, m->rotor_speed);
+  int status = sim_smooth_angle(ctx, m->n, m->t, m->rotor_angle, SPEED_KNOT_DT_S, NULL,
+                                m->rotor_speed_smooth, NULL);
+  if (status == AB_OK)
+    status = sim_smooth_angle(ctx, m->n, m->t, ball, SPEED_KNOT_DT_S, NULL, m->ball_speed_smooth,
+                              m->ball_accel_smooth);
+  if (status != AB_OK) /* C_D* is a picture, not a requirement */
+    for (size_t i = 0; i < m->n; i++) m->rotor_speed_smooth[i] = m->ball_speed_smooth[i] = m->ball_accel_smooth[i] = NAN;
+  ab_ctx_clear(ctx);
+  return AB_OK;
+}
 
-  out->sigma_psi = fit_noise_sigma(n, t, out->psi);
-  out->sigma_rotor = fit_noise_sigma(n, t, rotor);
-  out->sigma_speed = fit_noise_sigma(n, t, out->ball_speed);
-  out->use_speed = use_speed;
-  if (!(out->sigma_psi > 0)) {
-    /* A noise-free recording: weight by a floor instead of dividing by 0. */
-    out->sigma_psi = 1e-6;
+static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, double knot_dt_s, int n_boot) {
+  size_t n = ab_recording_n_frames(rec);
+  const double *t = ab_recording_time(rec);
+  if (n < 10) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording has %zu frames; a fit needs at least 10", m->source, n);
+  if (t[0] < 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording starts at t = %g s < 0", m->source, t[0]);
+  if (!(knot_dt_s > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive knot spacing must be positive, not %g s", knot_dt_s);
+  m->n = n;
+  m->knot_dt_s = knot_dt_s;
+  if (allocate(m, n) != AB_OK) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit data of %zu frames", n);
+  m->offset = t[0] > 0 ? 1 : 0;
+  memcpy(m->t, t, n * sizeof(double));
+  memcpy(m->rotor_angle, ab_recording_rotor_angle(rec), n * sizeof(double));
+  m->grid[0] = 0;
+  memcpy(m->grid + m->offset, t, n * sizeof(double));
+  int status = drive_and_psi(ctx, m, m->rotor_angle, &m->drive, m->psi);
+  if (status != AB_OK) return ab_fail(ctx, status, "%s: %s", m->source, ab_ctx_errmsg(ctx));
+  for (size_t i = 0; i < n; i++) m->n_valid += isfinite(m->psi[i]);
+  if (m->n_valid == 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording has no frame with both angles", m->source);
+  m->sigma_psi = fit_noise_sigma(n, t, m->psi);
+  m->sigma_rotor = fit_noise_sigma(n, t, m->rotor_angle);
+  status = prepare_speeds(ctx, m);
+  m->sigma_speed = fit_noise_sigma(n, t, m->ball_speed);
+  /* A noise-free recording: weight by a floor instead of dividing by 0. */
+  if (!(m->sigma_psi > 0)) m->sigma_psi = 1e-6;
+  if (!(m->sigma_speed > 0)) m->sigma_speed = 1e-4;
+  return status == AB_OK ? prepare_replicates(ctx, m, n_boot) : status;
+}
+
+int ab_measurement_prepare(ab_ctx *ctx, const ab_recording *rec, double knot_dt_s, int n_boot,
+                           ab_measurement **out) {
+  *out = NULL;
+  ab_measurement *m = calloc(1, sizeof *m);
+  if (!m) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: measurement");
+  m->rec = rec;
+  snprintf(m->source, sizeof m->source, "recording");
+  int status = prepare(ctx, m, rec, knot_dt_s, n_boot);
+  if (status != AB_OK) {
+    ab_measurement_destroy(m);
+    return status;
   }
-  if (use_speed && !(out->sigma_speed > 0)) out->sigma_speed = 1e-4;
+  *out = m;
+  return AB_OK;
+}
+
+void ab_measurement_destroy(ab_measurement *m) {
+  if (!m) return;
+  for (int b = 0; b < m->n_boot; b++) {
+    if (m->boot_drive) ab_drive_destroy(m->boot_drive[b]);
+    if (m->boot_psi) free(m->boot_psi[b]);
+  }
+  free(m->boot_drive), free(m->boot_psi);
+  ab_drive_destroy(m->drive);
+  free(m->t), free(m->rotor_angle), free(m->psi), free(m->ball_speed), free(m->rotor_speed);
+  free(m->rotor_speed_smooth), free(m->ball_speed_smooth), free(m->ball_accel_smooth);
+  free(m->grid);
+  free(m);
+}
+
+double ab_measurement_sigma_psi(const ab_measurement *m) { return m ? m->sigma_psi : NAN; }
+int ab_measurement_n_boot(const ab_measurement *m) { return m ? m->n_boot : 0; }
+
+int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, double start_psi, fit_data *out) {
+  memset(out, 0, sizeof *out);
+  out->m = m;
+  out->drive = replicate < 0 ? m->drive : m->boot_drive[replicate];
+  const double *psi = replicate < 0 ? m->psi : m->boot_psi[replicate];
+  out->psi = malloc(m->n * sizeof(double));
+  if (!out->psi) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit data of %zu frames", m->n);
+  /* The recording's psi is unwrapped from its first frame, which lies in
+   * (-pi, pi]; the model starts at the design's start_psi. Both describe the
+   * same ball, so they differ by a whole number of turns, removed here. */
+  double first = NAN;
+  for (size_t i = 0; i < m->n && isnan(first); i++) first = psi[i];
+  double shift = 2 * M_PI * round((start_psi - first) / (2 * M_PI));
+  for (size_t i = 0; i < m->n; i++) out->psi[i] = psi[i] + shift;
+  out->n = m->n;
+  out->t = m->t;
+  out->grid = m->grid;
+  out->offset = m->offset;
+  out->ball_speed = m->ball_speed;
+  out->sigma_psi = m->sigma_psi;
+  out->sigma_speed = m->sigma_speed;
+  out->n_valid = m->n_valid;
   return AB_OK;
 }
 
 void fit_data_free(fit_data *d) {
-  free(d->t), free(d->psi), free(d->rotor_angle), free(d->ball_speed), free(d->rotor_speed);
-  free(d->grid);
+  free(d->psi);
   memset(d, 0, sizeof *d);
 }

@@ -16,8 +16,7 @@
 #include "ceres_adapter.h"
 #include "fit_impl.h"
 
-int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double knot_dt,
-                  int n_params, const char *const *names, const double *scale) {
+int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_params, const char *const *names, const double *scale) {
   memset(e, 0, sizeof *e);
   e->data = data;
   e->n_params = n_params;
@@ -30,7 +29,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, double 
   /* a Jacobian needs a few per cent, not the state's accuracy: half the cost */
   if (status == AB_OK) status = ab_sim_set_sensitivity_error_control(e->sim, 0);
   if (status == AB_OK)
-    status = ab_sim_set_drive_samples(e->sim, data->n, data->t, data->rotor_angle, knot_dt);
+    status = ab_sim_use_drive(e->sim, data->drive);
   return status;
 }
 

@@ -132,6 +132,15 @@ int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t);
  * cubic B-spline, knots every knot_dt_s) instead of the design's ramp. */
 int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
                              const double *phi, double knot_dt_s);
+/* A measured drive: the spline above, built once and lent to any number of
+ * sims (ab_sim_use_drive borrows it: it must outlive their runs). */
+typedef struct ab_drive ab_drive;
+int ab_drive_from_samples(ab_ctx *ctx, size_t n, const double *t, const double *phi,
+                          double knot_dt_s, ab_drive **out);
+void ab_drive_destroy(ab_drive *d);
+/* Angle, speed and acceleration of the drive at t (any may be NULL). */
+int ab_drive_eval(const ab_drive *d, double t, double *phi, double *omega, double *alpha);
+int ab_sim_use_drive(ab_sim *sim, const ab_drive *d);
 /* Re-read the design's numbers (after ab_design_set_number on it). */
 int ab_sim_update(ab_sim *sim, const ab_design *d);
 int ab_sim_run(ab_sim *sim);
@@ -209,11 +218,14 @@ typedef struct ab_fit ab_fit;
 /* Called between fit stages and starts; the library never prints. */
 typedef void (*ab_progress_fn)(void *user, const char *what);
 
+/* Robust loss per frame (0, 1, 2 are also what earlier versions took). */
+enum ab_loss { AB_LOSS_NONE, AB_LOSS_HUBER, AB_LOSS_CAUCHY };
+
 typedef struct ab_fit_options {
   int n_params;                            /* design keys to fit */
   const char *params[AB_FIT_MAX_PARAMS];   /* default fluid.beta_fl, friction.mu */
   int use_speed;          /* also residuals on ball speed (needs the column) */
-  int loss;               /* 0 none, 1 Huber, 2 Cauchy (robust loss) */
+  int loss;               /* enum ab_loss */
   double loss_scale;      /* in noise sigmas */
   double knot_dt_s;       /* drive spline knot spacing before refinement (default 1 s) */
   int drive_bootstrap;    /* replicates for the drive's share of the covariance (24; 0 off) */
@@ -242,9 +254,29 @@ typedef struct ab_fit_summary {
   int n_stages;
 } ab_fit_summary;
 
+/* Every field at its default; the only place defaults live. */
 void ab_fit_options_default(ab_fit_options *o);
+/* AB_OK, or AB_ERR_ARG with a message naming the first invalid field. */
+int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o);
+
+/* A recording prepared for fitting, once: psi against the smoothed rotor
+ * angle (the drive), speeds, noise levels, the drive spline and n_boot
+ * drive-bootstrap replicates. Every fit and cost evaluation of the same
+ * recording borrows it (it borrows rec, which must outlive it). */
+typedef struct ab_measurement ab_measurement;
+int ab_measurement_prepare(ab_ctx *ctx, const ab_recording *rec, double knot_dt_s, int n_boot,
+                           ab_measurement **out);
+void ab_measurement_destroy(ab_measurement *m);
+double ab_measurement_sigma_psi(const ab_measurement *m);
+int ab_measurement_n_boot(const ab_measurement *m);
+
+/* Fit o->params of d to the recording (prepared here, once). */
 int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec,
                const ab_fit_options *o, ab_fit **out);
+/* The same on a prepared measurement (its knot spacing; at most its
+ * replicates). */
+int ab_fit_run_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
+                        const ab_fit_options *o, ab_fit **out);
 void ab_fit_destroy(ab_fit *f);
 int ab_fit_n_params(const ab_fit *f);
 const char *ab_fit_param_name(const ab_fit *f, int i);
@@ -253,6 +285,11 @@ double ab_fit_initial_value(const ab_fit *f, int i);
 /* Standard error: least squares plus the drive's share (drive_bootstrap). */
 double ab_fit_stderr(const ab_fit *f, int i);
 double ab_fit_stderr_least_squares(const ab_fit *f, int i);
+/* 1 if parameter i ended on a bound of its search box (its standard error
+ * is then NAN: the curvature there says nothing about the uncertainty). */
+int ab_fit_at_bound(const ab_fit *f, int i);
+double ab_fit_lower_bound(const ab_fit *f, int i);
+double ab_fit_upper_bound(const ab_fit *f, int i);
 double ab_fit_correlation(const ab_fit *f, int i, int j);
 int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s);
 /* The design with the fitted values (owned by the fit). */
@@ -263,7 +300,10 @@ const ab_design *ab_fit_design(const ab_fit *f);
 enum ab_fit_series {
   AB_FS_T, AB_FS_PSI_MEAS, AB_FS_PSI_FIT, AB_FS_PSI_RESIDUAL, AB_FS_BALL_SPEED_MEAS,
   AB_FS_BALL_SPEED_FIT, AB_FS_ROTOR_SPEED_MEAS, AB_FS_ROTOR_SPEED_FIT, AB_FS_FLUID_SPEED_FIT,
-  AB_FS_RE_STAR, AB_FS_CD_STAR, AB_FS_CD_LAW, AB_N_FIT_SERIES
+  AB_FS_RE_STAR, AB_FS_CD_STAR, AB_FS_CD_LAW,
+  AB_FS_DRIVE_VAR, /* mean square change of the psi residual the drive's noise causes, rad^2
+                      (drive bootstrap; 0 without it): the noise floor is sigma^2 + this */
+  AB_N_FIT_SERIES
 };
 size_t ab_fit_n_series(const ab_fit *f);
 const double *ab_fit_series(const ab_fit *f, int which);
@@ -271,6 +311,8 @@ const double *ab_fit_series(const ab_fit *f, int which);
  * by the recorded rotor angle: one simulation, no fit (for scans). */
 int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double horizon_s,
                 double knot_dt_s, double *cost);
+int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
+                         double horizon_s, double *cost);
 /* Drag law of a sim's design at Reynolds numbers re[i]. */
 int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd);
 

@@ -22,6 +22,7 @@
 
 #define REQ AB_KF_REQ
 #define OPT AB_KF_OPT
+#define PERIODIC AB_KF_PERIODIC
 #define KEY(id, name_, type_, def_, lo_, hi_, flags_, doc_) \
   {.name = name_,                                           \
    .type = AB_T_##type_,                                    \
@@ -49,6 +50,7 @@ const ab_key_info ab_keys[] = {
 #undef BALL_FIELD
 #undef KEY
 #undef OPT
+#undef PERIODIC
 #undef REQ
 _Static_assert(sizeof ab_keys / sizeof ab_keys[0] == AB_N_KEYS,
                "keys.def expanded twice differently");

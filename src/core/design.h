@@ -18,7 +18,9 @@
 #endif
 
 enum ab_key_type { AB_T_NUM, AB_T_INT, AB_T_BOOL, AB_T_ENUM, AB_T_STR };
-enum ab_key_flags { AB_KF_REQ = 1, AB_KF_OPT = 2 };
+/* PERIODIC: an angle, whose cost repeats every turn (fits spread its starts
+ * over a turn and bound it to a turn and a half either way). */
+enum ab_key_flags { AB_KF_REQ = 1, AB_KF_OPT = 2, AB_KF_PERIODIC = 4 };
 
 /* ENUM key codes; enums.def pairs each with its text. */
 enum ab_drag_law { AB_DRAG_CONSTANT, AB_DRAG_MORRISON, AB_DRAG_WALL, AB_DRAG_TABLE };
