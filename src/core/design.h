@@ -24,6 +24,21 @@ enum ab_key_flags { AB_KF_REQ = 1, AB_KF_OPT = 2, AB_KF_PERIODIC = 4 };
 
 /* ENUM key codes; enums.def pairs each with its text. */
 enum ab_drag_law { AB_DRAG_CONSTANT, AB_DRAG_MORRISON, AB_DRAG_WALL, AB_DRAG_TABLE };
+/* Families of the generic correction (src/model/correction.c). */
+enum ab_corr_family {
+  AB_CORR_NONE,
+  AB_CORR_ROTOR_HARMONIC,
+  AB_CORR_LAB_HARMONIC,
+  AB_CORR_SLIP_RACE,
+  AB_CORR_SLIP_FLUID,
+  AB_CORR_ROTOR_SPEED,
+  AB_CORR_TIME,
+  AB_CORR_BETA_TIME,
+  AB_CORR_BETA_SPEED,
+  AB_CORR_ROTOR_SIDE,
+  AB_N_CORR_FAMILIES
+};
+#define AB_CORR_MAX_TERMS 8
 enum ab_friction_model {
   AB_FRICTION_NONE,
   AB_FRICTION_COULOMB,

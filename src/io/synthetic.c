@@ -72,6 +72,7 @@ int io_make_recording(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
   ab_metrics m;
   int status = ab_sim_create(ctx, d, &sim);
   if (status == AB_OK) status = ab_sim_set_output_times(sim, n, t);
+  if (status == AB_OK && o->prepare) status = o->prepare(sim, o->prepare_user);
   if (status == AB_OK) status = ab_sim_run(sim);
   if (status == AB_OK) status = ab_sim_metrics(sim, &m);
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);

@@ -11,6 +11,10 @@ typedef struct io_record_opts {
   unsigned long seed;  /* noise and dropout seed */
   int speeds;          /* also write rotor/ball speed columns */
   const char *command; /* what made it, for the metadata */
+  /* tests only: called on the sim before it runs (e.g. to add a force the
+   * model does not know); NULL for none */
+  int (*prepare)(ab_sim *sim, void *user);
+  void *prepare_user;
 } io_record_opts;
 
 /* Simulate d at the frame times, add noise, wrap to (-pi, pi], drop frames,

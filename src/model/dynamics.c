@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "ball.h"
+#include "correction.h"
 #include "drag.h"
 #include "fluid.h"
 #include "friction.h"
@@ -43,6 +44,22 @@ typedef struct system {
 
 static inline double *entry(system_t *s, int row, int col) { return &s->m[row * s->n + col]; }
 
+/* The test-only extra force (params.h): per-ball and per-race terms, and
+ * the rotor's, turned into the rotor-fixed frame. */
+static double complex extra_forces(const mdl_params *p, double t, double phi, double omega, double alpha,
+                                   const double *y, double *ball, double *fluid) {
+  double psi[AB_MAX_BALLS], speed[AB_MAX_BALLS], fluid_speed[AB_MAX_BALLS];
+  for (int k = 0; k < p->n_balls; k++) psi[k] = y[mdl_psi_index(k)], speed[k] = y[mdl_ball_speed_index(k)];
+  for (int j = 0; j < p->n_races; j++) fluid_speed[j] = y[mdl_fluid_index(p, j)];
+  double complex turn = cexp(I * phi), w = y[0] + I * y[1], w_dot = y[2] + I * y[3];
+  double complex z = w * turn, z_dot = (w_dot + I * omega * w) * turn;
+  mdl_extra_state st = {t, phi, omega, alpha, p->n_balls, psi, speed, fluid_speed,
+                        creal(z), cimag(z), creal(z_dot), cimag(z_dot)};
+  double rotor[2] = {0, 0};
+  p->extra->fn(p->extra->user, p, &st, ball, rotor, fluid);
+  return (rotor[0] + I * rotor[1]) * conj(turn);
+}
+
 int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double *y,
             double *ydot, mdl_aux *aux) {
   const int nb = p->n_balls, nr = p->n_races;
@@ -65,6 +82,9 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
                                race_eccentricity_force(p, omega, alpha) -
                                rotor_support_force(p, w, w_dot, sigma, omega) -
                                p->M_tot * accel_known;
+  rotor_force += corr_rotor_force(p, w, w_dot, phi, omega);
+  double extra_ball[AB_MAX_BALLS] = {0}, extra_fluid[AB_MAX_BALLS] = {0};
+  if (p->extra) rotor_force += extra_forces(p, t, phi, omega, alpha, y, extra_ball, extra_fluid);
   *entry(&s, 0, 0) = p->M_tot;
   *entry(&s, 1, 1) = p->M_tot;
 
@@ -81,7 +101,7 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
     int row = 2 + nb + j;
     double omega_fl = y[mdl_fluid_index(p, j)];
     *entry(&s, row, row) = r->J_fl;
-    s.b[row] = fluid_spinup_torque(p, r, omega, omega_fl);
+    s.b[row] = fluid_spinup_torque(p, r, omega, omega_fl) * corr_beta_factor(p, t, omega) + extra_fluid[j];
   }
 
   for (int k = 0; k < nb; k++) {
@@ -104,9 +124,10 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
     *entry(&s, row, 0) = -m_apparent * sn;
     *entry(&s, row, 1) = m_apparent * c;
     vrel[k] = b->R * (omega_fl - speed[k]);
-    drag[k] = drag_force(p, b, vrel[k]);
+    drag[k] = drag_force(p, b, vrel[k]) + corr_drag_force(p, b, vrel[k]);
     double a_t_known = cimag(accel_race * (c - I * sn));
-    s.b[row] = drag[k] + other[k] + race_lobes_force(p, b, psi[k], omega) +
+    s.b[row] = drag[k] + other[k] + race_lobes_force(p, b, psi[k], omega) + extra_ball[k] +
+               corr_ball_force(p, b, t, phi, omega, psi[k]) +
                b->i_star * (b->R + 0.5 * b->d) * alpha - m_apparent * a_t_known;
 
     /* fluid row: reaction of virtual mass and drag */
@@ -127,7 +148,7 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
   /* Friction needs the normal load, which needs the accelerations: evaluate
    * the load from the frictionless solution, then solve again with it. */
   double normal[AB_MAX_BALLS], friction[AB_MAX_BALLS] = {0};
-  int any_friction = p->friction_model != AB_FRICTION_NONE;
+  int any_friction = p->friction_model != AB_FRICTION_NONE || p->corr_family == AB_CORR_SLIP_RACE;
   for (int k = 0; k < nb; k++) {
     const mdl_ball *b = &p->ball[k];
     double c = cos(psi[k]), sn = sin(psi[k]);
@@ -135,7 +156,8 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
     double a_n = creal(a_c * (c - I * sn));
     normal[k] = ball_normal_load(p, b, speed[k], y[mdl_fluid_index(p, b->race)], a_n, NULL);
     if (any_friction) {
-      friction[k] = friction_force(p, normal[k], b->R * (speed[k] - omega));
+      double v_slip = b->R * (speed[k] - omega);
+      friction[k] = friction_force(p, normal[k], v_slip) + corr_friction_force(p, b, v_slip);
       s.b[2 + k] += friction[k];
     }
   }

@@ -130,6 +130,9 @@ int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_param
   p->lobe_n = (int)value[AB_KEY_LOBES_ORDER];
   p->lobe_a = 1e-6 * value[AB_KEY_LOBES_AMP];
   p->lobe_phase = value[AB_KEY_LOBES_PHASE];
+  p->corr_family = (int)value[AB_KEY_CORR_FAMILY];
+  for (int j = 0; j < AB_CORR_MAX_TERMS; j++) p->corr_c[j] = value[AB_KEY_CORR_C0 + j];
+  p->extra = NULL;
   p->ekman_on = value[AB_KEY_EKMAN_ON] != 0;
   p->omega_ref = value[AB_KEY_EKMAN_OMEGA_REF];
   if (isnan(p->omega_ref)) p->omega_ref = p->nominal;

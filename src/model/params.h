@@ -64,7 +64,28 @@ typedef struct mdl_params {
   int ekman_on; double omega_ref;                        /* rad/s */
   int bushing_on; double k2, c2;                         /* N/m, N s/m */
   double contact_k, contact_c;                           /* N/m, N s/m */
+  int corr_family; double corr_c[AB_CORR_MAX_TERMS];     /* correction.c: units per family */
+  const struct mdl_extra_force *extra;                    /* test-only hook, or NULL */
 } mdl_params;
+
+/* What an extra force sees of the state at one instant. */
+typedef struct mdl_extra_state {
+  double t, phi, omega, alpha;       /* drive */
+  int n_balls;
+  const double *psi, *ball_speed;    /* per ball: rad, rad/s (absolute) */
+  const double *fluid_speed;         /* per race, rad/s */
+  double x, y, vx, vy;               /* rotor centre, fixed frame, m and m/s */
+} mdl_extra_state;
+
+/* A force the model does not know of, added by tests: the diagnosis's proof
+ * that it recognises physics outside its library. Not a design key. fn adds
+ * the tangential force on each ball (N), the force on the rotor in the
+ * fixed frame (N) and the torque on each fluid ring (N m). */
+typedef struct mdl_extra_force {
+  void (*fn)(void *user, const mdl_params *p, const mdl_extra_state *s, double *ball_force_n,
+             double *rotor_force_n /* x, y */, double *fluid_torque_n_m);
+  void *user;
+} mdl_extra_force;
 
 /* Build p from design values (indexed by key id). The table, if the law is
  * table, must outlive p. Returns 0, or -1 with a reason in err. */

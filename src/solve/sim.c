@@ -22,6 +22,7 @@ int sim_refresh_params(ab_sim *sim, char *err, size_t errlen) {
   mdl_drag_table table = {sim->table_n, sim->table_re, sim->table_cd};
   if (mdl_params_build(sim->value, &table, &sim->params, err, errlen) != 0) return -1;
   memcpy(sim->built, sim->value, sizeof sim->value);
+  sim->params.extra = sim->extra.fn ? &sim->extra : NULL;
   if (sim->drive.kind == MDL_DRIVE_RAMP) {
     sim->drive.accel = sim->params.accel;
     sim->drive.nominal = sim->params.nominal;
@@ -112,6 +113,13 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim->spline_coef);
   free(sim->design_path);
   free(sim);
+}
+
+int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra) {
+  if (!sim) return AB_ERR_ARG;
+  sim->extra = extra ? *extra : (mdl_extra_force){0};
+  sim->params.extra = sim->extra.fn ? &sim->extra : NULL;
+  return AB_OK;
 }
 
 int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t) {

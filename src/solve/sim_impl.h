@@ -44,7 +44,11 @@ struct ab_sim {
   int have_run;
 
   char solver_msg[512];       /* CVODES's own message of the last failure */
+  mdl_extra_force extra;      /* test-only force (fn NULL: none) */
 };
+
+/* Tests only: a force the model does not know (params.h), copied. */
+int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra);
 
 /* Rebuild params (and a ramp drive) if any design number changed since the
  * last build; returns 0 or -1 (message in err). Called in the RHS, where

@@ -1,0 +1,173 @@
+/* correction.c -- the generic correction's basis families (correction.h).
+ *
+ * Each family is the least-committal form of one kind of missing physics:
+ *   rotor_harmonic  m_e Omega^2 1e-6 sum_k (c cos k psi + s sin k psi), k = 1..4:
+ *                   a force periodic in the rotor-fixed angle that grows with
+ *                   the centrifugal field, as the race's form does (lobes and
+ *                   eccentricity are its k = n and k = 1 terms);
+ *   lab_harmonic    m_e 1e-3 sum_k (c cos k phi_b + s sin k phi_b), k = 1..2,
+ *                   phi_b the ball's absolute angle: a force fixed in space;
+ *   slip_race       -tanh(v / v_eps) 1e-3 sum_j c_j B_j(w(|v|)), v the slip
+ *                   against the race: a friction law of any shape;
+ *   slip_fluid      the same of the slip against the fluid: a drag law;
+ *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
+ *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
+ *   beta_time       beta_fl (1 + 0.01 sum_j c_j B_j(t / t_end)): fluid coupling
+ *                   that changes during the run;
+ *   beta_speed      beta_fl (1 + 0.01 sum_j c_j B_j(Omega / Omega_nom));
+ *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
+ *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
+ *                   direction-dependent stiffness and damping.
+ * B_j are uniform cubic B-splines on [0, 1]; w maps |v| to [0, 1] on an
+ * asinh scale so that slow creep (positioning) and fast slip (run-up) both
+ * get resolution. The B-spline is evaluated here, in closed form, because
+ * it runs in every right-hand side, where GSL's needs a workspace.
+ */
+#include "correction.h"
+
+#include <math.h>
+
+#define SLIP_V0_M_S 1e-3 /* asinh scale of the slip speed */
+
+#define SPLINE5 {"B0", "B1", "B2", "B3", "B4"}
+#define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
+
+const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
+    [AB_CORR_NONE] = {"none", 0, {0}, "", "", "", "", "no correction"},
+    [AB_CORR_ROTOR_HARMONIC] =
+        {"rotor_harmonic", 8, {"cos psi", "sin psi", "cos 2psi", "sin 2psi", "cos 3psi", "sin 3psi", "cos 4psi", "sin 4psi"},
+         "um", "ball", "psi (rotor-fixed angle), rad", "um",
+         "a force periodic in the ball's angle on the rotor that grows with the centrifugal field: the race's "
+         "geometry (form error, waviness, a step or a bump in the race, a tilted or offset race), fixed to the rotor"},
+    [AB_CORR_LAB_HARMONIC] =
+        {"lab_harmonic", 4, {"cos phi_b", "sin phi_b", "cos 2phi_b", "sin 2phi_b"}, "mm/s^2", "ball",
+         "phi_b (absolute ball angle), rad", "mm/s^2",
+         "a force on the ball fixed in space, once (or twice) per revolution of the ball: gravity in the plane of "
+         "the race (a tilted rotor axis), or an external field (a magnet, an air stream) on the laboratory side"},
+    [AB_CORR_SLIP_RACE] =
+        {"slip_race", 6, SPLINE6, "mN", "ball", "slip speed against the race, m/s", "mN",
+         "a force that depends on how fast the ball slides or rolls on the race: a friction or rolling-"
+         "resistance law that differs from the model's (velocity-dependent friction, a seal or wiper, lubricant film)"},
+    [AB_CORR_SLIP_FLUID] =
+        {"slip_fluid", 6, SPLINE6, "mN", "ball", "slip speed against the fluid, m/s", "mN",
+         "a force that depends on the ball's speed through the fluid: a drag law that differs from the model's "
+         "(wall effects, neighbouring balls, a non-Newtonian fluid, a wake)"},
+    [AB_CORR_ROTOR_SPEED] =
+        {"rotor_speed", 5, SPLINE5, "mN", "ball", "rotor speed / nominal speed", "mN",
+         "a push on the ball that depends on the rotor speed alone: speed-dependent coupling between rotor and "
+         "balls (windage, a flow through the annulus, a speed-dependent race contact)"},
+    [AB_CORR_TIME] =
+        {"time", 5, SPLINE5, "mN", "ball", "time, s", "mN",
+         "a slow drift of the forces on the ball during the run, unrelated to speed or position: heating, a "
+         "changing fill, a drifting camera or drive calibration"},
+    [AB_CORR_BETA_TIME] =
+        {"beta_time", 5, SPLINE5, "%", "fluid coupling", "time, s", "% of beta_fl",
+         "the fluid's coupling to the rotor (beta_fl) changes during the run: the fluid warms and its viscosity "
+         "falls, or the fill or its distribution changes"},
+    [AB_CORR_BETA_SPEED] =
+        {"beta_speed", 5, SPLINE5, "%", "fluid coupling", "rotor speed / nominal speed", "% of beta_fl",
+         "the fluid's coupling to the rotor (beta_fl) depends on the speed: a spin-up law other than the model's "
+         "(boundary layers, secondary flow, a free surface)"},
+    [AB_CORR_ROTOR_SIDE] =
+        {"rotor_side", 6, {"stiffness", "stiffness cos 2theta", "stiffness sin 2theta", "damping", "damping cos 2theta", "damping sin 2theta"},
+         "%", "rotor", "direction theta in the laboratory frame, rad", "% of k",
+         "a force on the rotor from its support that the model's isotropic spring and damper miss: direction-"
+         "dependent (anisotropic) stiffness or damping of the bearings or the frame, or a stiffer/softer support"},
+};
+
+/* Uniform cubic B-spline j of n on [0, 1] at x (clamped). */
+static double bspline(int j, int n, double x) {
+  x = fmin(fmax(x, 0.0), 1.0);
+  double u = fabs(x * (n - 1) - j);
+  if (u < 1) return 2.0 / 3.0 - u * u + 0.5 * u * u * u;
+  if (u < 2) return (2 - u) * (2 - u) * (2 - u) / 6.0;
+  return 0.0;
+}
+
+static double spline_sum(const mdl_params *p, double x) {
+  int n = corr_families[p->corr_family].n_terms;
+  double s = 0;
+  for (int j = 0; j < n; j++) s += p->corr_c[j] * bspline(j, n, x);
+  return s;
+}
+
+static double harmonics(const double *c, int n_orders, double angle) {
+  double s = 0;
+  for (int k = 1; k <= n_orders; k++) s += c[2 * k - 2] * cos(k * angle) + c[2 * k - 1] * sin(k * angle);
+  return s;
+}
+
+static double slip_scale(const mdl_params *p, double v) {
+  double v_max = fmax(p->ball[0].R * p->nominal, 10 * SLIP_V0_M_S);
+  return asinh(fabs(v) / SLIP_V0_M_S) / asinh(v_max / SLIP_V0_M_S);
+}
+
+double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double phi, double omega, double psi) {
+  switch (p->corr_family) {
+  case AB_CORR_ROTOR_HARMONIC: return b->m_e * omega * omega * 1e-6 * harmonics(p->corr_c, 4, psi);
+  case AB_CORR_LAB_HARMONIC: return b->m_e * 1e-3 * harmonics(p->corr_c, 2, phi + psi);
+  case AB_CORR_ROTOR_SPEED: return 1e-3 * spline_sum(p, p->nominal > 0 ? omega / p->nominal : 0);
+  case AB_CORR_TIME: return 1e-3 * spline_sum(p, p->end > 0 ? t / p->end : 0);
+  default: return 0.0;
+  }
+}
+
+double corr_drag_force(const mdl_params *p, const mdl_ball *b, double v_rel) {
+  (void)b;
+  if (p->corr_family != AB_CORR_SLIP_FLUID) return 0.0;
+  return tanh(v_rel / p->v_eps) * 1e-3 * spline_sum(p, slip_scale(p, v_rel));
+}
+
+double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip) {
+  (void)b;
+  if (p->corr_family != AB_CORR_SLIP_RACE) return 0.0;
+  return -tanh(v_slip / p->v_eps) * 1e-3 * spline_sum(p, slip_scale(p, v_slip));
+}
+
+double corr_beta_factor(const mdl_params *p, double t, double omega) {
+  double x;
+  if (p->corr_family == AB_CORR_BETA_TIME) x = p->end > 0 ? t / p->end : 0;
+  else if (p->corr_family == AB_CORR_BETA_SPEED) x = p->nominal > 0 ? omega / p->nominal : 0;
+  else return 1.0;
+  /* a coupling cannot change sign: keep it above 1 % of beta_fl */
+  return fmax(1.0 + 0.01 * spline_sum(p, x), 0.01);
+}
+
+double complex corr_rotor_force(const mdl_params *p, double complex w, double complex w_dot, double phi,
+                                double omega) {
+  if (p->corr_family != AB_CORR_ROTOR_SIDE) return 0.0;
+  const double *c = p->corr_c;
+  double complex turn = cexp(I * phi);
+  double complex z = w * turn, z_dot = (w_dot + I * omega * w) * turn;
+  double complex fixed = -p->k * 0.01 * (c[0] * z + (c[1] + I * c[2]) * conj(z)) -
+                         p->c * 0.01 * (c[3] * z_dot + (c[4] + I * c[5]) * conj(z_dot));
+  return fixed * conj(turn);
+}
+
+double corr_shape(const mdl_params *p, double x) {
+  const double *c = p->corr_c;
+  switch (p->corr_family) {
+  case AB_CORR_ROTOR_HARMONIC: return harmonics(c, 4, x);
+  case AB_CORR_LAB_HARMONIC: return harmonics(c, 2, x);
+  case AB_CORR_SLIP_RACE: return -tanh(x / p->v_eps) * spline_sum(p, slip_scale(p, x));
+  case AB_CORR_SLIP_FLUID: return tanh(x / p->v_eps) * spline_sum(p, slip_scale(p, x));
+  case AB_CORR_ROTOR_SPEED: return spline_sum(p, x);
+  case AB_CORR_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
+  case AB_CORR_BETA_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
+  case AB_CORR_BETA_SPEED: return spline_sum(p, x);
+  /* stiffness along direction theta: z = e^{i theta}, the radial part */
+  case AB_CORR_ROTOR_SIDE: return c[0] + c[1] * cos(2 * x) + c[2] * sin(2 * x);
+  default: return 0.0;
+  }
+}
+
+void corr_shape_range(const mdl_params *p, double *lo, double *hi) {
+  double v_max = p->ball[0].R * p->nominal;
+  switch (p->corr_family) {
+  case AB_CORR_SLIP_RACE: *lo = -v_max, *hi = 0.2 * v_max; return; /* the ball lags: slip < 0 */
+  case AB_CORR_SLIP_FLUID: *lo = -0.2 * v_max, *hi = v_max; return;
+  case AB_CORR_ROTOR_SPEED: case AB_CORR_BETA_SPEED: *lo = 0, *hi = 1; return;
+  case AB_CORR_TIME: case AB_CORR_BETA_TIME: *lo = 0, *hi = p->end; return;
+  default: *lo = 0, *hi = 2 * M_PI; return;
+  }
+}
