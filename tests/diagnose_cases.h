@@ -12,6 +12,7 @@
 
 #include "diagnose/diagnose.h"
 #include "fit_helpers.h"
+#include "solve/sim_impl.h"
 
 typedef struct dx_case {
   const char *name;
@@ -22,7 +23,30 @@ typedef struct dx_case {
   double truth[3];
   double noise;
   unsigned long seed;
+  /* out-of-library physics through the test-only hook (NULL: none) and the
+   * correction family the diagnosis must then pick (NULL: none) */
+  void (*extra)(void *, const mdl_params *, const mdl_extra_state *, double *, double *, double *);
+  const char *generic;
+  double dropout;
+  int geometry_off; /* record with ball volume and track radius 0.1 % off the design's */
 } dx_case;
+
+static inline int add_extra(ab_sim *sim, void *user) {
+  mdl_extra_force f = {.fn = (void (*)(void *, const mdl_params *, const mdl_extra_state *, double *, double *,
+                                       double *))user};
+  return sim_set_extra_force(sim, &f);
+}
+
+/* A real rig's geometry is never the design's exactly. */
+static inline void offset_geometry(ab_ctx *ctx, ab_design *d) {
+  double m, dia, r;
+  ab_design_get_number(ctx, d, "ball.mass_g", &m);
+  ab_design_get_number(ctx, d, "ball.diameter_mm", &dia);
+  ab_design_get_number(ctx, d, "ball.track_radius_mm", &r);
+  set_number(ctx, d, "ball.mass_g", 1.001 * m); /* volume 0.1 % up at the same density */
+  if (isfinite(dia)) set_number(ctx, d, "ball.diameter_mm", cbrt(1.001) * dia);
+  set_number(ctx, d, "ball.track_radius_mm", 1.001 * r);
+}
 
 static inline void apply_all(ab_ctx *ctx, ab_design *d, const char *const *sets, int n) {
   for (int i = 0; i < n && sets[i]; i++)
@@ -49,10 +73,12 @@ static inline int run_case(const dx_case *c) {
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = load_reference(ctx);
   apply_all(ctx, d, c->record, 6);
+  if (c->geometry_off) offset_geometry(ctx, d);
   char dir[] = "/tmp/autobal-dx-XXXXXX", path[512];
   if (!mkdtemp(dir)) return 1;
   snprintf(path, sizeof path, "%s/rec.csv", dir);
-  io_record_opts ro = {.fps = 25, .noise_rad = c->noise > 0 ? c->noise : 0.004, .seed = c->seed};
+  io_record_opts ro = {.fps = 25, .noise_rad = c->noise > 0 ? c->noise : 0.004, .seed = c->seed,
+                       .dropout = c->dropout, .prepare = c->extra ? add_extra : NULL, .prepare_user = (void *)c->extra};
   ab_recording *rec = NULL;
   if (io_make_recording(ctx, d, &ro, path, NULL) != AB_OK || ab_recording_load(ctx, path, &rec) != AB_OK) {
     fprintf(stderr, "%s\n", ab_ctx_errmsg(ctx));
@@ -72,38 +98,69 @@ static inline int run_case(const dx_case *c) {
   }
   int failures = 0;
   char found[256] = "nothing";
-  if (r.n_added) found[0] = '\0';
+  if (r.n_added || r.has_generic) found[0] = '\0';
   for (int i = 0; i < r.n_added; i++) {
     strncat(found, i ? ", " : "", sizeof found - strlen(found) - 1);
     strncat(found, r.added[i].effect, sizeof found - strlen(found) - 1);
   }
+  if (r.has_generic) {
+    strncat(found, r.n_added ? ", " : "", sizeof found - strlen(found) - 1);
+    strncat(found, "generic ", sizeof found - strlen(found) - 1);
+    strncat(found, r.generic.name, sizeof found - strlen(found) - 1);
+  }
   double dbic = 0;
   for (int i = 0; i < r.n_added; i++) dbic += r.added[i].delta_bic;
-  printf("| %s | %s | %.1f | %.4f \u2192 %.4f | %.0f s |\n", c->name, found, dbic, r.base.rms_angle_rad,
-         r.final.rms_angle_rad, r.wall_time_s);
-  if (!c->expect[0]) {
+  if (r.has_generic) dbic += r.generic.delta_bic;
+  printf("| %s | %s | %s | %.1f | %.4f \u2192 %.4f (floor %.4f) | %.0f s |\n", c->name, found,
+         dx_verdict_class_name(r.verdict_class), dbic, r.base.rms_angle_rad, r.final.rms_angle_rad,
+         r.final_mismatch.sigma_psi * sqrt(r.final_mismatch.floor_per_frame), r.wall_time_s);
+  printf("    verdict: %s\n", r.verdict);
+  if (!r.final_mismatch.adequate)
+    printf("FAIL %s: final model not adequate (%.2fx the floor)\n", c->name, r.final_mismatch.excess), failures++;
+  if (c->generic) {
+    if (r.n_added) printf("FAIL %s: claimed library effect %s\n", c->name, found), failures++;
+    if (!r.has_generic || strcmp(r.generic.name, c->generic) != 0)
+      printf("FAIL %s: generic %s, expected %s\n", c->name, r.has_generic ? r.generic.name : "none", c->generic),
+          failures++;
+    else if (r.verdict_class != DX_EXPLAINED)
+      printf("FAIL %s: class %s\n", c->name, dx_verdict_class_name(r.verdict_class)), failures++;
+  } else if (r.has_generic) {
+    printf("FAIL %s: generic %s added to an in-library case\n", c->name, r.generic.name), failures++;
+  }
+  if (!c->expect[0] && !c->generic) {
     if (r.n_added != 0) printf("FAIL %s: added %s to an adequate model\n", c->name, found), failures++;
-  } else {
+    if (r.verdict_class != DX_ADEQUATE) printf("FAIL %s: class %s\n", c->name, dx_verdict_class_name(r.verdict_class)), failures++;
+  } else if (c->expect[0]) {
     if (r.n_added == 0 || strcmp(r.added[0].effect, c->expect[0]) != 0)
       printf("FAIL %s: first added is %s, expected %s\n", c->name, found, c->expect[0]), failures++;
     for (int e = 0; e < 2 && c->expect[e]; e++)
       if (!added(&r, c->expect[e])) printf("FAIL %s: %s not found\n", c->name, c->expect[e]), failures++;
+    int expected = c->expect[1] ? 2 : 1;
+    if (r.n_added > expected) printf("FAIL %s: more effects than hidden: %s\n", c->name, found), failures++;
     if (!(r.final.rms_angle_rad < r.base.rms_angle_rad)) printf("FAIL %s: fit did not improve\n", c->name), failures++;
-    const dx_candidate *last = r.n_added ? &r.added[r.n_added - 1] : NULL; /* has every parameter */
-    for (int k = 0; k < 3 && c->truth_key[k] && last; k++) {
+    for (int k = 0; k < 3 && c->truth_key[k]; k++) {
       int found_key = 0;
-      for (int j = 0; j < last->n_params; j++) {
-        if (strcmp(last->param_name[j], c->truth_key[k]) != 0) continue;
+      const ab_fit *fit = r.final_fit; /* the final model has every parameter */
+      for (int j = 0; j < ab_fit_n_params(fit); j++) {
+        if (strcmp(ab_fit_param_name(fit, j), c->truth_key[k]) != 0) continue;
         found_key = 1;
-        double err = param_error(c->truth_key[k], last->param_value[j], c->truth[k]);
-        printf("    %s = %.5g +- %.2g (truth %.5g, %+.1f se)\n", c->truth_key[k], last->param_value[j],
-               last->param_stderr[j], c->truth[k], err / last->param_stderr[j]);
-        if (!(fabs(err) <= 3 * last->param_stderr[j]))
-          printf("FAIL %s: %s outside 3 standard errors\n", c->name, c->truth_key[k]), failures++;
+        double v = ab_fit_value(fit, j), se = ab_fit_stderr(fit, j);
+        double err = param_error(c->truth_key[k], v, c->truth[k]);
+        printf("    %s = %.5g +- %.2g (truth %.5g, %+.1f se)%s\n", c->truth_key[k], v, se, c->truth[k], err / se,
+               ab_fit_at_bound(fit, j) ? " AT BOUND" : "");
+        if (!(fabs(err) <= 3 * se)) printf("FAIL %s: %s outside 3 standard errors\n", c->name, c->truth_key[k]), failures++;
       }
       if (!found_key) printf("FAIL %s: %s was not fitted\n", c->name, c->truth_key[k]), failures++;
     }
   }
+  /* every scanned candidate ends at least as good as its own scan */
+  for (int k = 0; k < r.n_rounds; k++)
+    for (int i = 0; i < r.round[k].n_candidates; i++) {
+      const dx_candidate *cd = &r.round[k].candidate[i];
+      if (cd->fitted && isfinite(cd->scan_cost) && !(cd->fit_cost <= cd->scan_cost * (1 + 1e-9)))
+        printf("FAIL %s: %s fit %.6g worse than its scan %.6g\n", c->name, cd->effect, cd->fit_cost, cd->scan_cost),
+            failures++;
+    }
   dx_result_free(&r);
   ab_recording_destroy(rec);
   ab_design_destroy(d);
@@ -111,12 +168,22 @@ static inline int run_case(const dx_case *c) {
   return failures;
 }
 
-static inline int run_cases(const dx_case *cases, int n) {
-  int failures = 0;
-  printf("| hidden effect | found | \u0394BIC | RMS \u03c8 before \u2192 after [rad] | time |\n|---|---|---|---|---|\n");
-  for (int i = 0; i < n; i++) failures += run_case(&cases[i]);
-  printf("%d passed, %d failed\n", n - (failures > 0), failures > 0);
-  return failures > 0;
+/* All cases, or those whose index is given on the command line. */
+static inline int run_cases_argv(const dx_case *cases, int n, int argc, char **argv) {
+  int failed = 0, run = 0;
+  printf("| hidden effect | found | class | \u0394BIC | RMS \u03c8 before \u2192 after [rad] | time |\n"
+         "|---|---|---|---|---|---|\n");
+  for (int i = 0; i < n; i++) {
+    int chosen = argc <= 1;
+    for (int a = 1; a < argc; a++) chosen |= atoi(argv[a]) == i;
+    if (!chosen) continue;
+    run++;
+    failed += run_case(&cases[i]) > 0;
+    fflush(stdout);
+  }
+  printf("%d passed, %d failed\n", run - failed, failed);
+  return failed > 0;
 }
+static inline int run_cases(const dx_case *cases, int n) { return run_cases_argv(cases, n, 1, NULL); }
 
 #endif

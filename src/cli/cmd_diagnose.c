@@ -7,12 +7,11 @@
 
 #include "cli.h"
 #include "diagnose/diagnose.h"
-#include "io/json.h"
 #include "report/diagnose_report.h"
 
 static const char *help =
     "usage: autobal diagnose DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--json]\n"
-    "                        [--report DIR] [--bic-threshold 10]\n"
+    "                        [--report DIR] [--bic-threshold 10] [--no-generic]\n"
     "\n"
     "1. fit DESIGN's model to the recording (parameters as in `autobal fit`, default\n"
     "   fluid.beta_fl,friction.mu);\n"
@@ -25,91 +24,21 @@ static const char *help =
     "   bushing_viscoelastic) with its signature, ranked against the mismatch;\n"
     "4. fit each switched on (in parallel), compare by BIC and a likelihood-ratio test;\n"
     "5. add the best significant one (BIC down by more than the threshold, LR test p < 0.01 when\n"
-    "   nested, its size more than 5 standard errors from zero) and repeat until none is.\n"
-    "--json prints base, mismatch, added, final, verdict; --report DIR writes DIR/index.html.\n";
+    "   nested, its size more than 5 standard errors from zero, no parameter left on a bound) and\n"
+    "   after each addition refit without each effect added before, dropping what no longer earns\n"
+    "   its place;\n"
+    "6. if the model is still above the noise floor (camera noise plus what the rotor angle's noise\n"
+    "   does through the drive), fit a generic correction in the equations of motion from basis\n"
+    "   families that each mean a kind of physics (rotor_harmonic: race geometry; lab_harmonic:\n"
+    "   forces fixed in space; slip_race / slip_fluid: a friction or drag law; rotor_speed; time;\n"
+    "   beta_time / beta_speed: fluid coupling; rotor_side: the support) and add the best\n"
+    "   significant one;\n"
+    "7. judge the final model with the same tests as the base.\n"
+    "--json prints base, mismatch, added, removed, generic, final, remaining, verdict_class\n"
+    "(adequate, explained, partly_explained, unexplained) and verdict; --report DIR writes\n"
+    "DIR/index.html. --no-generic skips step 6. See docs/diagnosis.md.\n";
 
-static void json_stats(json_writer *w, const char *key, const dx_model_stats *s) {
-  json_begin_object(w, key);
-  json_number(w, "rms_angle_rad", s->rms_angle_rad);
-  json_number(w, "rms_speed_rad_s", s->rms_speed_rad_s);
-  json_number(w, "bic", s->bic);
-  json_number(w, "aicc", s->aicc);
-  json_number(w, "chi2", s->chi2);
-  json_int(w, "n_params", s->n_params);
-  json_end_object(w);
-}
-
-static void json_candidate(json_writer *w, const dx_candidate *c) {
-  json_begin_object(w, NULL);
-  json_string(w, "effect", c->effect);
-  json_begin_array(w, "params");
-  for (int j = 0; j < c->n_params; j++) {
-    json_begin_object(w, NULL);
-    json_string(w, "name", c->param_name[j]);
-    json_number(w, "value", c->param_value[j]);
-    json_number(w, "stderr", c->param_stderr[j]);
-    json_end_object(w);
-  }
-  json_end_array(w);
-  json_number(w, "delta_bic", c->delta_bic);
-  json_number(w, "lr_p_value", c->lr_p_value);
-  json_number(w, "rms_angle_rad", c->stats.rms_angle_rad);
-  json_number(w, "score", c->score);
-  json_bool(w, "fitted", c->fitted);
-  json_end_object(w);
-}
-
-static void print_json(const dx_result *r, const char *design, const char *recording) {
-  ab_buf b = {0};
-  json_writer w;
-  json_init(&w, &b, 1);
-  json_begin_object(&w, NULL);
-  json_string(&w, "design", design);
-  json_string(&w, "recording", recording);
-  json_stats(&w, "base", &r->base);
-  json_begin_array(&w, "mismatch");
-  for (int i = 0; i < r->mismatch.n_windows; i++) {
-    const dx_window *win = &r->mismatch.window[i];
-    json_begin_object(&w, NULL);
-    json_number(&w, "t_start_s", win->t_start_s);
-    json_number(&w, "t_end_s", win->t_end_s);
-    json_string(&w, "phase", dx_phase_name(win->phase));
-    json_number(&w, "share", win->share);
-    json_end_object(&w);
-  }
-  json_end_array(&w);
-  json_begin_array(&w, "phases");
-  for (int p = 0; p < DX_N_PHASES; p++) {
-    const dx_phase_stats *s = &r->mismatch.phase[p];
-    json_begin_object(&w, NULL);
-    json_string(&w, "phase", dx_phase_name(p));
-    json_number(&w, "t_start_s", s->t_start_s);
-    json_number(&w, "t_end_s", s->t_end_s);
-    json_number(&w, "share", s->share);
-    json_number(&w, "chi2_per_frame", s->chi2_per_frame);
-    json_number(&w, "runs_z", s->runs_z);
-    json_bool(&w, "systematic", s->systematic);
-    json_end_object(&w);
-  }
-  json_end_array(&w);
-  json_begin_array(&w, "added");
-  for (int i = 0; i < r->n_added; i++) json_candidate(&w, &r->added[i]);
-  json_end_array(&w);
-  json_begin_array(&w, "rounds");
-  for (int k = 0; k < r->n_rounds; k++) {
-    json_begin_array(&w, NULL);
-    for (int i = 0; i < r->round[k].n_candidates; i++) json_candidate(&w, &r->round[k].candidate[i]);
-    json_end_array(&w);
-  }
-  json_end_array(&w);
-  json_stats(&w, "final", &r->final);
-  json_string(&w, "verdict", r->verdict);
-  json_number(&w, "wall_time_s", r->wall_time_s);
-  json_int(&w, "fits", r->n_fits);
-  json_end_object(&w);
-  fputs(b.p, stdout);
-  ab_buf_free(&b);
-}
+int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const char *design, const char *recording);
 
 static void print_text(const dx_result *r) {
   printf("base model: RMS psi %.4g rad, RMS ball speed %.4g rad/s, BIC %.1f\n", r->base.rms_angle_rad,
@@ -117,8 +46,8 @@ static void print_text(const dx_result *r) {
   printf("mismatch by phase (share of squared residual, chi^2 per frame, runs z):\n");
   for (int p = 0; p < DX_N_PHASES; p++) {
     const dx_phase_stats *s = &r->mismatch.phase[p];
-    printf("  %-27s %5.1f-%5.1f s  %5.1f %%  %6.2f  %6.1f %s\n", dx_phase_name(p), s->t_start_s,
-           s->t_end_s, 100 * s->share, s->chi2_per_frame, s->runs_z, s->systematic ? "SYSTEMATIC" : "");
+    printf("  %-27s %5.1f-%5.1f s  %5.1f %%  %6.2f (floor %4.2f)  %6.1f %s\n", dx_phase_name(p), s->t_start_s,
+           s->t_end_s, 100 * s->share, s->chi2_per_frame, s->floor_per_frame, s->runs_z, s->systematic ? "SYSTEMATIC" : "");
   }
   for (int k = 0; k < r->n_rounds; k++) {
     printf("round %d candidates (delta BIC against the current model):\n", k + 1);
@@ -130,12 +59,24 @@ static void print_text(const dx_result *r) {
   }
   for (int i = 0; i < r->n_added; i++) {
     printf("added %s:", r->added[i].effect);
-    for (int j = 0; j < r->added[i].n_params; j++)
-      printf(" %s = %.5g +- %.2g", r->added[i].param_name[j], r->added[i].param_value[j],
-             r->added[i].param_stderr[j]);
+    for (int j = 0; j < r->added[i].n_params; j++) {
+      if (r->added[i].param_at_bound[j]) printf(" %s = %.5g (at bound)", r->added[i].param_name[j], r->added[i].param_value[j]);
+      else printf(" %s = %.5g +- %.2g", r->added[i].param_name[j], r->added[i].param_value[j], r->added[i].param_stderr[j]);
+    }
     printf("\n");
   }
-  printf("%s\n", r->verdict);
+  for (int i = 0; i < r->n_removed; i++)
+    printf("removed %s after round %d (delta BIC %+.1f)\n", r->removed[i].effect.effect, r->removed[i].round,
+           r->removed[i].delta_bic);
+  if (r->has_generic) {
+    printf("generic correction %s (%s):", r->generic.name, r->generic.unit);
+    for (int j = 0; j < r->generic.n_terms; j++)
+      printf(" %s = %.4g +- %.2g;", r->generic.term_name[j], r->generic.value[j], r->generic.stderr_[j]);
+    printf("\n");
+  }
+  printf("final model: %s (chi^2 %.3g x the noise floor)\n", r->final_mismatch.adequate ? "adequate" : "NOT adequate",
+         r->final_mismatch.excess);
+  printf("verdict (%s): %s\n", dx_verdict_class_name(r->verdict_class), r->verdict);
 }
 
 static void on_progress(void *user, const char *what) {
@@ -155,6 +96,7 @@ int cmd_diagnose(int argc, char **argv) {
                                           {"json", no_argument, 0, 'j'},
                                           {"report", required_argument, 0, 'r'},
                                           {"bic-threshold", required_argument, 0, 'b'},
+                                          {"no-generic", no_argument, 0, 'g'},
                                           {"help", no_argument, 0, 'h'},
                                           {0, 0, 0, 0}};
   optind = 1;
@@ -167,6 +109,7 @@ int cmd_diagnose(int argc, char **argv) {
     case 'j': json = 1; break;
     case 'r': report = optarg; break;
     case 'b': bad = cli_number(cmd, "--bic-threshold", optarg, &o.bic_threshold); break;
+    case 'g': o.generic = 0; break;
     case 'h': fputs(help, stdout); return CLI_OK;
     default: return cli_usage(cmd, "unknown option");
     }
@@ -200,7 +143,7 @@ int cmd_diagnose(int argc, char **argv) {
       rc = cli_report(ctx, cmd);
   }
   if (rc == CLI_OK) {
-    if (json) print_json(&r, design_path, rec_path);
+    if (json) rc = cli_diagnose_json(ctx, cmd, &r, design_path, rec_path);
     else print_text(&r);
   }
   if (have) dx_result_free(&r);

@@ -1,16 +1,24 @@
 /* diagnose.h -- what a fitted model leaves out of a recording, found.
  *
  * A diagnosis fits the design's model, locates where its residual is
- * systematic (phase of the run-up, time windows, share of the residual),
- * names every effect of MODEL.md §4 (and the drag-law and friction-model
- * changes) the design leaves off with the signature it would leave, fits
- * each switched on, compares by BIC and a likelihood-ratio test, adds the
- * best significant one and repeats until none is. Prefix dx_.
+ * systematic (phase of the run-up, time windows, share of the residual)
+ * against the noise floor (the camera's noise on psi plus what the rotor
+ * angle's noise does through the drive), and then:
+ *   forward:  fits every named effect the design leaves off (MODEL.md §4,
+ *             drag law, friction model), adds the best significant one;
+ *   backward: after each addition, refits without each effect added before
+ *             and drops what no longer earns its place;
+ *   generic:  when the named effects leave the model inadequate, fits a
+ *             generic correction from basis families that each mean a kind
+ *             of physics (src/model/correction.c), adds the best significant
+ *             family, and tests the named effects again in its presence;
+ * and judges the final model with the same tests as the base. Prefix dx_.
  */
 #ifndef AB_DIAGNOSE_H
 #define AB_DIAGNOSE_H
 
 #include "autobal.h"
+#include "core/design.h"
 
 /* Phases of a run-up, in time order. */
 enum dx_phase {
@@ -23,26 +31,41 @@ enum dx_phase {
 };
 const char *dx_phase_name(int phase);
 
+/* What the final model is, in one word (JSON verdict_class). */
+enum dx_verdict_class {
+  DX_ADEQUATE,         /* the base model reaches the noise floor; nothing added */
+  DX_EXPLAINED,        /* the added effects (or correction) bring it to the floor */
+  DX_PARTLY_EXPLAINED, /* something was added, but a mismatch remains */
+  DX_UNEXPLAINED       /* the base misses and nothing earns its place */
+};
+const char *dx_verdict_class_name(int c);
+
 #define DX_MAX_WINDOWS 32
 #define DX_MAX_ADDED 4
+#define DX_MAX_ROUNDS 8
 #define DX_N_EFFECTS 8
+#define DX_MAX_CANDIDATES (AB_N_CORR_FAMILIES + 1)
+#define DX_SHAPE_POINTS 96
 
 typedef struct dx_window {
   double t_start_s, t_end_s;
-  int phase;    /* phase holding most of the window */
-  double share; /* its share of the whole sum of squared residuals */
+  int phase;     /* phase holding most of the window */
+  double share;  /* its share of the whole sum of squared residuals */
   double chi2_per_frame, runs_z;
+  double excess; /* chi^2 over what an adequate model leaves (the floor) */
 } dx_window;
 
 typedef struct dx_phase_stats {
   double t_start_s, t_end_s;
   long n_frames;
   double share;          /* of the sum of squared psi residuals */
-  double chi2_per_frame; /* mean (r / sigma)^2: 1 for noise */
+  double chi2_per_frame; /* mean (r / sigma)^2: 1 for camera noise alone */
+  double floor_per_frame;/* what an adequate model leaves: 1 + the drive's share */
+  double excess;         /* chi2_per_frame / floor_per_frame */
   double runs_z;         /* Wald-Wolfowitz runs test on residual signs; << 0: systematic */
   double lag1;           /* autocorrelation of the residual at one frame */
   double harmonic[6];    /* amplitude of the residual on sin/cos(n psi), n = 1..6, rad */
-  int systematic;
+  int systematic;        /* above the floor by a chi-square test and in size */
 } dx_phase_stats;
 
 typedef struct dx_mismatch {
@@ -50,6 +73,10 @@ typedef struct dx_mismatch {
   int n_windows;
   dx_window window[DX_MAX_WINDOWS];
   double sigma_psi;
+  double chi2_per_frame;  /* whole recording */
+  double floor_per_frame; /* expected of an adequate model */
+  double excess;          /* chi2_per_frame / floor_per_frame */
+  int adequate;           /* no systematic phase or window, excess within its tolerance */
 } dx_mismatch;
 
 typedef struct dx_model_stats {
@@ -58,36 +85,68 @@ typedef struct dx_model_stats {
   long n_frames;
 } dx_model_stats;
 
+enum dx_kind { DX_NAMED, DX_GENERIC };
+
 typedef struct dx_candidate {
-  const char *effect;      /* fixed names of issue 4 */
+  const char *effect;      /* an effect's name, or a correction family's */
   const char *signature;   /* where and in which signal it shows */
+  int kind;                /* enum dx_kind */
+  int index;               /* in dx_effects[] or the correction family */
   double score;            /* agreement of the signature with the located mismatch */
   int fitted;              /* 0 if its fit failed */
   char failure[256];
   dx_model_stats stats;
   double delta_bic;        /* candidate minus current model */
   double lr_p_value;       /* likelihood-ratio test (nested), or NAN */
+  double share_explained;  /* of the current model's chi^2 above the floor */
+  int identified;          /* 0: a parameter stayed on an arbitrary bound */
+  double scan_cost;        /* best 1/2 chi^2 of its scan over scan_horizon_s (NAN: none) */
+  double fit_cost;         /* its fit's 1/2 chi^2 over the same horizon */
+  double scan_horizon_s;
   int n_params;
   int magnitude;           /* index of the effect's size parameter (nested), or -1 */
   char param_name[AB_FIT_MAX_PARAMS][64];
   double param_value[AB_FIT_MAX_PARAMS], param_stderr[AB_FIT_MAX_PARAMS];
+  int param_at_bound[AB_FIT_MAX_PARAMS];
 } dx_candidate;
 
 typedef struct dx_round {
+  int kind;      /* DX_NAMED or DX_GENERIC candidates */
   int n_candidates;
-  dx_candidate candidate[DX_N_EFFECTS];
-  int chosen; /* index in candidate[], or -1 */
+  dx_candidate candidate[DX_MAX_CANDIDATES];
+  int chosen;    /* index in candidate[], or -1 */
 } dx_round;
+
+typedef struct dx_removed {
+  dx_candidate effect; /* as it was when added */
+  int round;           /* 1-based round after which it was dropped */
+  double delta_bic;    /* BIC with it minus without it, at the removal */
+} dx_removed;
+
+typedef struct dx_generic {
+  int family;
+  const char *name, *interpretation, *acts_on, *variable, *shape_unit, *unit;
+  int n_terms;
+  const char *term_name[AB_CORR_MAX_TERMS];
+  double value[AB_CORR_MAX_TERMS], stderr_[AB_CORR_MAX_TERMS];
+  double rms_angle_rad, delta_bic;
+  double shape_x[DX_SHAPE_POINTS], shape_y[DX_SHAPE_POINTS]; /* its shape, for the report */
+} dx_generic;
 
 typedef struct dx_result {
   dx_model_stats base, final;
   dx_mismatch mismatch;       /* of the base model */
-  dx_mismatch final_mismatch; /* of the final model */
+  dx_mismatch final_mismatch; /* of the final model: remaining[] are its windows */
   int n_rounds;
-  dx_round round[DX_MAX_ADDED + 1];
+  dx_round round[DX_MAX_ROUNDS];
   int n_added;
-  dx_candidate added[DX_MAX_ADDED];
-  char verdict[512];
+  dx_candidate added[DX_MAX_ADDED]; /* named effects in the final model */
+  int n_removed;
+  dx_removed removed[DX_MAX_ADDED];
+  int has_generic;
+  dx_generic generic;
+  int verdict_class;
+  char verdict[1024];
   ab_fit *base_fit, *final_fit; /* owned */
   double wall_time_s;
   long n_fits;
@@ -98,6 +157,8 @@ typedef struct dx_options {
   double bic_threshold;   /* an effect is added when Delta BIC < -this (10) */
   double p_threshold;     /* and, when nested, the LR test p < this (0.01) */
   double magnitude_sigmas;/* and its size more than this many standard errors (5) */
+  double adequate_excess; /* a model is adequate with chi^2 within this factor of the floor (1.5) */
+  int generic;            /* try the generic correction (default 1) */
   int n_threads;
 } dx_options;
 
@@ -106,26 +167,93 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
                 dx_result *out);
 void dx_result_free(dx_result *r);
 
-/* Phases and systematic windows of a fit's psi residual (phases.c). */
-int dx_locate(ab_ctx *ctx, const ab_fit *fit, dx_mismatch *out);
+/* Phases, systematic windows and adequacy of a fit's psi residual against
+ * the noise floor (phases.c); adequate_excess as in dx_options. */
+int dx_locate(ab_ctx *ctx, const ab_fit *fit, double adequate_excess, dx_mismatch *out);
 /* RMS, chi^2, BIC and AICc of a fit. */
 void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s);
 
-/* The candidate effects (candidates.c). */
+/* ---- the named effects (effects.c): data, not special cases ---- */
+
+typedef struct dx_setting { const char *key, *value; } dx_setting;
+
+/* A scan axis: a key and the values its global scan tries. */
+typedef struct dx_axis {
+  const char *key;
+  int n;
+  double value[8];
+} dx_axis;
+
 typedef struct dx_effect {
   const char *name;
   const char *signature;
-  double phase_weight[DX_N_PHASES];
-  int harmonic_evidence; /* lobes: periodic in n psi */
+  double phase_weight[DX_N_PHASES]; /* acceleration .. synchronous */
+  int harmonic_evidence;           /* shows as a harmonic of psi */
   int (*applicable)(const ab_design *d);
-  /* switch the effect on with start values; fills the parameters to fit
-   * beyond (or instead of) the base ones */
-  int (*apply)(ab_ctx *ctx, ab_design *d, const dx_mismatch *m, int *n_extra,
-               const char **extra, int *drops_mu);
-  int nested; /* the base model is this one with a parameter fixed */
-  int fresh;  /* fit it as afresh (from the acceleration phase, all starts):
-                 a different law, or an effect too strong to start small */
+  dx_setting sets[3];              /* switched on with these (generic start values) */
+  int (*start)(ab_ctx *ctx, ab_design *d); /* start values derived from the design, or NULL */
+  const char *params[3];           /* parameters it adds to the fit */
+  const char *drops[2];            /* fitted parameters of the law it replaces */
+  const char *contains;            /* an effect it contains as a special case */
+  const char *retires[2];          /* alternatives it replaces when added */
+  int nested;                      /* the current model is this one with its size at 0 */
+  int fresh;                       /* fit it as afresh (a different law, or a strong effect) */
+  int size;                        /* index in params[] of its size, or -1 */
+  /* its own size test beyond the size parameter's (NULL: none) */
+  int (*size_ok)(const dx_candidate *c, double sigmas);
+  dx_axis scan[3];                 /* global scan before the local fit (key NULL: none) */
+  double scan_horizon_s;           /* over t <= this (0: the whole recording) */
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
+int dx_effect_index(const char *name);
+
+/* ---- candidates (candidate.c): one fitted alternative to the model ---- */
+
+/* A model in the diagnosis: its fit and what it has on. */
+typedef struct dx_model {
+  ab_fit *fit;
+  int n_params;
+  char params[AB_FIT_MAX_PARAMS][64];
+  dx_model_stats stats;
+  double floor_chi2;  /* chi^2 an adequate model would leave */
+  int has[DX_N_EFFECTS];
+  int generic;        /* correction family on, or AB_CORR_NONE */
+} dx_model;
+
+typedef struct dx_env {
+  const ab_design *design;   /* as diagnosed */
+  const ab_measurement *m;
+  const dx_options *o;
+} dx_env;
+
+/* Fit `current` with named effect e switched on (e < 0: refit unchanged),
+ * or with correction family g on (kind DX_GENERIC), or without effect
+ * `remove` (>= 0). The candidate's fit goes to *out (NULL if it failed). */
+typedef struct dx_change {
+  int kind;   /* DX_NAMED or DX_GENERIC */
+  int add;    /* effect or family to add, -1 none */
+  int remove; /* named effect to drop, -1 none */
+  int remove_generic; /* drop the correction */
+} dx_change;
+void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
+                   ab_fit **out);
+/* Fill c with fit f judged against the model `current` (what dx_fit_change
+ * does after its fit; also used to judge an effect already in the model
+ * against the model without it). */
+void dx_describe(const dx_env *env, const dx_model *current, const dx_change *ch, const ab_fit *f,
+                 dx_candidate *c);
+/* Is c a significant improvement over a model of chi^2 current_chi2? */
+int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
+void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);
+double dx_floor_chi2(const ab_fit *fit);
+
+/* Global scan of effect e's parameters on d (scan.c): sets d to the best
+ * point, returns its 1/2 chi^2 (NAN: no scan or none simulated). */
+double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d);
+
+/* The verdict (verdict.c). */
+void dx_write_verdict(dx_result *r);
+/* The generic correction's description and shape (generic.c). */
+void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, dx_generic *g);
 
 #endif

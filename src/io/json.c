@@ -64,6 +64,11 @@ void json_number(json_writer *w, const char *key, double v) {
   else ab_buf_append(w->out, "null", 4);
 }
 
+void json_null(json_writer *w, const char *key) {
+  item(w, key);
+  ab_buf_append(w->out, "null", 4);
+}
+
 void json_int(json_writer *w, const char *key, long v) {
   item(w, key);
   ab_buf_printf(w->out, "%ld", v);

@@ -25,6 +25,7 @@ void json_begin_array(json_writer *w, const char *key);
 void json_end_array(json_writer *w);
 void json_number(json_writer *w, const char *key, double v);
 void json_int(json_writer *w, const char *key, long v);
+void json_null(json_writer *w, const char *key);
 void json_bool(json_writer *w, const char *key, int v);
 void json_string(json_writer *w, const char *key, const char *s);
 

@@ -32,15 +32,19 @@ static char *residual_plot(const dx_result *r) {
   if (!p) return NULL;
   for (int i = 0; i < r->mismatch.n_windows; i++)
     rp_plot_add_band(p, r->mismatch.window[i].t_start_s, r->mismatch.window[i].t_end_s,
-                     i == 0 ? "systematic" : NULL, NULL);
+                     i == 0 ? "systematic (base)" : NULL, NULL);
+  for (int i = 0; i < r->final_mismatch.n_windows && r->final_fit != r->base_fit; i++)
+    rp_plot_add_band(p, r->final_mismatch.window[i].t_start_s, r->final_mismatch.window[i].t_end_s,
+                     i == 0 ? "still systematic (final)" : NULL, "#f4c7c3");
   mark_phases(p, &r->mismatch);
   const double *t = ab_fit_series(before, AB_FS_T);
   rp_plot_add_points(p, "base model", n, t, ab_fit_series(before, AB_FS_PSI_RESIDUAL), "#999999", 1.6);
   if (after != before)
     rp_plot_add_points(p, "with the added effects", n, t, ab_fit_series(after, AB_FS_PSI_RESIDUAL), "#0072b2", 1.6);
-  double band[2] = {2 * r->mismatch.sigma_psi, -2 * r->mismatch.sigma_psi}, ends[2] = {t[0], t[n - 1]};
+  double floor = r->mismatch.sigma_psi * sqrt(r->mismatch.floor_per_frame);
+  double band[2] = {2 * floor, -2 * floor}, ends[2] = {t[0], t[n - 1]};
   double upper[2] = {band[0], band[0]}, lower[2] = {band[1], band[1]};
-  rp_plot_add_line(p, "\u00b12\u03c3 noise", 2, ends, upper, "#d55e00", 1);
+  rp_plot_add_line(p, "\u00b12\u00d7 noise floor", 2, ends, upper, "#d55e00", 1);
   rp_plot_add_line(p, NULL, 2, ends, lower, "#d55e00", 1);
   rp_plot_set_size(p, 1000, 380);
   char *svg = rp_plot_svg(p);
@@ -65,6 +69,43 @@ static char *speed_plot(const dx_result *r) {
   char *svg = rp_plot_svg(p);
   rp_plot_destroy(p);
   return svg;
+}
+
+/* The generic correction's shape: the force (or factor) against its variable. */
+static char *shape_plot(const dx_result *r) {
+  const dx_generic *g = &r->generic;
+  char title[160], ylabel[96];
+  snprintf(title, sizeof title, "Generic correction %s: its shape", g->name);
+  snprintf(ylabel, sizeof ylabel, "correction [%s]", g->shape_unit);
+  rp_plot *p = rp_plot_create(title, g->variable, ylabel);
+  if (!p) return NULL;
+  rp_plot_add_line(p, g->name, DX_SHAPE_POINTS, g->shape_x, g->shape_y, "#0072b2", 0);
+  rp_plot_set_size(p, 700, 340);
+  char *svg = rp_plot_svg(p);
+  rp_plot_destroy(p);
+  return svg;
+}
+
+static void generic_section(rp_html *h, const dx_result *r) {
+  const dx_generic *g = &r->generic;
+  char text[1024];
+  rp_html_heading(h, 2, "What no named effect explains");
+  snprintf(text, sizeof text, "The best generic correction is the %s family (acting on the %s; \u0394BIC %+.1f, "
+           "RMS \u03c8 %.4g rad with it). A correction of this form is %s.", g->name, g->acts_on, g->delta_bic,
+           g->rms_angle_rad, g->interpretation);
+  rp_html_paragraph(h, text);
+  add_svg(h, shape_plot(r), "The fitted correction against its own variable: the shape of the missing physics.");
+  static const char *header[] = {"term", "coefficient", "standard error", "unit"};
+  char cells[AB_CORR_MAX_TERMS][4][64];
+  const char *ptr[AB_CORR_MAX_TERMS * 4];
+  for (int j = 0; j < g->n_terms; j++) {
+    snprintf(cells[j][0], 64, "%s", g->term_name[j]);
+    snprintf(cells[j][1], 64, "%.4g", g->value[j]);
+    snprintf(cells[j][2], 64, "%.2g", g->stderr_[j]);
+    snprintf(cells[j][3], 64, "%s", g->unit);
+    for (int c = 0; c < 4; c++) ptr[j * 4 + c] = cells[j][c];
+  }
+  rp_html_table(h, "Coefficients of the correction", 4, header, g->n_terms, ptr);
 }
 
 static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
@@ -108,15 +149,19 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
     cells[i][5][0] = '\0';
     for (int j = 0; j < c->n_params; j++) {
       char part[128];
-      snprintf(part, sizeof part, "%s%s = %.4g \u00b1 %.2g", j ? "; " : "", c->param_name[j],
-               c->param_value[j], c->param_stderr[j]);
+      if (c->param_at_bound[j])
+        snprintf(part, sizeof part, "%s%s = %.4g (at bound)", j ? "; " : "", c->param_name[j], c->param_value[j]);
+      else
+        snprintf(part, sizeof part, "%s%s = %.4g \u00b1 %.2g", j ? "; " : "", c->param_name[j],
+                 c->param_value[j], c->param_stderr[j]);
       strncat(cells[i][5], part, 511 - strlen(cells[i][5]));
     }
     snprintf(cells[i][6], 512, "%s", i == round->chosen ? "yes" : "");
     for (int col = 0; col < 7; col++) ptr[i * 7 + col] = cells[i][col];
   }
   char caption[96];
-  snprintf(caption, sizeof caption, "Round %d: every candidate switched on and fitted", k + 1);
+  snprintf(caption, sizeof caption, round->kind == DX_GENERIC ? "Round %d: every correction family fitted"
+                                                              : "Round %d: every candidate switched on and fitted", k + 1);
   rp_html_table(h, caption, 7, header, n, ptr);
   free(cells), free(ptr);
 }
@@ -126,7 +171,9 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
   rp_html *h = rp_html_create("autobal diagnosis");
   if (!h) return ab_fail(ctx, AB_ERR_NOMEM, "report");
   char text[1024];
-  rp_html_keyvalue(h, "verdict", r->n_added ? "effects added" : "base model adequate");
+  static const char *const card[] = {"base model adequate", "explained: the added physics reaches the noise floor",
+                                     "partly explained: a mismatch remains", "unexplained: nothing known earns its place"};
+  rp_html_keyvalue(h, "verdict", card[r->verdict_class]);
   snprintf(text, sizeof text, "%.4g \u2192 %.4g rad", r->base.rms_angle_rad, r->final.rms_angle_rad);
   rp_html_keyvalue(h, "RMS \u03c8", text);
   snprintf(text, sizeof text, "%.1f \u2192 %.1f", r->base.bic, r->final.bic);
@@ -138,7 +185,14 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
     strncat(text, i ? ", " : "", sizeof text - strlen(text) - 1);
     strncat(text, r->added[i].effect, sizeof text - strlen(text) - 1);
   }
-  rp_html_keyvalue(h, "added", r->n_added ? text : "nothing");
+  if (r->has_generic) {
+    strncat(text, r->n_added ? ", generic " : "generic ", sizeof text - strlen(text) - 1);
+    strncat(text, r->generic.name, sizeof text - strlen(text) - 1);
+  }
+  rp_html_keyvalue(h, "added", r->n_added || r->has_generic ? text : "nothing");
+  snprintf(text, sizeof text, "%s (\u03c7\u00b2 %.2f\u00d7 the floor)", r->final_mismatch.adequate ? "adequate" : "not adequate",
+           r->final_mismatch.excess);
+  rp_html_keyvalue(h, "final model", text);
   snprintf(text, sizeof text, "%.1f s, %ld fits", r->wall_time_s, r->n_fits);
   rp_html_keyvalue(h, "diagnosis", text);
 
@@ -153,7 +207,20 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
           "the \u00b12\u03c3 lines; shaded windows are where the base model's residual is systematic "
           "(\u03c7\u00b2 far above the noise, or too few sign changes). Dashed lines mark the phases.");
   phase_table(h, &r->mismatch, "Base model, by phase of the run-up");
-  if (r->n_added) phase_table(h, &r->final_mismatch, "Final model, by phase of the run-up");
+  if (r->final_fit != r->base_fit) phase_table(h, &r->final_mismatch, "Final model, by phase of the run-up");
+  if (r->n_removed) {
+    text[0] = '\0';
+    for (int i = 0; i < r->n_removed; i++) {
+      char part[160];
+      snprintf(part, sizeof part, "%s%s (after round %d)", i ? ", " : "", r->removed[i].effect.effect, r->removed[i].round);
+      strncat(text, part, sizeof text - strlen(text) - 1);
+    }
+    char para[1200];
+    snprintf(para, sizeof para, "Added earlier and removed again, because with what came later they no longer "
+             "earned their place: %s.", text);
+    rp_html_paragraph(h, para);
+  }
+  if (r->has_generic) generic_section(h, r);
 
   rp_html_heading(h, 2, "The fit before and after");
   add_svg(h, speed_plot(r),
@@ -162,9 +229,11 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
 
   rp_html_heading(h, 2, "Candidates");
   rp_html_paragraph(h, "Each effect the design leaves off, switched on and fitted together with the base "
-                       "parameters. An effect is added when BIC falls by more than 10, the likelihood-"
-                       "ratio test rejects the smaller model (when nested), and its size is more than 5 "
-                       "standard errors from zero.");
+                       "parameters, after a scan of its angles and multimodal parameters. An effect is "
+                       "added when BIC falls by more than 10, the likelihood-ratio test rejects the smaller "
+                       "model (when nested), no parameter is left on a bound, and its size is more than 5 "
+                       "standard errors from zero. After each addition the effects added before are refitted "
+                       "away and dropped if they no longer pass the same test.");
   for (int k = 0; k < r->n_rounds; k++) candidate_table(h, &r->round[k], k);
 
   char path[4096], err[512];

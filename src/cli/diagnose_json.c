@@ -1,0 +1,161 @@
+/* diagnose_json.c -- `autobal diagnose --json`: the result as JSON.
+ *
+ * base / final: the models' statistics and whether they reach the noise
+ * floor; mismatch / remaining: the systematic windows of the base and the
+ * final model; added / removed: named effects (with the round a removed one
+ * went in); generic: null or the correction family; verdict_class: adequate,
+ * explained, partly_explained or unexplained. A parameter on a bound has
+ * "at_bound": true and a null standard error.
+ */
+#include <stdio.h>
+
+#include "cli.h"
+#include "diagnose/diagnose.h"
+#include "io/json.h"
+
+static void json_model(json_writer *w, const char *key, const dx_model_stats *s, const dx_mismatch *m) {
+  json_begin_object(w, key);
+  json_number(w, "rms_angle_rad", s->rms_angle_rad);
+  json_number(w, "rms_speed_rad_s", s->rms_speed_rad_s);
+  json_number(w, "bic", s->bic);
+  json_number(w, "aicc", s->aicc);
+  json_number(w, "chi2", s->chi2);
+  json_int(w, "n_params", s->n_params);
+  json_bool(w, "adequate", m->adequate);
+  json_number(w, "chi2_per_frame", m->chi2_per_frame);
+  json_number(w, "floor_chi2_per_frame", m->floor_per_frame);
+  json_number(w, "excess", m->excess);
+  json_number(w, "noise_sigma_rad", m->sigma_psi);
+  json_end_object(w);
+}
+
+static void json_windows(json_writer *w, const char *key, const dx_mismatch *m) {
+  json_begin_array(w, key);
+  for (int i = 0; i < m->n_windows; i++) {
+    const dx_window *win = &m->window[i];
+    json_begin_object(w, NULL);
+    json_number(w, "t_start_s", win->t_start_s);
+    json_number(w, "t_end_s", win->t_end_s);
+    json_string(w, "phase", dx_phase_name(win->phase));
+    json_number(w, "share", win->share);
+    json_number(w, "chi2_per_frame", win->chi2_per_frame);
+    json_number(w, "excess", win->excess);
+    json_end_object(w);
+  }
+  json_end_array(w);
+}
+
+static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
+  json_begin_array(w, key);
+  for (int p = 0; p < DX_N_PHASES; p++) {
+    const dx_phase_stats *s = &m->phase[p];
+    json_begin_object(w, NULL);
+    json_string(w, "phase", dx_phase_name(p));
+    json_number(w, "t_start_s", s->t_start_s);
+    json_number(w, "t_end_s", s->t_end_s);
+    json_number(w, "share", s->share);
+    json_number(w, "chi2_per_frame", s->chi2_per_frame);
+    json_number(w, "floor_chi2_per_frame", s->floor_per_frame);
+    json_number(w, "excess", s->excess);
+    json_number(w, "runs_z", s->runs_z);
+    json_bool(w, "systematic", s->systematic);
+    json_end_object(w);
+  }
+  json_end_array(w);
+}
+
+static void json_candidate(json_writer *w, const dx_candidate *c) {
+  json_begin_object(w, NULL);
+  json_string(w, "effect", c->effect);
+  json_string(w, "kind", c->kind == DX_GENERIC ? "generic" : "named");
+  json_begin_array(w, "params");
+  for (int j = 0; j < c->n_params; j++) {
+    json_begin_object(w, NULL);
+    json_string(w, "name", c->param_name[j]);
+    json_number(w, "value", c->param_value[j]);
+    if (c->param_at_bound[j]) json_null(w, "stderr");
+    else json_number(w, "stderr", c->param_stderr[j]);
+    json_bool(w, "at_bound", c->param_at_bound[j]);
+    json_end_object(w);
+  }
+  json_end_array(w);
+  json_bool(w, "fitted", c->fitted);
+  json_bool(w, "identified", c->fitted && c->identified);
+  json_number(w, "delta_bic", c->fitted ? c->delta_bic : NAN);
+  json_number(w, "lr_p_value", c->lr_p_value);
+  json_number(w, "share_explained", c->fitted ? c->share_explained : NAN);
+  json_number(w, "rms_angle_rad", c->fitted ? c->stats.rms_angle_rad : NAN);
+  json_number(w, "scan_cost", c->scan_cost);
+  json_number(w, "fit_cost", c->fit_cost);
+  json_number(w, "score", c->score);
+  if (!c->fitted) json_string(w, "failure", c->failure);
+  json_end_object(w);
+}
+
+static void json_generic(json_writer *w, const dx_result *r) {
+  if (!r->has_generic) {
+    json_null(w, "generic");
+    return;
+  }
+  const dx_generic *g = &r->generic;
+  json_begin_object(w, "generic");
+  json_string(w, "family", g->name);
+  json_string(w, "acts_on", g->acts_on);
+  json_string(w, "unit", g->unit);
+  json_begin_array(w, "terms");
+  for (int j = 0; j < g->n_terms; j++) {
+    json_begin_object(w, NULL);
+    json_string(w, "name", g->term_name[j]);
+    json_number(w, "value", g->value[j]);
+    json_number(w, "stderr", g->stderr_[j]);
+    json_end_object(w);
+  }
+  json_end_array(w);
+  json_number(w, "rms_angle_rad", g->rms_angle_rad);
+  json_number(w, "delta_bic", g->delta_bic);
+  json_string(w, "interpretation", g->interpretation);
+  json_end_object(w);
+}
+
+int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const char *design, const char *recording) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  json_begin_object(&w, NULL);
+  json_string(&w, "design", design);
+  json_string(&w, "recording", recording);
+  json_model(&w, "base", &r->base, &r->mismatch);
+  json_windows(&w, "mismatch", &r->mismatch);
+  json_phases(&w, "phases", &r->mismatch);
+  json_begin_array(&w, "added");
+  for (int i = 0; i < r->n_added; i++) json_candidate(&w, &r->added[i]);
+  json_end_array(&w);
+  json_begin_array(&w, "removed");
+  for (int i = 0; i < r->n_removed; i++) {
+    json_begin_object(&w, NULL);
+    json_string(&w, "effect", r->removed[i].effect.effect);
+    json_int(&w, "round", r->removed[i].round);
+    json_number(&w, "delta_bic", r->removed[i].delta_bic);
+    json_end_object(&w);
+  }
+  json_end_array(&w);
+  json_generic(&w, r);
+  json_begin_array(&w, "rounds");
+  for (int k = 0; k < r->n_rounds; k++) {
+    json_begin_array(&w, NULL);
+    for (int i = 0; i < r->round[k].n_candidates; i++) json_candidate(&w, &r->round[k].candidate[i]);
+    json_end_array(&w);
+  }
+  json_end_array(&w);
+  json_model(&w, "final", &r->final, &r->final_mismatch);
+  json_windows(&w, "remaining", &r->final_mismatch);
+  json_phases(&w, "final_phases", &r->final_mismatch);
+  json_string(&w, "verdict_class", dx_verdict_class_name(r->verdict_class));
+  json_string(&w, "verdict", r->verdict);
+  json_number(&w, "wall_time_s", r->wall_time_s);
+  json_int(&w, "fits", r->n_fits);
+  json_end_object(&w);
+  int rc = b.p ? cli_write(ctx, cmd, "-", b.p, b.len) : CLI_FAILED;
+  ab_buf_free(&b);
+  return rc;
+}

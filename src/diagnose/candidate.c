@@ -1,0 +1,296 @@
+/* candidate.c -- one alternative to the current model, fitted: with a named
+ * effect switched on, with a correction family, or without an effect that
+ * was added before; and the rule that decides whether it is significant.
+ *
+ * Every candidate is fitted to its global optimum as far as the table
+ * allows: a scan first where the effect lists one, the local fit from the
+ * scan's best point, a check that the fit did not end worse than that
+ * point (else it is refitted on the whole recording from there, where
+ * Levenberg-Marquardt can only go down), and a refit with the bounds
+ * re-centred where a parameter ended on an arbitrary bound (the factor 50
+ * around its start). A parameter still on such a bound is not identified.
+ */
+#include <gsl/gsl_cdf.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+
+#include "core/ctx.h"
+#include "core/design.h"
+#include "diagnose.h"
+#include "model/correction.h"
+
+#define CANDIDATE_HORIZON_S 12.0 /* first window of a candidate's fit */
+
+/* chi^2 an adequate model would leave: sum over frames of 1 + the drive's share. */
+double dx_floor_chi2(const ab_fit *fit) {
+  ab_fit_summary s;
+  ab_fit_get_summary(fit, &s);
+  const double *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL), *drive = ab_fit_series(fit, AB_FS_DRIVE_VAR);
+  double floor = 0, s2 = s.sigma_psi_rad * s.sigma_psi_rad;
+  for (size_t i = 0; i < ab_fit_n_series(fit); i++)
+    if (isfinite(res[i])) floor += 1 + (isfinite(drive[i]) ? drive[i] / s2 : 0);
+  return floor;
+}
+
+void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
+  if (m->fit != keep) ab_fit_destroy(m->fit);
+  m->fit = fit;
+  m->n_params = ab_fit_n_params(fit);
+  for (int j = 0; j < m->n_params; j++) snprintf(m->params[j], 64, "%s", ab_fit_param_name(fit, j));
+  dx_model_stats_of(fit, &m->stats);
+  m->floor_chi2 = dx_floor_chi2(fit);
+}
+
+/* 1/2 chi^2 of a fit's residual over t <= horizon. */
+static double cost_until(const ab_fit *fit, double horizon) {
+  ab_fit_summary s;
+  ab_fit_get_summary(fit, &s);
+  const double *t = ab_fit_series(fit, AB_FS_T), *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
+  double cost = 0;
+  for (size_t i = 0; i < ab_fit_n_series(fit) && t[i] <= horizon; i++)
+    if (isfinite(res[i])) cost += 0.5 * (res[i] / s.sigma_psi_rad) * (res[i] / s.sigma_psi_rad);
+  return cost;
+}
+
+/* ---- the parameter list ---- */
+
+typedef struct plist {
+  int n;
+  char name[AB_FIT_MAX_PARAMS][64];
+} plist;
+
+static int plist_find(const plist *p, const char *name) {
+  for (int j = 0; j < p->n; j++)
+    if (strcmp(p->name[j], name) == 0) return j;
+  return -1;
+}
+static void plist_add(plist *p, const char *name) {
+  if (name && plist_find(p, name) < 0 && p->n < AB_FIT_MAX_PARAMS) snprintf(p->name[p->n++], 64, "%s", name);
+}
+static void plist_drop(plist *p, const char *name) {
+  int j = name ? plist_find(p, name) : -1;
+  if (j < 0) return;
+  memmove(p->name[j], p->name[j + 1], (size_t)(p->n - j - 1) * sizeof p->name[0]);
+  p->n--;
+}
+static void plist_drop_prefix(plist *p, const char *prefix) {
+  for (int j = p->n - 1; j >= 0; j--)
+    if (strncmp(p->name[j], prefix, strlen(prefix)) == 0) plist_drop(p, p->name[j]);
+}
+
+/* ---- building the candidate's design ---- */
+
+static int copy_key(ab_ctx *ctx, ab_design *d, const ab_design *from, const char *key) {
+  int id = des_key_id(key);
+  if (id < 0) return ab_fail(ctx, AB_ERR_SCHEMA, "diagnosis: no key '%s'", key);
+  d->value[id] = from->value[id];
+  return AB_OK;
+}
+
+static int switch_on(ab_ctx *ctx, ab_design *d, const dx_effect *e, plist *p) {
+  int s = e->start ? e->start(ctx, d) : AB_OK;
+  for (int k = 0; k < 3 && e->sets[k].key && s == AB_OK; k++) s = ab_design_set(ctx, d, e->sets[k].key, e->sets[k].value);
+  for (int k = 0; k < 2; k++) plist_drop(p, e->drops[k]);
+  for (int k = 0; k < 3; k++) plist_add(p, e->params[k]);
+  return s;
+}
+
+/* Back to the diagnosed design's law for everything e set; the parameters
+ * it had dropped come back if the diagnosis fits them. */
+static int switch_off(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_effect *e, plist *p) {
+  int s = AB_OK;
+  for (int k = 0; k < 3 && e->sets[k].key && s == AB_OK; k++) s = copy_key(ctx, d, env->design, e->sets[k].key);
+  for (int k = 0; k < 3 && e->params[k]; k++) {
+    if (s == AB_OK) s = copy_key(ctx, d, env->design, e->params[k]);
+    plist_drop(p, e->params[k]);
+  }
+  for (int k = 0; k < 2 && e->drops[k]; k++)
+    for (int j = 0; j < env->o->fit.n_params; j++)
+      if (strcmp(env->o->fit.params[j], e->drops[k]) == 0) plist_add(p, e->drops[k]);
+  return s;
+}
+
+static int generic_on(ab_ctx *ctx, ab_design *d, int family, plist *p) {
+  int s = ab_design_set(ctx, d, "correction.family", corr_families[family].name);
+  for (int j = 0; j < corr_families[family].n_terms && s == AB_OK; j++) {
+    char key[32];
+    snprintf(key, sizeof key, "correction.c%d", j);
+    s = ab_design_set_number(ctx, d, key, 0);
+    plist_add(p, key);
+  }
+  return s;
+}
+
+static int generic_off(ab_ctx *ctx, ab_design *d, plist *p) {
+  plist_drop_prefix(p, "correction.");
+  return ab_design_set(ctx, d, "correction.family", "none");
+}
+
+/* ---- fitting it ---- */
+
+static ab_fit_options change_options(const dx_env *env, const dx_change *ch, const dx_model *current) {
+  ab_fit_options fo = env->o->fit;
+  fo.progress = NULL;
+  fo.drive_bootstrap = 12; /* the chosen effect's errors, not a paper's */
+  fo.n_threads = 1;        /* candidates run in parallel, one a thread */
+  const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
+  if (e && e->fresh) {
+    /* A different law (drag, friction, spin-up), or an effect strong
+     * enough to move the base parameters (lobes), leaves them far from
+     * the candidate's optimum: fit it as afresh, from the acceleration
+     * phase on, with the base fit's starts and a beam of two. */
+    fo.beam = 2;
+    fo.max_iterations = 20;
+  } else {
+    /* Next to the current optimum the first window can be longer; friction
+     * and race effects show from the positioning phase on, so it grows in
+     * steps. The scan has found the start: one is enough. */
+    fo.first_horizon_s = CANDIDATE_HORIZON_S;
+    fo.max_iterations = ch->kind == DX_GENERIC ? 20 : 12;
+    fo.beam = 1;
+    fo.n_starts = 1;
+  }
+  /* A candidate that fits the first window far worse than the current
+   * model does cannot win on the whole recording: stop it there. A
+   * removal is a question, not a competitor: it always runs. */
+  fo.abandon_cost = ch->remove >= 0 || ch->remove_generic ? 0 : 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
+  return fo;
+}
+
+static int run_fit(ab_ctx *ctx, const dx_env *env, const ab_design *d, const plist *p, const ab_fit_options *base,
+                   ab_fit **out) {
+  ab_fit_options fo = *base;
+  fo.n_params = p->n;
+  for (int j = 0; j < p->n; j++) fo.params[j] = p->name[j];
+  return ab_fit_run_prepared(ctx, d, env->m, &fo, out);
+}
+
+static int on_arbitrary_bound(const ab_fit *f, int j) {
+  if (!ab_fit_at_bound(f, j)) return 0;
+  int key = des_key_id(ab_fit_param_name(f, j));
+  double v = ab_fit_value(f, j);
+  return key < 0 || !(fabs(v - ab_keys[key].lo) <= 1e-9 * fmax(1, fabs(v)) ||
+                      fabs(v - ab_keys[key].hi) <= 1e-9 * fmax(1, fabs(v)));
+}
+
+static int any_arbitrary_bound(const ab_fit *f) {
+  for (int j = 0; j < ab_fit_n_params(f); j++)
+    if (on_arbitrary_bound(f, j)) return 1;
+  return 0;
+}
+
+/* Refit from the fit's own end point: on the whole recording (LM only
+ * goes down from there), with the bounds re-centred on it. */
+static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo, ab_fit **f) {
+  ab_fit_options again = *fo;
+  again.first_horizon_s = 0;
+  again.n_starts = 1;
+  again.beam = 1;
+  again.abandon_cost = 0;
+  ab_fit *g = NULL;
+  if (run_fit(ctx, env, ab_fit_design(*f), p, &again, &g) == AB_OK) {
+    ab_fit_destroy(*f);
+    *f = g;
+  }
+  ab_ctx_clear(ctx);
+}
+
+void dx_describe(const dx_env *env, const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
+  const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
+  c->kind = ch->kind;
+  c->index = ch->add;
+  c->fitted = 1;
+  dx_model_stats_of(f, &c->stats);
+  c->delta_bic = c->stats.bic - current->stats.bic;
+  int df = c->stats.n_params - current->stats.n_params;
+  double gain = current->stats.chi2 - c->stats.chi2;
+  int nested = (e && e->nested) || (ch->kind == DX_GENERIC && ch->add >= 0);
+  c->lr_p_value = nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
+  c->share_explained = gain / fmax(current->stats.chi2 - current->floor_chi2, 1e-9 * current->stats.chi2);
+  c->n_params = ab_fit_n_params(f);
+  c->identified = !any_arbitrary_bound(f);
+  c->magnitude = -1;
+  double best_z = -1;
+  for (int j = 0; j < c->n_params; j++) {
+    const char *name = ab_fit_param_name(f, j);
+    snprintf(c->param_name[j], sizeof c->param_name[j], "%s", name);
+    c->param_value[j] = ab_fit_value(f, j);
+    c->param_stderr[j] = ab_fit_stderr(f, j);
+    c->param_at_bound[j] = ab_fit_at_bound(f, j);
+    if (e && e->size >= 0 && e->params[e->size] && strcmp(name, e->params[e->size]) == 0) c->magnitude = j;
+    /* a correction's size: its clearest coefficient */
+    double z = fabs(c->param_value[j] / c->param_stderr[j]);
+    if (ch->kind == DX_GENERIC && strncmp(name, "correction.", 11) == 0 && z > best_z) best_z = z, c->magnitude = j;
+  }
+  if (!(isfinite(c->scan_cost))) return;
+  c->fit_cost = cost_until(f, c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY);
+  (void)env;
+}
+
+/* The design and parameter list of the change. */
+static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current, const dx_change *ch,
+                        ab_design *d, plist *p, dx_candidate *c) {
+  p->n = current->n_params;
+  for (int j = 0; j < p->n; j++) snprintf(p->name[j], 64, "%s", current->params[j]);
+  int s = AB_OK;
+  if (ch->remove >= 0) s = switch_off(env, ctx, d, &dx_effects[ch->remove], p);
+  if (s == AB_OK && ch->remove_generic) s = generic_off(ctx, d, p);
+  if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch->add, p);
+  if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
+    const dx_effect *e = &dx_effects[ch->add];
+    s = switch_on(ctx, d, e, p);
+    c->scan_horizon_s = e->scan_horizon_s;
+    if (s == AB_OK) c->scan_cost = dx_scan(env, e, ctx, d);
+  }
+  return s;
+}
+
+void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c, ab_fit **out) {
+  *out = NULL;
+  c->scan_cost = c->fit_cost = NAN;
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = NULL;
+  plist p;
+  int status = ctx ? ab_design_copy(ctx, ab_fit_design(current->fit), &d) : AB_ERR_NOMEM;
+  if (status == AB_OK) status = build_change(env, ctx, current, ch, d, &p, c);
+  ab_fit_options fo = change_options(env, ch, current);
+  ab_fit *f = NULL;
+  if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
+  if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
+  if (status == AB_OK) {
+    double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
+    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, &f);
+    if (any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, &f);
+    dx_describe(env, current, ch, f, c);
+    *out = f;
+  } else {
+    snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");
+  }
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+}
+
+/* Added only if BIC falls by more than the threshold, a nested effect's
+ * likelihood-ratio test rejects the smaller model, no parameter sits on an
+ * arbitrary bound, and its magnitude is more than magnitude_sigmas (5)
+ * standard errors from zero: the standard error includes the drive's
+ * share, which chi^2 alone does not see. The positioning phase is
+ * sensitive enough that a sub-micron eccentricity can absorb the drive's
+ * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
+int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
+  if (!c->fitted || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
+  if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
+  /* An effect that halves chi^2 is no absorbed drive noise (that buys a
+   * few tens of per cent at most): its size need not be tested. */
+  if (c->stats.chi2 < 0.5 * current_chi2) return 1;
+  if (c->magnitude >= 0) {
+    int j = c->magnitude;
+    if (!(fabs(c->param_value[j]) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+  }
+  if (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].size_ok &&
+      !dx_effects[c->index].size_ok(c, o->magnitude_sigmas))
+    return 0;
+  return 1;
+}

@@ -1,0 +1,155 @@
+/* effects.c -- the physics a design may leave out, one entry per effect:
+ * where its signature shows (weights per phase), when it applies, how it is
+ * switched on (settings and generic start values), what it adds to and
+ * takes from the fit, which effect it contains, which it retires, its size
+ * test and its global scan. select.c and candidate.c read this table; no
+ * effect is special-cased by name anywhere else.
+ *
+ * Start values are deliberately generic (what an engineer would guess
+ * without knowing the answer): the scan and the fit, not the start, must
+ * find the value.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "core/design.h"
+#include "diagnose.h"
+
+static double value(const ab_design *d, int key) { return d->value[key]; }
+static int friction_is(const ab_design *d, int model) { return (int)value(d, AB_KEY_FRICTION_MODEL) == model; }
+
+static int drag_applicable(const ab_design *d) { return (int)value(d, AB_KEY_DRAG_LAW) == AB_DRAG_CONSTANT; }
+static int rolling_applicable(const ab_design *d) {
+  return friction_is(d, AB_FRICTION_NONE) || friction_is(d, AB_FRICTION_COULOMB);
+}
+static int static_applicable(const ab_design *d) { return !friction_is(d, AB_FRICTION_STATIC_ROLLING); }
+static int ecc_applicable(const ab_design *d) { return value(d, AB_KEY_ECC_ON) == 0; }
+static int lobes_applicable(const ab_design *d) { return value(d, AB_KEY_LOBES_ON) == 0; }
+static int ekman_applicable(const ab_design *d) { return value(d, AB_KEY_EKMAN_ON) == 0; }
+static int vm_applicable(const ab_design *d) { return value(d, AB_KEY_VM_ON) == 0; }
+static int bush_applicable(const ab_design *d) { return value(d, AB_KEY_BUSH_ON) == 0; }
+
+/* Static rolling starts from a fitted rolling model's mu_r when there is
+ * one (the model it contains), else a typical rolling resistance. */
+static int static_start(ab_ctx *ctx, ab_design *d) {
+  double mu_r = friction_is(d, AB_FRICTION_ROLLING) ? value(d, AB_KEY_FRICTION_MU_R) : 1e-3;
+  int s = ab_design_set_number(ctx, d, "friction.mu_r", mu_r);
+  return s ? s : ab_design_set_number(ctx, d, "friction.mu_s", 5 * mu_r);
+}
+
+/* A Maxwell branch relaxing near omega_1, at 5 % of the support. */
+static int bush_start(ab_ctx *ctx, ab_design *d) {
+  double mass = value(d, AB_KEY_ROTOR_MASS), w1 = value(d, AB_KEY_ROTOR_NATFREQ);
+  double k = isnan(value(d, AB_KEY_ROTOR_STIFFNESS)) ? mass * w1 * w1 : value(d, AB_KEY_ROTOR_STIFFNESS);
+  if (!isfinite(k)) k = 1e4;
+  double w = isfinite(w1) ? w1 : sqrt(k / mass);
+  int s = ab_design_set_number(ctx, d, "bushing_viscoelastic.stiffness2_n_m", 0.05 * k);
+  return s ? s : ab_design_set_number(ctx, d, "bushing_viscoelastic.damping2_n_s_m", 0.05 * k / w);
+}
+
+/* Its size is the break-away peak mu_s - mu_r, which must be a peak. */
+static int static_size_ok(const dx_candidate *c, double sigmas) {
+  double mu_r = NAN, mu_s = NAN, se = NAN;
+  for (int j = 0; j < c->n_params; j++) {
+    if (strcmp(c->param_name[j], "friction.mu_r") == 0) mu_r = c->param_value[j];
+    if (strcmp(c->param_name[j], "friction.mu_s") == 0) mu_s = c->param_value[j], se = c->param_stderr[j];
+  }
+  return mu_s - mu_r > sigmas * se;
+}
+
+#define ANGLES8 8, {0, M_PI / 4, M_PI / 2, 3 * M_PI / 4, M_PI, 5 * M_PI / 4, 3 * M_PI / 2, 7 * M_PI / 4}
+
+/* Weights: acceleration, critical passage, approach, positioning, synchronous. */
+const dx_effect dx_effects[DX_N_EFFECTS] = {
+    {.name = "drag_reynolds",
+     .signature = "ball speed and psi all through the run-up: C_D falls with Re while the ball lags (high Re) and "
+                  "rises sharply in the positioning phase (low Re), changing the lag and the synchronisation time",
+     .phase_weight = {0.8, 0.6, 0.8, 1.0, 0.3},
+     .applicable = drag_applicable,
+     .sets = {{"drag.law", "wall"}},
+     .params = {"drag.wall_kappa_inf"},
+     .fresh = 1, .size = -1,
+     .scan = {{"drag.wall_kappa_inf", 5, {0.5, 1.0, 1.6, 2.5, 4.0}}},
+     .scan_horizon_s = 8},
+    {.name = "rolling_friction",
+     .signature = "positioning and synchronous running: the rolling ball's spin inertia and hysteresis damp its "
+                  "oscillation about the rotor speed",
+     .phase_weight = {0.1, 0.2, 0.3, 1.0, 0.7},
+     .applicable = rolling_applicable,
+     /* a typical rolling resistance, not the Coulomb fit's mu: fitted with
+      * the wrong law, mu is biased, and its bounds would exclude the answer */
+     .sets = {{"friction.model", "rolling"}, {"friction.mu_r", "1e-3"}},
+     .params = {"friction.mu_r"},
+     .drops = {"friction.mu"},
+     .retires = {"static_rolling_friction"},
+     .fresh = 1, .size = -1,
+     .scan = {{"friction.mu_r", 5, {1e-4, 3e-4, 1e-3, 3e-3, 1e-2}}}},
+    {.name = "static_rolling_friction",
+     .signature = "positioning and synchronous running: a break-away peak holds the ball short of balance (psi "
+                  "settles off pi) and stops its slow creep",
+     .phase_weight = {0.1, 0.1, 0.2, 1.0, 1.0},
+     .applicable = static_applicable,
+     .start = static_start, /* before the settings: it reads the current law */
+     .sets = {{"friction.model", "static_rolling"}},
+     .params = {"friction.mu_r", "friction.mu_s"},
+     .drops = {"friction.mu", "friction.mu_r"},
+     .contains = "rolling_friction",
+     .retires = {"rolling_friction"},
+     .fresh = 1, .size = -1, .size_ok = static_size_ok,
+     .scan = {{"friction.mu_r", 3, {3e-4, 1e-3, 3e-3}}, {"friction.mu_s", 5, {2e-3, 5e-3, 1e-2, 3e-2, 1e-1}}}},
+    {.name = "race_eccentricity",
+     .signature = "synchronous running: the balancing position moves off psi = pi (a constant psi offset), and "
+                  "a once-per-slip-turn term while the ball slips",
+     .phase_weight = {0.3, 0.3, 0.5, 0.8, 1.0},
+     .harmonic_evidence = 1,
+     .applicable = ecc_applicable,
+     .sets = {{"race_eccentricity.enabled", "true"}, {"race_eccentricity.eps_um", "5"}},
+     .params = {"race_eccentricity.eps_um", "race_eccentricity.theta_rad"},
+     .nested = 1, .size = 0,
+     .scan = {{"race_eccentricity.eps_um", 6, {2, 5, 10, 20, 50, 100}}, {"race_eccentricity.theta_rad", ANGLES8}}},
+    {.name = "race_lobes",
+     .signature = "while the ball slips relative to the race: a residual periodic in n psi; in synchronous "
+                  "running the ball parks in a lobe, off pi",
+     .phase_weight = {0.7, 0.7, 0.7, 0.8, 0.6},
+     .harmonic_evidence = 1,
+     .applicable = lobes_applicable,
+     .sets = {{"race_lobes.enabled", "true"}, {"race_lobes.amplitude_um", "10"}},
+     .params = {"race_lobes.amplitude_um", "race_lobes.phase_rad"},
+     /* over the acceleration phase alone the orders look alike: the ball
+      * slips past the lobes too fast to tell 2 from 3 or 4, so the scan
+      * runs over the whole recording */
+     .nested = 1, .fresh = 1, .size = 0,
+     .scan = {{"race_lobes.order", 5, {2, 3, 4, 5, 6}}, {"race_lobes.amplitude_um", 5, {2, 5, 10, 20, 40}},
+              {"race_lobes.phase_rad", ANGLES8}}},
+    {.name = "ekman_spinup",
+     .signature = "acceleration phase: at low speed the fluid spins up more slowly than a constant beta_fl "
+                  "says, so the ball lags more early in the ramp",
+     .phase_weight = {1.0, 0.6, 0.4, 0.3, 0.1},
+     .applicable = ekman_applicable,
+     .sets = {{"ekman_spinup.enabled", "true"}},
+     .fresh = 1, .size = -1},
+    {.name = "virtual_mass",
+     .signature = "where the ball accelerates relative to the fluid: the passage of the critical speed and the "
+                  "positioning oscillation (its period)",
+     .phase_weight = {0.4, 0.8, 0.6, 0.9, 0.2},
+     .applicable = vm_applicable,
+     .sets = {{"virtual_mass.enabled", "true"}, {"virtual_mass.ca", "0.5"}},
+     .params = {"virtual_mass.ca"},
+     .nested = 1, .size = 0,
+     .scan = {{"virtual_mass.ca", 6, {0.25, 0.5, 1.0, 1.5, 2.0, 3.0}}}},
+    {.name = "bushing_viscoelastic",
+     .signature = "the passage of the critical speed: stiffer, more damped bushings at whirl frequency shift and "
+                  "flatten the resonance (strongest in x, y where displacement is recorded)",
+     .phase_weight = {0.2, 1.0, 0.6, 0.3, 0.1},
+     .applicable = bush_applicable,
+     .sets = {{"bushing_viscoelastic.enabled", "true"}},
+     .start = bush_start,
+     .params = {"bushing_viscoelastic.stiffness2_n_m", "bushing_viscoelastic.damping2_n_s_m"},
+     .nested = 1, .size = 0},
+};
+
+int dx_effect_index(const char *name) {
+  for (int e = 0; e < DX_N_EFFECTS; e++)
+    if (name && strcmp(dx_effects[e].name, name) == 0) return e;
+  return -1;
+}

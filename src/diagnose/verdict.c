@@ -1,0 +1,96 @@
+/* verdict.c -- the diagnosis in one class and one paragraph.
+ *
+ * "leaves out X" is said only of effects that are significant and part of
+ * a final model at the noise floor; otherwise the text says how much of
+ * the misfit they account for and where a mismatch remains. The noise
+ * floor is the camera's noise on psi plus what the rotor angle's noise
+ * does through the drive (the drive bootstrap's prediction).
+ */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <math.h>
+
+#include "diagnose.h"
+
+const char *dx_verdict_class_name(int c) {
+  static const char *const names[] = {"adequate", "explained", "partly_explained", "unexplained"};
+  return c >= 0 && c <= DX_UNEXPLAINED ? names[c] : "?";
+}
+
+static void append(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void append(char *buf, size_t n, const char *fmt, ...) {
+  size_t used = strlen(buf);
+  if (used + 1 >= n) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf + used, n - used, fmt, ap);
+  va_end(ap);
+}
+
+static void names_of(const dx_result *r, char *out, size_t n) {
+  out[0] = '\0';
+  for (int i = 0; i < r->n_added; i++)
+    append(out, n, "%s%s (delta BIC %+.1f)", i ? (i + 1 == r->n_added ? " and " : ", ") : "", r->added[i].effect,
+           r->added[i].delta_bic);
+}
+
+/* Where the final model still misses: its worst systematic windows. */
+static void remaining(const dx_mismatch *m, char *out, size_t n) {
+  out[0] = '\0';
+  int shown = 0;
+  for (int i = 0; i < m->n_windows && shown < 3; i++, shown++)
+    append(out, n, "%s%s (%.1f-%.1f s, %.1fx the floor)", shown ? ", " : "", dx_phase_name(m->window[i].phase),
+           m->window[i].t_start_s, m->window[i].t_end_s, m->window[i].excess);
+  if (!shown) append(out, n, "the whole run-up (%.1fx the floor)", m->excess);
+}
+
+static double floor_rms(const dx_mismatch *m) { return m->sigma_psi * sqrt(m->floor_per_frame); }
+
+static void generic_sentence(const dx_result *r, char *out, size_t n) {
+  if (!r->has_generic) return;
+  append(out, n, " A generic correction of the %s family (%s; delta BIC %+.1f) has the form of %s.",
+         r->generic.name, r->generic.acts_on, r->generic.delta_bic, r->generic.interpretation);
+}
+
+void dx_write_verdict(dx_result *r) {
+  const dx_mismatch *f = &r->final_mismatch;
+  int added = r->n_added > 0 || r->has_generic;
+  r->verdict_class = !added ? (r->mismatch.adequate ? DX_ADEQUATE : DX_UNEXPLAINED)
+                            : (f->adequate ? DX_EXPLAINED : DX_PARTLY_EXPLAINED);
+  char names[512], where[512];
+  names_of(r, names, sizeof names);
+  remaining(f, where, sizeof where);
+  char *v = r->verdict;
+  size_t n = sizeof r->verdict;
+  v[0] = '\0';
+  double gain = r->base.chi2 - r->final.chi2, excess0 = r->base.chi2 - r->base.chi2 / fmax(r->mismatch.excess, 1e-9);
+  double share = excess0 > 0 ? fmin(100 * gain / excess0, 100) : 0;
+  switch (r->verdict_class) {
+  case DX_ADEQUATE:
+    append(v, n, "The base model is adequate: its residual is at the noise floor (RMS psi %.4g rad, floor %.4g rad) "
+           "and no candidate effect improves the fit significantly, so nothing was added.",
+           r->base.rms_angle_rad, floor_rms(&r->mismatch));
+    break;
+  case DX_UNEXPLAINED:
+    remaining(&r->mismatch, where, sizeof where);
+    append(v, n, "The base model misses the recording (RMS psi %.4g rad against a noise floor of %.4g rad) in %s, "
+           "but neither a named effect nor a generic correction earns its place: what is missing is nothing this "
+           "tool knows by name.", r->base.rms_angle_rad, floor_rms(&r->mismatch), where);
+    break;
+  case DX_EXPLAINED:
+    if (r->n_added) append(v, n, "The base model leaves out %s.", names);
+    append(v, n, "%sWith %s added, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
+           "the residual is at the noise floor.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
+           r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic);
+    generic_sentence(r, v, n);
+    if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
+    break;
+  default:
+    if (r->n_added) append(v, n, "%s account%s for %.0f %% of the misfit;", names, r->n_added > 1 ? "" : "s", share);
+    else append(v, n, "The generic correction accounts for %.0f %% of the misfit;", share);
+    append(v, n, " a mismatch remains in %s (RMS psi %.4g rad against a floor of %.4g rad), so the model is not yet "
+           "adequate and the effects found are not a complete explanation.", where, r->final.rms_angle_rad, floor_rms(f));
+    generic_sentence(r, v, n);
+  }
+}

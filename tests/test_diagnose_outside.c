@@ -1,0 +1,55 @@
+/* test_diagnose_outside.c -- physics that is NOT in the model's library
+ * (MODEL.md §4), written into the simulator through the test-only hook
+ * (mdl_extra_force: not a design key, not a candidate), one from each of
+ * several families. The diagnosis must claim no library effect for it,
+ * pick the generic correction family of its kind and reach the noise
+ * floor with it (see diagnose_cases.h). */
+#include "diagnose_cases.h"
+
+#define G_M_S2 9.81
+
+/* The rotor axis tilted by 0.2 degrees: gravity in the plane of the race
+ * pulls the (buoyant) ball towards the low side, fixed in the laboratory. */
+static void tilted_axis(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                        double *fluid) {
+  (void)u, (void)rotor, (void)fluid;
+  double tilt = 0.2 * M_PI / 180, low_side = 0.7;
+  for (int k = 0; k < s->n_balls; k++)
+    ball[k] += -p->ball[k].m_e * G_M_S2 * sin(tilt) * sin(s->phi + s->psi[k] - low_side);
+}
+
+/* A viscous film between ball and race: a force proportional to the slip,
+ * not the model's Coulomb law. */
+static void viscous_race(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                         double *fluid) {
+  (void)u, (void)rotor, (void)fluid;
+  double c_n_s_m = 2e-3;
+  for (int k = 0; k < s->n_balls; k++) ball[k] += -c_n_s_m * p->ball[k].R * (s->ball_speed[k] - s->omega);
+}
+
+/* The support is 15 % stiffer in x than in y: anisotropic bearings. */
+static void anisotropic_support(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                                double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  rotor[0] += -0.15 * p->k * s->x;
+}
+
+/* The fluid warms during the run: its coupling grows by 40 % from start to end. */
+static void warming_fluid(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                          double *fluid) {
+  (void)u, (void)ball, (void)rotor;
+  for (int j = 0; j < p->n_races; j++)
+    fluid[j] += 0.4 * (s->t / p->end) * p->race[j].beta * (s->omega - s->fluid_speed[j]);
+}
+
+static const dx_case cases[] = {
+    {"tilted rotor axis (lab-fixed force on the ball)", .seed = 41, .noise = 0.004, .extra = tilted_axis,
+     .generic = "lab_harmonic"},
+    {"viscous race film (a friction law)", .seed = 42, .noise = 0.004, .extra = viscous_race, .generic = "slip_race"},
+    {"anisotropic support (rotor side)", .seed = 43, .noise = 0.004, .extra = anisotropic_support,
+     .generic = "rotor_side"},
+    {"warming fluid (coupling drifts in time)", .seed = 44, .noise = 0.004, .extra = warming_fluid,
+     .generic = "beta_time"},
+};
+
+int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }
