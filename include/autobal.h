@@ -132,8 +132,20 @@ int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t);
  * cubic B-spline, knots every knot_dt_s) instead of the design's ramp. */
 int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
                              const double *phi, double knot_dt_s);
-/* Re-read the design's numbers (after ab_design_set_number on it). */
+/* Re-read the design's numbers (after ab_design_set_number on it); the
+ * whole design is validated again. */
 int ab_sim_update(ab_sim *sim, const ab_design *d);
+/* Set one number of the sim's own copy of the design: the key named key, or
+ * when key is NULL the key of schema index key_id (ab_schema_name). Checks
+ * only that key's type and range, as ab_design_set_number does; the model
+ * parameters are rebuilt at the next ab_sim_run, which fails with
+ * AB_ERR_UNPHYSICAL if the combination is not physical. For a fit or a
+ * search that moves a few numbers of a design validated once: a run after
+ * ab_sim_set_value gives the same results as ab_design_set_number followed
+ * by ab_sim_update. */
+int ab_sim_set_value(ab_sim *sim, const char *key, int key_id, double value);
+/* The sim's current number of a key (key, or key_id when key is NULL). */
+int ab_sim_get_value(ab_sim *sim, const char *key, int key_id, double *value);
 int ab_sim_run(ab_sim *sim);
 size_t ab_sim_n_samples(const ab_sim *sim);
 const double *ab_sim_column(const ab_sim *sim, int column);

@@ -5,7 +5,7 @@
  * type, the range check, and the cross-key checks of ab_design_validate.
  *
  * Invariant: every value held by a design is NAN (not set) or of its key's
- * type and inside [lo, hi]; both setters go through check_number(), so the
+ * type and inside [lo, hi]; both setters go through des_check_number(), so the
  * model never sees a value the schema forbids. STR keys keep NAN in value[]
  * and their text in text[] (NULL = not set).
  */
@@ -208,7 +208,7 @@ static int parse_bool(const char *text, double *v) {
 }
 
 /* Is v allowed for key id? NAN only for OPT keys (back to "derive it"). */
-static int check_number(ab_ctx *ctx, int id, double v, const char *where) {
+int des_check_number(ab_ctx *ctx, int id, double v, const char *where) {
   const ab_key_info *k = &ab_keys[id];
   if (isnan(v)) {
     if (k->flags & AB_KF_OPT) return AB_OK;
@@ -283,7 +283,7 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
       break;
     }
   }
-  int rc = check_number(ctx, id, v, where);
+  int rc = des_check_number(ctx, id, v, where);
   if (rc) return rc;
   d->value[id] = v;
   d->line[id] = line;
@@ -374,7 +374,7 @@ int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double valu
   snprintf(where, sizeof where, "--set %s=%.17g", key, value);
   int id = des_key_id(key);
   if (id < 0) return des_fail_unknown(ctx, where, key);
-  int rc = check_number(ctx, id, value, where);
+  int rc = des_check_number(ctx, id, value, where);
   if (rc) return rc;
   d->value[id] = value;
   d->line[id] = -1;

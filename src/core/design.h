@@ -84,6 +84,9 @@ int des_suggest(const char *name);
 /* Fail with AB_ERR_SCHEMA: "WHERE: key 'NAME': not a design key (did you
  * mean ...?)". where is "FILE:LINE" or "--set KEY=VALUE". Returns the code. */
 int des_fail_unknown(ab_ctx *ctx, const char *where, const char *name);
+/* Is v allowed for key id (type, enum code, range; NAN only for OPT keys)?
+ * AB_OK or a failure whose message starts with where. */
+int des_check_number(ab_ctx *ctx, int id, double v, const char *where);
 /* Parse text by the type of key id, range-check it and store it with its
  * source line (> 0 file line, -1 command line). Messages start with where.
  * On failure d is unchanged. */

@@ -1,6 +1,11 @@
-/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver,
- * output on the requested grid, and optional forward sensitivities by
- * CVODES's difference quotients.
+/* integrate.c -- one run-up with CVODES: BDF with stability-limit
+ * detection, dense direct linear solver, output on the requested grid read
+ * from CVODES's interpolant (one-step mode), and optional forward
+ * sensitivities by CVODES's difference quotients.
+ *
+ * The solver memory lives in sim->solver from the first run to
+ * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
+ * re-creates it only when the state size or the sensitivity count changed.
  *
  * The run is split at the time the rotor reaches nominal speed (a kink in
  * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
@@ -23,24 +28,11 @@
 #include "sim_impl.h"
 
 
-typedef struct run {
-  ab_sim *sim;
-  SUNContext sunctx;
-  void *cvode;
-  N_Vector y, atol;
-  N_Vector *yS;
-  SUNMatrix A;
-  SUNLinearSolver LS;
-  double pbar[SIM_MAX_SENS];
-  int plist[SIM_MAX_SENS];
-  char err[256];
-} run_t;
-
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data) {
-  run_t *run = user_data;
-  ab_sim *sim = run->sim;
+  ab_sim *sim = user_data;
   /* CVODES's sensitivity difference quotients change sim->value directly. */
-  if (sim_refresh_params(sim, run->err, sizeof run->err) != 0) return -1;
+  if (sim->n_sens > 0 && sim_refresh_sens_params(sim, sim->solver.err, sizeof sim->solver.err) != 0)
+    return -1;
   int status = mdl_rhs(&sim->params, &sim->drive, t, N_VGetArrayPointer(y),
                        N_VGetArrayPointer(ydot), NULL);
   return status; /* 1 (singular mass matrix) is recoverable */
@@ -53,26 +45,34 @@ static void error_handler(int code, const char *module, const char *function, ch
   snprintf(sim->solver_msg, sizeof sim->solver_msg, "%s/%s: %s", module, function, msg);
 }
 
-static int cv_fail(run_t *run, int flag, const char *call, double t) {
+static int cv_fail(ab_sim *sim, int flag, const char *call, double t) {
   char *name = CVodeGetReturnFlagName(flag);
-  ab_sim *sim = run->sim;
   int code = ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: %s failed at t = %.6g s: %s%s%s%s",
                      sim->design_path, call, t, name ? name : "?",
                      sim->solver_msg[0] ? " (" : "", sim->solver_msg,
                      sim->solver_msg[0] ? ")" : "");
-  if (run->err[0]) ab_fail(sim->ctx, code, "%s; model: %s", sim->ctx->errmsg, run->err);
+  if (sim->solver.err[0]) ab_fail(sim->ctx, code, "%s; model: %s", sim->ctx->errmsg, sim->solver.err);
   free(name);
   return code;
 }
 
-static void destroy_run(run_t *run) {
-  if (run->yS) N_VDestroyVectorArray(run->yS, run->sim->n_sens);
-  if (run->cvode) CVodeFree(&run->cvode);
-  if (run->LS) SUNLinSolFree(run->LS);
-  if (run->A) SUNMatDestroy(run->A);
-  if (run->y) N_VDestroy(run->y);
-  if (run->atol) N_VDestroy(run->atol);
-  if (run->sunctx) SUNContext_Free(&run->sunctx);
+/* Everything but the context, which lives as long as the handle. */
+static void free_memory(sim_solver *s) {
+  if (s->yS) N_VDestroyVectorArray(s->yS, s->n_sens_alloc);
+  if (s->ySout) N_VDestroyVectorArray(s->ySout, s->n_sens_alloc);
+  if (s->cvode) CVodeFree(&s->cvode);
+  if (s->LS) SUNLinSolFree(s->LS);
+  if (s->A) SUNMatDestroy(s->A);
+  if (s->y) N_VDestroy(s->y);
+  if (s->atol) N_VDestroy(s->atol);
+  if (s->yout) N_VDestroy(s->yout);
+  s->yS = s->ySout = NULL, s->LS = NULL, s->A = NULL, s->y = s->atol = s->yout = NULL;
+  s->n = 0, s->n_sens_alloc = 0, s->sens_on = 0;
+}
+
+void sim_solver_free(sim_solver *s) {
+  free_memory(s);
+  if (s->sunctx) SUNContext_Free(&s->sunctx);
 }
 
 /* Absolute tolerances by state kind: metres for the rotor, radians else. */
@@ -88,8 +88,8 @@ static void set_atol(const ab_sim *sim, N_Vector atol) {
 
 /* d y0 / d p by a forward difference of the initial state (only start
  * angles move it, but any key may be named). */
-static int initial_sensitivities(run_t *run) {
-  ab_sim *sim = run->sim;
+static int initial_sensitivities(ab_sim *sim) {
+  sim_solver *s = &sim->solver;
   int n = mdl_state_size(&sim->params);
   double y0[MDL_MAX_STATE], y1[MDL_MAX_STATE];
   mdl_initial_state(&sim->params, y0);
@@ -97,66 +97,118 @@ static int initial_sensitivities(run_t *run) {
     int key = sim->sens_key[j];
     double saved = sim->value[key], h = 1e-7 * fmax(fabs(saved), 1e-8);
     sim->value[key] = saved + h;
-    int bad = sim_refresh_params(sim, run->err, sizeof run->err);
+    int bad = sim_refresh_params(sim, s->err, sizeof s->err);
     if (!bad) mdl_initial_state(&sim->params, y1);
     sim->value[key] = saved;
-    if (bad || sim_refresh_params(sim, run->err, sizeof run->err))
+    if (bad || sim_refresh_params(sim, s->err, sizeof s->err))
       return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: sensitivity of %s: %s", sim->design_path,
-                     ab_keys[key].name, run->err);
-    double *s = N_VGetArrayPointer(run->yS[j]);
-    for (int i = 0; i < n; i++) s[i] = (y1[i] - y0[i]) / h;
-    run->plist[j] = key;
-    run->pbar[j] = fabs(saved) > 0 ? fabs(saved) : 1.0;
+                     ab_keys[key].name, s->err);
+    double *v = N_VGetArrayPointer(s->yS[j]);
+    for (int i = 0; i < n; i++) v[i] = (y1[i] - y0[i]) / h;
+    s->plist[j] = key;
+    s->pbar[j] = fabs(saved) > 0 ? fabs(saved) : 1.0;
   }
   return AB_OK;
 }
 
-static int setup(run_t *run) {
-  ab_sim *sim = run->sim;
-  const mdl_params *p = &sim->params;
-  int n = mdl_state_size(p);
-  if (SUNContext_Create(NULL, &run->sunctx) != 0)
+/* CVODES memory for n states: created at the first run or when n changed
+ * (then with y holding the initial state), otherwise re-armed. */
+static int arm_state(ab_sim *sim, int n) {
+  sim_solver *s = &sim->solver;
+  if (!s->sunctx && SUNContext_Create(NULL, &s->sunctx) != 0)
     return ab_fail(sim->ctx, AB_ERR_NOMEM, "SUNContext_Create failed");
-  run->y = N_VNew_Serial(n, run->sunctx);
-  run->atol = N_VNew_Serial(n, run->sunctx);
-  run->cvode = CVodeCreate(CV_BDF, run->sunctx);
-  run->A = SUNDenseMatrix(n, n, run->sunctx);
-  if (!run->y || !run->atol || !run->cvode || !run->A)
-    return ab_fail(sim->ctx, AB_ERR_NOMEM, "CVODES memory for %d states", n);
-  run->LS = SUNLinSol_Dense(run->y, run->A, run->sunctx);
-  if (!run->LS) return ab_fail(sim->ctx, AB_ERR_NOMEM, "dense linear solver");
-  mdl_initial_state(p, N_VGetArrayPointer(run->y));
-  set_atol(sim, run->atol);
-  sim->solver_msg[0] = '\0';
-  CVodeSetErrHandlerFn(run->cvode, error_handler, sim);
-  int flag = CVodeInit(run->cvode, rhs, sim->t_out[0], run->y);
-  if (flag == CV_SUCCESS) flag = CVodeSVtolerances(run->cvode, sim->value[AB_KEY_SOLVER_RTOL], run->atol);
-  if (flag == CV_SUCCESS) flag = CVodeSetUserData(run->cvode, run);
-  if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(run->cvode, run->LS, run->A);
-  if (flag == CV_SUCCESS) flag = CVodeSetMaxNumSteps(run->cvode, (long)sim->value[AB_KEY_SOLVER_MAX_STEPS]);
-  if (flag != CV_SUCCESS) return cv_fail(run, flag, "CVODES setup", sim->t_out[0]);
-  if (sim->n_sens > 0) {
-    run->yS = N_VCloneVectorArray(sim->n_sens, run->y);
-    if (!run->yS) return ab_fail(sim->ctx, AB_ERR_NOMEM, "sensitivity vectors");
-    int status = initial_sensitivities(run);
-    if (status != AB_OK) return status;
-    flag = CVodeSensInit1(run->cvode, sim->n_sens, CV_STAGGERED, NULL, run->yS);
-    if (flag == CV_SUCCESS) flag = CVodeSetSensParams(run->cvode, sim->value, run->pbar, run->plist);
-    if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(run->cvode);
-    if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(run->cvode, sim->sens_error_control ? SUNTRUE : SUNFALSE);
-    /* one-sided quotients: half the right-hand sides of centred ones, and
-     * still far more accurate than the 1e-4 a fit's Jacobian needs */
-    if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(run->cvode, CV_FORWARD, 0.0);
-    if (flag != CV_SUCCESS) return cv_fail(run, flag, "CVODES sensitivity setup", sim->t_out[0]);
+  if (s->n == n) {
+    mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
+    int flag = CVodeReInit(s->cvode, sim->t_out[0], s->y);
+    return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVodeReInit", sim->t_out[0]);
   }
+  free_memory(s);
+  s->y = N_VNew_Serial(n, s->sunctx);
+  s->atol = N_VNew_Serial(n, s->sunctx);
+  s->yout = N_VNew_Serial(n, s->sunctx);
+  s->cvode = CVodeCreate(CV_BDF, s->sunctx);
+  s->A = SUNDenseMatrix(n, n, s->sunctx);
+  if (!s->y || !s->atol || !s->yout || !s->cvode || !s->A)
+    return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "CVODES memory for %d states", n);
+  s->LS = SUNLinSol_Dense(s->y, s->A, s->sunctx);
+  if (!s->LS) return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "dense linear solver");
+  mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
+  CVodeSetErrHandlerFn(s->cvode, error_handler, sim);
+  int flag = CVodeInit(s->cvode, rhs, sim->t_out[0], s->y);
+  if (flag == CV_SUCCESS) flag = CVodeSetUserData(s->cvode, sim);
+  if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A);
+  if (flag != CV_SUCCESS) {
+    int code = cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+    free_memory(s);
+    return code;
+  }
+  s->n = n;
   return AB_OK;
+}
+
+/* Sensitivity memory for sim->n_sens parameters: (re)initialised when the
+ * count changed, re-armed otherwise, switched off for none. */
+static int arm_sensitivities(ab_sim *sim) {
+  sim_solver *s = &sim->solver;
+  if (sim->n_sens == 0) {
+    if (s->sens_on) CVodeSensToggleOff(s->cvode);
+    s->sens_on = 0;
+    return AB_OK;
+  }
+  int flag;
+  if (s->n_sens_alloc != sim->n_sens) {
+    if (s->yS) CVodeSensFree(s->cvode), N_VDestroyVectorArray(s->yS, s->n_sens_alloc);
+    if (s->ySout) N_VDestroyVectorArray(s->ySout, s->n_sens_alloc);
+    s->n_sens_alloc = 0;
+    s->yS = N_VCloneVectorArray(sim->n_sens, s->y);
+    s->ySout = N_VCloneVectorArray(sim->n_sens, s->y);
+    if (!s->yS || !s->ySout) return ab_fail(sim->ctx, AB_ERR_NOMEM, "sensitivity vectors");
+    s->n_sens_alloc = sim->n_sens;
+    int status = initial_sensitivities(sim);
+    if (status != AB_OK) return status;
+    flag = CVodeSensInit1(s->cvode, sim->n_sens, CV_STAGGERED, NULL, s->yS);
+  } else {
+    int status = initial_sensitivities(sim);
+    if (status != AB_OK) return status;
+    flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
+  }
+  s->sens_on = flag == CV_SUCCESS;
+  if (flag == CV_SUCCESS) flag = CVodeSetSensParams(s->cvode, sim->value, s->pbar, s->plist);
+  if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(s->cvode);
+  if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(s->cvode, sim->sens_error_control ? SUNTRUE : SUNFALSE);
+  /* one-sided quotients: half the right-hand sides of centred ones, and
+   * still far more accurate than the 1e-4 a fit's Jacobian needs */
+  if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(s->cvode, CV_FORWARD, 0.0);
+  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES sensitivity setup", sim->t_out[0]);
+}
+
+/* Arm the solver for a run from t_out[0]: memory, tolerances, options. */
+static int setup(ab_sim *sim, double t_nominal) {
+  sim_solver *s = &sim->solver;
+  sim->solver_msg[0] = '\0';
+  s->err[0] = '\0';
+  int status = arm_state(sim, mdl_state_size(&sim->params));
+  if (status != AB_OK) return status;
+  set_atol(sim, s->atol);
+  int flag = CVodeSVtolerances(s->cvode, sim->value[AB_KEY_SOLVER_RTOL], s->atol);
+  /* a tstop keeps BDF from stepping across the ramp's kink */
+  int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
+  if (flag == CV_SUCCESS)
+    flag = CVodeSetStopTime(s->cvode, kink_inside ? t_nominal : sim->t_out[sim->n_out - 1] + 1.0);
+  /* the whirl modes at Omega +- omega_1 are lightly damped, where BDF
+   * orders 3-5 are unstable: let CVODES detect it and drop the order
+   * (bench_simulate: 7 % fewer steps on the reference rig, 31 % on one with
+   * eccentricity, lobes, static rolling friction and a viscoelastic bushing) */
+  if (flag == CV_SUCCESS) flag = CVodeSetStabLimDet(s->cvode, SUNTRUE);
+  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+  return arm_sensitivities(sim);
 }
 
 /* Store sample i: the state, what the model derives from it, sensitivities. */
-static int store_sample(run_t *run, size_t i, double t) {
-  ab_sim *sim = run->sim;
+static int store_sample(ab_sim *sim, size_t i, double t) {
+  const sim_solver *sv = &sim->solver;
   const mdl_params *p = &sim->params;
-  const double *y = N_VGetArrayPointer(run->y);
+  const double *y = N_VGetArrayPointer(sv->yout);
   double ydot[MDL_MAX_STATE];
   mdl_aux aux;
   if (mdl_rhs(p, &sim->drive, t, y, ydot, &aux) != 0)
@@ -182,7 +234,7 @@ static int store_sample(run_t *run, size_t i, double t) {
     sim->ball_speed[(size_t)k * sim->n_out + i] = y[mdl_ball_speed_index(k)];
   }
   for (int j = 0; j < sim->n_sens; j++) {
-    const double *s = N_VGetArrayPointer(run->yS[j]);
+    const double *s = N_VGetArrayPointer(sv->ySout[j]);
     sim->sens_psi[i * (size_t)sim->n_sens + j] = s[mdl_psi_index(0)];
     sim->sens_speed[i * (size_t)sim->n_sens + j] = s[mdl_ball_speed_index(0)];
   }
@@ -206,70 +258,68 @@ static double nominal_time(const ab_sim *sim) {
   return t_end;
 }
 
-static int advance(run_t *run, double t_out) {
-  ab_sim *sim = run->sim;
-  double t = 0;
-  for (;;) {
-    /* solver.max_steps bounds the whole run, not one output interval: a
-     * fit or a search must not sit for minutes on one stiff trial point */
-    long used = 0;
-    CVodeGetNumSteps(run->cvode, &used);
-    long budget = (long)sim->value[AB_KEY_SOLVER_MAX_STEPS] - used;
-    if (budget <= 0) {
-      CVodeGetCurrentTime(run->cvode, &t);
-      return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
-                     sim->design_path, sim->value[AB_KEY_SOLVER_MAX_STEPS], t);
-    }
-    CVodeSetMaxNumSteps(run->cvode, budget);
-    int flag = CVode(run->cvode, t_out, run->y, &t, CV_NORMAL);
-    if (flag == CV_SUCCESS) return AB_OK;
-    if (flag == CV_TSTOP_RETURN) { /* past the ramp's kink: no more stops */
-      CVodeSetStopTime(run->cvode, sim->t_out[sim->n_out - 1] + 1.0);
-      if (t >= t_out) return AB_OK;
-      continue;
-    }
-    return cv_fail(run, flag, "CVode", t);
+/* One CVODES step from the current time toward t_end, within the run's
+ * step budget (solver.max_steps bounds the whole run, not one output
+ * interval: a fit or a search must not sit for minutes on one stiff trial
+ * point). At the ramp's kink (tstop) the stop is lifted. */
+static int step(ab_sim *sim, double t_end, double *t) {
+  void *cvode = sim->solver.cvode;
+  long used = 0;
+  CVodeGetNumSteps(cvode, &used);
+  if (used >= (long)sim->value[AB_KEY_SOLVER_MAX_STEPS]) {
+    CVodeGetCurrentTime(cvode, t);
+    return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
+                   sim->design_path, sim->value[AB_KEY_SOLVER_MAX_STEPS], *t);
   }
+  int flag = CVode(cvode, t_end, sim->solver.y, t, CV_ONE_STEP);
+  if (flag == CV_TSTOP_RETURN) /* past the ramp's kink: no more stops */
+    flag = CVodeSetStopTime(cvode, t_end + 1.0);
+  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVode", *t);
 }
 
-static void collect_stats(run_t *run, ab_metrics *m) {
+/* Sample i at t_out[i] <= the solver's time: CVODES's interpolant of the
+ * last step, for the state and the sensitivities. */
+static int interpolate(ab_sim *sim, size_t i) {
+  sim_solver *s = &sim->solver;
+  double t = sim->t_out[i];
+  int flag = CVodeGetDky(s->cvode, t, 0, s->yout);
+  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeGetSensDky(s->cvode, t, 0, s->ySout);
+  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVodeGetDky", t);
+  return store_sample(sim, i, t);
+}
+
+static void collect_stats(void *cvode, ab_metrics *m) {
   long v = 0;
-  CVodeGetNumSteps(run->cvode, &v), m->steps = v;
-  CVodeGetNumRhsEvals(run->cvode, &v), m->rhs_evals = v;
-  CVodeGetNumLinRhsEvals(run->cvode, &v), m->rhs_evals += v;
-  CVodeGetNumJacEvals(run->cvode, &v), m->jac_evals = v;
-  CVodeGetNumNonlinSolvIters(run->cvode, &v), m->newton_iters = v;
-  CVodeGetNumErrTestFails(run->cvode, &v), m->error_test_fails = v;
+  CVodeGetNumSteps(cvode, &v), m->steps = v;
+  CVodeGetNumRhsEvals(cvode, &v), m->rhs_evals = v;
+  CVodeGetNumLinRhsEvals(cvode, &v), m->rhs_evals += v;
+  CVodeGetNumJacEvals(cvode, &v), m->jac_evals = v;
+  CVodeGetNumNonlinSolvIters(cvode, &v), m->newton_iters = v;
+  CVodeGetNumErrTestFails(cvode, &v), m->error_test_fails = v;
 }
 
 int sim_integrate(ab_sim *sim) {
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  run_t run = {.sim = sim};
-  int status = setup(&run);
-  double t_nominal = nominal_time(sim);
+  double t_nominal = nominal_time(sim), t_end = sim->t_out[sim->n_out - 1];
+  int status = setup(sim, t_nominal);
   if (status == AB_OK) {
-    if (t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1])
-      CVodeSetStopTime(run.cvode, t_nominal);
-    status = store_sample(&run, 0, sim->t_out[0]);
+    N_VScale(1.0, sim->solver.y, sim->solver.yout);
+    for (int j = 0; j < sim->n_sens; j++) N_VScale(1.0, sim->solver.yS[j], sim->solver.ySout[j]);
+    status = store_sample(sim, 0, sim->t_out[0]);
   }
-  for (size_t i = 1; status == AB_OK && i < sim->n_out; i++) {
-    status = advance(&run, sim->t_out[i]);
-    if (status == AB_OK) {
-      if (sim->n_sens > 0) {
-        double t;
-        int flag = CVodeGetSens(run.cvode, &t, run.yS);
-        if (flag != CV_SUCCESS) status = cv_fail(&run, flag, "CVodeGetSens", sim->t_out[i]);
-      }
-      if (status == AB_OK) status = store_sample(&run, i, sim->t_out[i]);
-    }
+  /* CVODES steps on its own and every output time it passed is read from
+   * the interpolant: one call per step, not one per sample */
+  double t = sim->t_out[0];
+  for (size_t i = 1; status == AB_OK && i < sim->n_out;) {
+    /* the first output time bounds CVODES's initial step, as it would in
+     * CV_NORMAL mode */
+    status = step(sim, i == 1 ? sim->t_out[1] : t_end, &t);
+    for (; status == AB_OK && i < sim->n_out && sim->t_out[i] <= t; i++) status = interpolate(sim, i);
   }
-  if (status == AB_OK) {
-    memset(&sim->metrics, 0, sizeof sim->metrics);
-    collect_stats(&run, &sim->metrics);
-  }
-  destroy_run(&run);
   if (status != AB_OK) return status;
+  memset(&sim->metrics, 0, sizeof sim->metrics);
+  collect_stats(sim->solver.cvode, &sim->metrics);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   sim_compute_metrics(sim, t_nominal);
   sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

@@ -17,18 +17,6 @@ const char *ab_column_name(int column) {
   return column >= 0 && column < AB_N_COLUMNS ? column_names[column] : "?";
 }
 
-int sim_refresh_params(ab_sim *sim, char *err, size_t errlen) {
-  if (memcmp(sim->value, sim->built, sizeof sim->value) == 0) return 0;
-  mdl_drag_table table = {sim->table_n, sim->table_re, sim->table_cd};
-  if (mdl_params_build(sim->value, &table, &sim->params, err, errlen) != 0) return -1;
-  memcpy(sim->built, sim->value, sizeof sim->value);
-  if (sim->drive.kind == MDL_DRIVE_RAMP) {
-    sim->drive.accel = sim->params.accel;
-    sim->drive.nominal = sim->params.nominal;
-  }
-  return 0;
-}
-
 static void free_results(ab_sim *sim) {
   for (int c = 0; c < AB_N_COLUMNS; c++) free(sim->col[c]), sim->col[c] = NULL;
   free(sim->ball_psi), sim->ball_psi = NULL;
@@ -49,7 +37,18 @@ static int default_grid(ab_sim *sim) {
   sim->t_out = t;
   sim->n_out = n;
   sim->custom_grid = 0;
+  sim->grid_end = end, sim->grid_dt = dt;
   return AB_OK;
+}
+
+/* The default grid follows drive.end_s and solver.output_dt_s, however they
+ * were set (ab_sim_update or ab_sim_set_value). */
+static int refresh_grid(ab_sim *sim) {
+  if (sim->custom_grid && sim->t_out) return AB_OK;
+  if (sim->t_out && sim->grid_end == sim->value[AB_KEY_DRIVE_END] &&
+      sim->grid_dt == sim->value[AB_KEY_SOLVER_OUTPUT_DT])
+    return AB_OK;
+  return default_grid(sim);
 }
 
 /* Read the drag table when the law is table and the file named is not the
@@ -70,7 +69,6 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   if (!sim || !d) return AB_ERR_ARG;
   int status = ab_design_validate(sim->ctx, d);
   if (status != AB_OK) return status;
-  double old_end = sim->value[AB_KEY_DRIVE_END], old_dt = sim->value[AB_KEY_SOLVER_OUTPUT_DT];
   memcpy(sim->value, d->value, sizeof sim->value);
   status = load_table(sim, d);
   if (status != AB_OK) return status;
@@ -78,10 +76,7 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
   if (sim_refresh_params(sim, err, sizeof err) != 0)
     return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: %s", sim->design_path, err);
-  if (!sim->custom_grid && (old_end != sim->value[AB_KEY_DRIVE_END] ||
-                            old_dt != sim->value[AB_KEY_SOLVER_OUTPUT_DT] || !sim->t_out))
-    return default_grid(sim);
-  return AB_OK;
+  return refresh_grid(sim);
 }
 
 int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out) {
@@ -105,6 +100,7 @@ int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out) {
 void ab_sim_destroy(ab_sim *sim) {
   if (!sim) return;
   free_results(sim);
+  sim_solver_free(&sim->solver);
   free(sim->t_out);
   free(sim->table_re);
   free(sim->table_cd);
@@ -202,6 +198,11 @@ int ab_sim_metrics(const ab_sim *sim, ab_metrics *m) {
 int ab_sim_run(ab_sim *sim) {
   if (!sim) return AB_ERR_ARG;
   free_results(sim);
+  char err[256];
+  if (sim_refresh_params(sim, err, sizeof err) != 0)
+    return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: %s", sim->design_path, err);
+  int status = refresh_grid(sim);
+  if (status != AB_OK) return status;
   size_t n = sim->n_out;
   int nb = sim->params.n_balls;
   for (int c = 0; c < AB_N_COLUMNS; c++)
@@ -212,7 +213,7 @@ int ab_sim_run(ab_sim *sim) {
     if (!(sim->sens_psi = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
     if (!(sim->sens_speed = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
   }
-  int status = sim_integrate(sim);
+  status = sim_integrate(sim);
   if (status != AB_OK) {
     free_results(sim);
     return status;

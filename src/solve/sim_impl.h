@@ -2,11 +2,18 @@
  *
  * An ab_sim owns a copy of the design's numbers (the array CVODES perturbs
  * for sensitivities), the model parameters built from them, the drive, the
- * output grid and the results of the last run. CVODES memory is created per
- * run and freed at its end, so a handle holds no solver state between runs.
+ * output grid, the results of the last run, and the solver: one SUNContext,
+ * CVODES memory, dense matrix and linear solver, vectors, created at the
+ * first run and re-armed (CVodeReInit, CVodeSensReInit) by every later one;
+ * re-created only when the state size or the sensitivity count changes.
+ * Freed by ab_sim_destroy.
  */
 #ifndef AB_SOLVE_SIM_IMPL_H
 #define AB_SOLVE_SIM_IMPL_H
+
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
 
 #include "core/design.h"
 #include "model/drive.h"
@@ -14,6 +21,22 @@
 #include "model/params.h"
 
 #define SIM_MAX_SENS 16
+
+/* Solver memory kept between runs (integrate.c owns its contents). */
+typedef struct sim_solver {
+  SUNContext sunctx;          /* one per handle, NULL until the first run */
+  void *cvode;
+  int n;                      /* state size the memory was made for, 0 = none */
+  N_Vector y, atol, yout;     /* state, absolute tolerances, a sample */
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  N_Vector *yS, *ySout;       /* n_sens_alloc vectors each, or NULL */
+  int n_sens_alloc;           /* sensitivities CVodeSensInit1 was called with */
+  int sens_on;                /* sensitivities active in the CVODES memory */
+  double pbar[SIM_MAX_SENS];
+  int plist[SIM_MAX_SENS];
+  char err[256];              /* the model's reason when an RHS call fails */
+} sim_solver;
 
 struct ab_sim {
   ab_ctx *ctx;
@@ -32,6 +55,7 @@ struct ab_sim {
   size_t n_out;               /* output grid */
   double *t_out;
   int custom_grid;
+  double grid_end, grid_dt;   /* drive.end_s, solver.output_dt_s of the default grid */
 
   /* results: column-major by column, n_out each */
   double *col[AB_N_COLUMNS];
@@ -44,14 +68,20 @@ struct ab_sim {
   int have_run;
 
   char solver_msg[512];       /* CVODES's own message of the last failure */
+  sim_solver solver;
 };
 
 /* Rebuild params (and a ramp drive) if any design number changed since the
- * last build; returns 0 or -1 (message in err). Called in the RHS, where
- * CVODES's difference quotients perturb sim->value. */
+ * last build; returns 0 or -1 (message in err). sim_values.c. */
 int sim_refresh_params(ab_sim *sim, char *err, size_t errlen);
-/* Integrate over the output grid, filling the result arrays. */
+/* The same, looking only at the sensitivity keys: what CVODES's difference
+ * quotients perturb inside the RHS. */
+int sim_refresh_sens_params(ab_sim *sim, char *err, size_t errlen);
+/* Integrate over the output grid, filling the result arrays; params must be
+ * fresh. integrate.c. */
 int sim_integrate(ab_sim *sim);
+/* Free the solver memory (NULL-safe fields). */
+void sim_solver_free(sim_solver *s);
 /* Fill metrics from the result arrays. */
 void sim_compute_metrics(ab_sim *sim, double t_nominal);
 /* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
