@@ -1,9 +1,12 @@
 /* bench_simulate.c -- time a run-up of a design (the reference rig by default).
- * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...]
+ * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...] [--no-reference]
  * Prints ms per run-up (in-process, one core, the solver re-armed between
  * runs as a fit or search re-arms it), the CVODES statistics of one run,
  * and how far psi and Delta t are from a run of the same design at
- * rtol 1e-9 (the accuracy every solver choice must keep: 1e-4 rad, 5 ms). */
+ * rtol 1e-9 (the accuracy every solver choice must keep: 1e-4 rad, 5 ms;
+ * --no-reference skips that run, for whole-process timings). Wall and CPU
+ * time are both printed: on a shared machine the CPU time is the steadier. */
+#include <string.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,9 +14,9 @@
 
 #include "autobal.h"
 
-static double seconds(void) {
+static double seconds(clockid_t clock) {
   struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
+  clock_gettime(clock, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -60,23 +63,27 @@ int main(int argc, char **argv) {
   ab_design *d = NULL;
   ab_sim *sim = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) return fail(ctx);
+  int reference = 1;
   for (int i = 3; i < argc; i++)
-    if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
+    if (strcmp(argv[i], "--no-reference") == 0) reference = 0;
+    else if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
   if (ab_sim_create(ctx, d, &sim) != AB_OK) return fail(ctx);
-  double t0 = seconds();
+  double t0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
   for (int i = 0; i < repeats; i++)
     if (ab_sim_run(sim) != AB_OK) return fail(ctx);
-  double total = seconds() - t0;
+  double total = seconds(CLOCK_MONOTONIC) - t0, cpu = seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
   ab_metrics m;
   ab_sim_metrics(sim, &m);
   double dpsi = NAN, ddt = NAN;
-  if (reference_gap(ctx, d, sim, &dpsi, &ddt) != AB_OK) return fail(ctx);
-  printf("run-up of %s: %.3f ms per run (%d runs, one core)\n", path, 1e3 * total / repeats, repeats);
+  if (reference && reference_gap(ctx, d, sim, &dpsi, &ddt) != AB_OK) return fail(ctx);
+  printf("run-up of %s: %.3f ms per run, %.3f ms CPU (%d runs, one core)\n", path, 1e3 * total / repeats,
+         1e3 * cpu / repeats, repeats);
   printf("CVODES: %ld steps, %ld RHS evaluations (incl. %ld Jacobians by difference quotients), "
          "%ld Newton iterations, %ld error-test failures\n",
          m.steps, m.rhs_evals, m.jac_evals, m.newton_iters, m.error_test_fails);
   printf("sync_delay %.4f s, peak amplitude %.4g m\n", m.sync_delay_s, m.peak_amplitude_m);
-  printf("against rtol 1e-9: max |psi - psi_ref| %.2e rad (limit 1e-4), |dt - dt_ref| %.2e s (limit 5e-3)\n",
+  if (reference)
+    printf("against rtol 1e-9: max |psi - psi_ref| %.2e rad (limit 1e-4), |dt - dt_ref| %.2e s (limit 5e-3)\n",
          dpsi, ddt);
   ab_sim_destroy(sim);
   ab_design_destroy(d);

@@ -1,11 +1,21 @@
-/* integrate.c -- one run-up with CVODES: BDF with stability-limit
- * detection, dense direct linear solver, output on the requested grid read
+/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver, output on the requested grid read
  * from CVODES's interpolant (one-step mode), and optional forward
  * sensitivities by CVODES's difference quotients.
  *
  * The solver memory lives in sim->solver from the first run to
  * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
  * re-creates it only when the state size or the sensitivity count changed.
+ *
+ * Tried and not kept (bench_simulate, instruction counts under callgrind):
+ * CVodeSetStabLimDet takes 7 % fewer steps on the reference rig but costs
+ * 15 % more work (its detector runs every step at order >= 3), and 9-12 %
+ * more with a bushing, eccentricity or lobes; it pays only with static
+ * rolling friction (-13 %). A maximum order of 2 or 3, for the whole run or
+ * after the ramp, takes 1.3-2.6x the steps (the step is then set by
+ * accuracy) and misses the 1e-4 rad psi bound. ARKODE's L-stable ESDIRK
+ * methods (ARK548L2SA, ARK436L2SA, ESDIRK547L2SA) take 4x fewer steps but
+ * 5-6x the right-hand sides (7 implicit stages, ~2 Newton iterations each),
+ * 2-4x the time of BDF.
  *
  * The run is split at the time the rotor reaches nominal speed (a kink in
  * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
@@ -195,11 +205,6 @@ static int setup(ab_sim *sim, double t_nominal) {
   int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
   if (flag == CV_SUCCESS)
     flag = CVodeSetStopTime(s->cvode, kink_inside ? t_nominal : sim->t_out[sim->n_out - 1] + 1.0);
-  /* the whirl modes at Omega +- omega_1 are lightly damped, where BDF
-   * orders 3-5 are unstable: let CVODES detect it and drop the order
-   * (bench_simulate: 7 % fewer steps on the reference rig, 31 % on one with
-   * eccentricity, lobes, static rolling friction and a viscoelastic bushing) */
-  if (flag == CV_SUCCESS) flag = CVodeSetStabLimDet(s->cvode, SUNTRUE);
   if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
   return arm_sensitivities(sim);
 }
