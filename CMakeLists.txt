@@ -40,7 +40,7 @@ if(_ceres_loc MATCHES "\\.a$")
 endif()
 
 file(GLOB AUTOBAL_CORE_SOURCES CONFIGURE_DEPENDS
-  src/core/*.c src/model/*.c src/solve/*.c src/io/*.c src/report/*.c
+  src/core/*.c src/model/*.c src/io/*.c src/solve/*.c src/output/*.c src/report/*.c
   src/diagnose/*.c src/design/*.c fit/*.c fit/*.cc)
 add_library(autobal_core STATIC ${AUTOBAL_CORE_SOURCES})
 target_include_directories(autobal_core PUBLIC

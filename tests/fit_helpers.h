@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "autobal.h"
-#include "io/synthetic.h"
+#include "output/synthetic.h"
 
 static inline ab_design *load_reference(ab_ctx *ctx) {
   char path[1024];

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 
 #include "cli.h"
-#include "io/synthetic.h"
+#include "output/synthetic.h"
 
 static const char *help =
     "usage: autobal record DESIGN --out rec.csv [--truth truth.json] [--fps 25] [--noise-rad 0.004]\n"

@@ -6,7 +6,7 @@
 
 #include "cli.h"
 #include "io/json.h"
-#include "io/run_output.h"
+#include "output/run_output.h"
 #include "report/run_plot.h"
 
 static const char *help =

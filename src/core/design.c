@@ -254,6 +254,8 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
     case AB_T_STR: {
       char *s = dup_text(text);
       if (!s) return ab_fail(ctx, AB_ERR_NOMEM, "%s: key '%s': out of memory", where, k->name);
+      int rc = id == AB_KEY_DRAG_TABLE ? des_drag_table_read(ctx, d, s, where) : AB_OK;
+      if (rc) return free(s), rc;
       free(d->text[id]);
       d->text[id] = s;
       d->line[id] = line;
@@ -314,6 +316,7 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
   for (int i = 0; i < AB_N_KEYS; i++)
     if (src->text[i] && !(d->text[i] = dup_text(src->text[i]))) ok = 0;
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
+  if (des_drag_table_copy(src, d) != AB_OK) ok = 0;
   if (!ok) {
     ab_design_destroy(d);
     return ab_fail(ctx, AB_ERR_NOMEM, "ab_design_copy: out of memory");
@@ -326,7 +329,22 @@ void ab_design_destroy(ab_design *d) {
   if (!d) return;
   for (int i = 0; i < AB_N_KEYS; i++) free(d->text[i]);
   free(d->path);
+  des_drag_table_free(d);
   free(d);
+}
+
+char *des_resolve_path(const ab_design *d, const char *rel) {
+  if (!rel) return NULL;
+  const char *path = d ? d->path : NULL;
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (rel[0] == '/' || !slash) return dup_text(rel);
+  size_t dir = (size_t)(slash - path) + 1; /* keeps the '/' */
+  size_t n = strlen(rel) + 1;
+  char *p = malloc(dir + n);
+  if (!p) return NULL;
+  memcpy(p, path, dir);
+  memcpy(p + dir, rel, n);
+  return p;
 }
 
 int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value) {

@@ -15,6 +15,19 @@
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
+/* rel as seen from the directory of the design's file (d->path): absolute
+ * paths and designs without a file give rel unchanged. Returns a malloc'd
+ * string the caller frees, or NULL when out of memory (or rel is NULL). */
+char *des_resolve_path(const ab_design *d, const char *rel);
+
+/* Read the drag table file rel (resolved by des_resolve_path) into d,
+ * replacing the one held; on failure d is unchanged and the message starts
+ * with where and names the table file and line. drag_table.c. */
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
+void des_drag_table_free(ab_design *d);
+/* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
+int des_drag_table_copy(const ab_design *src, ab_design *dst);
+
 #endif
 
 enum ab_key_type { AB_T_NUM, AB_T_INT, AB_T_BOOL, AB_T_ENUM, AB_T_STR };
@@ -69,6 +82,10 @@ struct ab_design {
   char *text[AB_N_KEYS]; /* STR keys (malloc'd) or NULL */
   int line[AB_N_KEYS];   /* source line: 0 default, -1 command line */
   char *path;            /* file the design was read from, or NULL */
+  /* The table drag.table names (ln Re, ln C_D; drag_n rows, malloc'd), read
+   * whenever drag.table is set: it always matches text[AB_KEY_DRAG_TABLE]. */
+  int drag_n;
+  double *drag_log_re, *drag_log_cd;
 };
 
 /* Key id of a dotted name, or -1. */
@@ -96,5 +113,18 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text,
  * that holds it (0 = section absent); sect_line may be NULL. Missing keys
  * are reported at that line, or at line 1. */
 int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line);
+
+/* rel as seen from the directory of the design's file (d->path): absolute
+ * paths and designs without a file give rel unchanged. Returns a malloc'd
+ * string the caller frees, or NULL when out of memory (or rel is NULL). */
+char *des_resolve_path(const ab_design *d, const char *rel);
+
+/* Read the drag table file rel (resolved by des_resolve_path) into d,
+ * replacing the one held; on failure d is unchanged and the message starts
+ * with where and names the table file and line. drag_table.c. */
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
+void des_drag_table_free(ab_design *d);
+/* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
+int des_drag_table_copy(const ab_design *src, ab_design *dst);
 
 #endif

@@ -289,6 +289,8 @@ int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out) {
     r = NULL;
     rc = ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
   }
+  /* the path first: drag.table is read, relative to it, as it is set */
+  if (!rc && !(d->path = dup_text(path))) rc = ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
   if (!rc) {
     r->ctx = ctx;
     r->path = path;
@@ -298,8 +300,6 @@ int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out) {
     yaml_parser_delete(&r->parser);
   }
   fclose(f);
-  if (!rc && !(d->path = dup_text(path)))
-    rc = ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
   if (!rc) rc = des_validate(ctx, d, r->sect_line);
   free(r);
   if (rc) {
@@ -308,18 +308,4 @@ int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out) {
   }
   *out = d;
   return AB_OK;
-}
-
-char *des_resolve_path(const ab_design *d, const char *rel) {
-  if (!rel) return NULL;
-  const char *path = d ? d->path : NULL;
-  const char *slash = path ? strrchr(path, '/') : NULL;
-  if (rel[0] == '/' || !slash) return dup_text(rel);
-  size_t dir = (size_t)(slash - path) + 1; /* keeps the '/' */
-  size_t n = strlen(rel) + 1;
-  char *p = malloc(dir + n);
-  if (!p) return NULL;
-  memcpy(p, path, dir);
-  memcpy(p + dir, rel, n);
-  return p;
 }

@@ -61,7 +61,11 @@ static int cv_fail(ab_sim *sim, int flag, const char *call, double t) {
                      sim->design_path, call, t, name ? name : "?",
                      sim->solver_msg[0] ? " (" : "", sim->solver_msg,
                      sim->solver_msg[0] ? ")" : "");
-  if (sim->solver.err[0]) ab_fail(sim->ctx, code, "%s; model: %s", sim->ctx->errmsg, sim->solver.err);
+  if (sim->solver.err[0]) {
+    char first[AB_ERRMSG_LEN];
+    snprintf(first, sizeof first, "%s", sim->ctx->errmsg);
+    ab_fail(sim->ctx, code, "%s; model: %s", first, sim->solver.err);
+  }
   free(name);
   return code;
 }

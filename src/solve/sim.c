@@ -3,7 +3,6 @@
 #include <string.h>
 
 #include "core/ctx.h"
-#include "io/drag_table.h"
 #include "model/drag.h"
 #include "sim_impl.h"
 
@@ -51,18 +50,24 @@ static int refresh_grid(ab_sim *sim) {
   return default_grid(sim);
 }
 
-/* Read the drag table when the law is table and the file named is not the
- * one already read (fits update the sim many times with the same file). */
-static int load_table(ab_sim *sim, const ab_design *d) {
-  if ((int)sim->value[AB_KEY_DRAG_LAW] != AB_DRAG_TABLE) return AB_OK;
-  const char *rel = d->text[AB_KEY_DRAG_TABLE];
-  if (!rel || !*rel) return ab_fail(sim->ctx, AB_ERR_SCHEMA, "drag.law is table but drag.table is not set");
-  if (sim->table_re && sim->table_path && strcmp(sim->table_path, rel) == 0) return AB_OK;
-  free(sim->table_re), free(sim->table_cd), free(sim->table_path);
-  sim->table_re = sim->table_cd = NULL;
-  sim->table_path = strdup(rel);
-  if (!sim->table_path) return ab_fail(sim->ctx, AB_ERR_NOMEM, "drag table path");
-  return drag_table_load(sim->ctx, d, rel, &sim->table_n, &sim->table_re, &sim->table_cd);
+/* Take the design's drag table (read by the design store when drag.table
+ * was set, whatever the law: ab_sim_set_value may switch to table later).
+ * The sim keeps its own copy, so it does not depend on the design outliving
+ * it. */
+static int take_table(ab_sim *sim, const ab_design *d) {
+  if (d->drag_n < 2) {
+    if ((int)sim->value[AB_KEY_DRAG_LAW] != AB_DRAG_TABLE) return AB_OK;
+    return ab_fail(sim->ctx, AB_ERR_SCHEMA, "%s: drag.law is table but no drag table is read (drag.table not set)",
+                   sim->design_path);
+  }
+  size_t bytes = (size_t)d->drag_n * sizeof(double);
+  double *re = malloc(bytes), *cd = malloc(bytes);
+  if (!re || !cd) return free(re), free(cd), ab_fail(sim->ctx, AB_ERR_NOMEM, "drag table");
+  memcpy(re, d->drag_log_re, bytes);
+  memcpy(cd, d->drag_log_cd, bytes);
+  free(sim->table_re), free(sim->table_cd);
+  sim->table_re = re, sim->table_cd = cd, sim->table_n = d->drag_n;
+  return AB_OK;
 }
 
 int ab_sim_update(ab_sim *sim, const ab_design *d) {
@@ -70,7 +75,7 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   int status = ab_design_validate(sim->ctx, d);
   if (status != AB_OK) return status;
   memcpy(sim->value, d->value, sizeof sim->value);
-  status = load_table(sim, d);
+  status = take_table(sim, d);
   if (status != AB_OK) return status;
   char err[256];
   memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
@@ -104,7 +109,6 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim->t_out);
   free(sim->table_re);
   free(sim->table_cd);
-  free(sim->table_path);
   free(sim->spline_coef);
   free(sim->design_path);
   free(sim);

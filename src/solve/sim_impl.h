@@ -46,9 +46,8 @@ struct ab_sim {
   mdl_drive drive;
   char *design_path;          /* for messages and relative paths */
 
-  double *table_re, *table_cd; /* drag table (ln Re, ln C_D), owned */
+  double *table_re, *table_cd; /* drag table (ln Re, ln C_D), a copy of the design's, owned */
   int table_n;
-  char *table_path;           /* drag.table the table was read from, owned */
 
   double *spline_coef;        /* piecewise-cubic drive, owned, or NULL */
 

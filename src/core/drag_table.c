@@ -1,13 +1,16 @@
-/* drag_table.c -- reads a measured C_D(Re) curve for the table drag law. */
-#include "drag_table.h"
+/* drag_table.c -- the measured C_D(Re) curve a design's drag.table names.
+ *
+ * Read by the design store when drag.table is set (from the design file or
+ * --set), so a design always holds the table its text names and the layers
+ * above (the sim) take it from the design, never from a file. */
+#include "design.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/ctx.h"
-#include "design_yaml.h"
+#include "ctx.h"
 
 #define MAX_ROWS 4096
 
@@ -24,8 +27,11 @@ static int parse_row(const char *line, double *re, double *cd) {
   return *end == '\0' ? 0 : -1;
 }
 
-int drag_table_load(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, double **log_re,
-                    double **log_cd) {
+/* Read "re,cd" rows (comment lines '#', one header line) from rel, resolved
+ * against the design file's folder; Re strictly increasing, both positive.
+ * Returns ln Re and ln C_D arrays (malloc'd). Errors name file and line. */
+static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, double **log_re,
+                      double **log_cd) {
   char *path = des_resolve_path(d, rel);
   if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drag table path");
   FILE *f = fopen(path, "r");
@@ -70,5 +76,36 @@ int drag_table_load(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, do
     return status;
   }
   *n = rows, *log_re = re, *log_cd = cd;
+  return AB_OK;
+}
+
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where) {
+  int n = 0;
+  double *re = NULL, *cd = NULL;
+  int status = read_table(ctx, d, rel, &n, &re, &cd);
+  if (status != AB_OK) {
+    char reason[AB_ERRMSG_LEN];
+    snprintf(reason, sizeof reason, "%s", ab_ctx_errmsg(ctx));
+    return ab_fail(ctx, status, "%s: key 'drag.table': %s", where, reason);
+  }
+  des_drag_table_free(d);
+  d->drag_n = n, d->drag_log_re = re, d->drag_log_cd = cd;
+  return AB_OK;
+}
+
+void des_drag_table_free(ab_design *d) {
+  free(d->drag_log_re), free(d->drag_log_cd);
+  d->drag_log_re = d->drag_log_cd = NULL;
+  d->drag_n = 0;
+}
+
+int des_drag_table_copy(const ab_design *src, ab_design *dst) {
+  if (src->drag_n == 0) return AB_OK;
+  size_t bytes = (size_t)src->drag_n * sizeof(double);
+  dst->drag_log_re = malloc(bytes), dst->drag_log_cd = malloc(bytes);
+  if (!dst->drag_log_re || !dst->drag_log_cd) return des_drag_table_free(dst), AB_ERR_NOMEM;
+  memcpy(dst->drag_log_re, src->drag_log_re, bytes);
+  memcpy(dst->drag_log_cd, src->drag_log_cd, bytes);
+  dst->drag_n = src->drag_n;
   return AB_OK;
 }

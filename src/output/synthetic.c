@@ -18,7 +18,7 @@
 #include "core/ctx.h"
 #include "core/design.h"
 #include "io/json.h"
-#include "io/run_output.h"
+#include "output/run_output.h"
 
 static int write_truth(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
                        const ab_metrics *m, const char *path) {

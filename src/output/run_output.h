@@ -1,6 +1,6 @@
 /* run_output.h -- a simulated run as CSV and its summary as JSON. */
-#ifndef AB_IO_RUN_OUTPUT_H
-#define AB_IO_RUN_OUTPUT_H
+#ifndef AB_OUTPUT_RUN_OUTPUT_H
+#define AB_OUTPUT_RUN_OUTPUT_H
 
 #include "autobal.h"
 #include "core/atomic_file.h"

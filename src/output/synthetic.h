@@ -1,6 +1,6 @@
 /* synthetic.h -- a synthetic camera recording made by simulation (MODEL.md §7). */
-#ifndef AB_IO_SYNTHETIC_H
-#define AB_IO_SYNTHETIC_H
+#ifndef AB_OUTPUT_SYNTHETIC_H
+#define AB_OUTPUT_SYNTHETIC_H
 
 #include "autobal.h"
 
