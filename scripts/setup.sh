@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES="build-essential cmake pkg-config libsundials-dev libnlopt-dev libceres-dev libyaml-dev
-libcmocka-dev libgsl-dev libcsv-dev libopenmpi-dev openmpi-bin chromium"
+libcmocka-dev libgsl-dev libcsv-dev libopenmpi-dev openmpi-bin chromium python3-scipy python3-numpy"
 missing=()
 for p in $PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then
