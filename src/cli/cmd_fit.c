@@ -270,7 +270,9 @@ int cmd_fit(int argc, char **argv) {
   }
   if (rc == CLI_OK && report) {
     cli_progress("fit: writing %s/index.html", report);
-    int status = rp_fit_report_write(ctx, fit, design_path, rec_path, report);
+    fit_drag_law law;
+    fit_drag_law_sample(ctx, fit, &law);
+    int status = rp_fit_report_write(ctx, fit, &law, design_path, rec_path, report);
     cli_progress("%s", "");
     if (status != AB_OK) rc = cli_report(ctx, cmd);
   }

@@ -137,9 +137,12 @@ int cmd_optimise(int argc, char **argv) {
     char file[4096];
     snprintf(file, sizeof file, "%s/index.html", report);
     cli_progress("optimise: writing %s", file);
-    if (rp_pareto_optimise_report(ctx, file, path, line ? line : "autobal optimise", &study,
-                                  fluids ? &cat : NULL, o.n_threads) != AB_OK)
+    dsg_study_shown shown;
+    if (dsg_study_shown_run(ctx, &study, o.n_threads, &shown) != AB_OK ||
+        rp_pareto_optimise_report(ctx, file, path, line ? line : "autobal optimise", &study, &shown,
+                                  fluids ? &cat : NULL) != AB_OK)
       rc = cli_report(ctx, cmd);
+    dsg_study_shown_free(&shown);
     cli_progress("%s", "");
     free(line);
   }

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "design/design_json.h"
+#include "design/front.h"
 #include "report/pareto_report.h"
 
 static const char *help =
@@ -119,9 +120,13 @@ int cmd_sweep(int argc, char **argv) {
     char file[4096];
     snprintf(file, sizeof file, "%s/index.html", report);
     char *line = cli_command_line(argc, argv);
-    if (rp_pareto_sweep_report(ctx, file, path, line ? line : "autobal sweep", n, pb, sw, &cat,
-                               n_threads) != AB_OK)
+    dsg_traces traces[DSG_MAX_ACCELS];
+    for (int i = 0; i < n; i++)
+      dsg_traces_run(ctx, &pb[i], sw[i].points, sw[i].front, sw[i].n_front,
+                     dsg_knee(sw[i].points, sw[i].front, sw[i].n_front, NULL, NULL), &traces[i]);
+    if (rp_pareto_sweep_report(ctx, file, path, line ? line : "autobal sweep", n, pb, sw, traces, &cat) != AB_OK)
       rc = cli_report(ctx, cmd);
+    for (int i = 0; i < n; i++) dsg_traces_free(&traces[i]);
     free(line);
   }
   if (rc == CLI_OK) {

@@ -8,7 +8,8 @@
  * speed and J2 = synchronisation delay, and the constrained quantities.
  *
  * Invariants: an evaluation depends only on the problem and the fluid (the
- * simulation handle keeps no solver state between runs), so the same fluid
+ * simulation handle re-arms its solver memory, carrying nothing between
+ * runs: tests/test_sim_reuse.c), so the same fluid
  * gives the same bits on any thread, in any order. A run that does not
  * synchronise, that breaks a constraint, or whose simulation fails is
  * infeasible: it is kept (with its numbers) but never joins a front.

@@ -260,18 +260,9 @@ static char *psi_svg(const ab_fit *fit, double sigma, const resid_stats *st) {
 }
 
 /* C_D* against Re* from the measurement, coloured by time, beside the drag
- * law of the fitted design sampled on Re = 1 .. 1e5 (the paper's fig. 10).
- * *have_law tells whether the law could be evaluated. */
-static char *drag_svg(ab_ctx *ctx, const ab_fit *fit, int *have_law) {
+ * law of the fitted design (the paper's fig. 10), when law->have. */
+static char *drag_svg(const ab_fit *fit, const fit_drag_law *law) {
   size_t n = ab_fit_n_series(fit);
-  enum { NG = 161 };
-  double re[NG], cd[NG];
-  for (int i = 0; i < NG; i++) re[i] = pow(10.0, 5.0 * i / (NG - 1));
-  ab_sim *sim = NULL;
-  *have_law = ab_sim_create(ctx, ab_fit_design(fit), &sim) == AB_OK &&
-              ab_sim_drag_cd(sim, NG, re, cd) == AB_OK;
-  ab_sim_destroy(sim);
-  ab_ctx_clear(ctx); /* a law that cannot be evaluated is left out, not an error */
   rp_plot *p = rp_plot_create("Drag coefficient recovered from the measurement",
                               "Re* (ball speed relative to the rotor)", "C_D*");
   if (!p) return NULL;
@@ -279,7 +270,8 @@ static char *drag_svg(ab_ctx *ctx, const ab_fit *fit, int *have_law) {
   rp_plot_add_colored_points(p, "C_D* from the measured speeds", n,
                              ab_fit_series(fit, AB_FS_RE_STAR), ab_fit_series(fit, AB_FS_CD_STAR),
                              ab_fit_series(fit, AB_FS_T), "time t [s]", 2.6);
-  if (*have_law) rp_plot_add_line(p, "drag law of the fitted design", NG, re, cd, C_LAW, 0);
+  if (law->have)
+    rp_plot_add_line(p, "drag law of the fitted design", FIT_DRAG_LAW_POINTS, law->re, law->cd, C_LAW, 0);
   rp_plot_set_size(p, WIDTH, 460);
   char *svg = rp_plot_svg(p);
   rp_plot_destroy(p);
@@ -459,9 +451,9 @@ static int intro(rp_html *h, const ab_fit *fit, const ab_fit_summary *s, const r
   return rc | rp_html_paragraph(h, text);
 }
 
-int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const char *design_path,
-                        const char *recording_path, const char *dir) {
-  if (!fit || !dir || !*dir) return ab_fail(ctx, AB_ERR_ARG, "rp_fit_report_write: NULL argument");
+int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const fit_drag_law *law,
+                        const char *design_path, const char *recording_path, const char *dir) {
+  if (!fit || !law || !dir || !*dir) return ab_fail(ctx, AB_ERR_ARG, "rp_fit_report_write: NULL argument");
   if (!design_path) design_path = ab_design_path(ab_fit_design(fit));
   if (!recording_path) recording_path = "the recording";
   ab_fit_summary s;
@@ -501,11 +493,10 @@ int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const char *design_path,
   rc |= rp_html_heading(h, 2, "Ball angle psi and residuals");
   rc |= add_svg(h, psi_svg(fit, s.sigma_psi_rad, &st), cap);
 
-  int have_law = 0;
-  char *drag = drag_svg(ctx, fit, &have_law);
+  char *drag = drag_svg(fit, law);
   rc |= rp_html_heading(h, 2, "Drag coefficient");
   rc |= add_svg(h, drag,
-                have_law
+                law->have
                     ? "C_D* recovered from the measured speeds (the force that accelerates the ball "
                       "over 1/2 \u03c1 A v*\u00b2, v* the ball's speed relative to the rotor) against "
                       "Re* formed with that speed, coloured by time, beside the drag law of the fitted "

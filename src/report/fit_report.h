@@ -11,13 +11,16 @@
 #define AB_REPORT_FIT_REPORT_H
 
 #include "autobal.h"
+#include "fit/fit_trace.h"
 
 /* Write DIR/index.html for fit (dir is created if missing, one level or
- * more).  design_path and recording_path are only named on the page.
+ * more), with the drag law sampled by fit_drag_law_sample (the page only
+ * draws; it runs nothing).  design_path and recording_path are only named
+ * on the page.
  * The file is replaced atomically.  Returns AB_OK, AB_ERR_IO with
  * "path: reason" in ctx, AB_ERR_NOMEM, or AB_ERR_ARG for a NULL argument. */
-int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const char *design_path,
-                        const char *recording_path, const char *dir);
+int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const fit_drag_law *law,
+                        const char *design_path, const char *recording_path, const char *dir);
 
 /* A value v and its standard error e with one shared power of ten: the
  * returned exponent (a multiple of 3, or 0 when 0.01 <= |v| < 1000) and
