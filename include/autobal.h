@@ -141,8 +141,20 @@ void ab_drive_destroy(ab_drive *d);
 /* Angle, speed and acceleration of the drive at t (any may be NULL). */
 int ab_drive_eval(const ab_drive *d, double t, double *phi, double *omega, double *alpha);
 int ab_sim_use_drive(ab_sim *sim, const ab_drive *d);
-/* Re-read the design's numbers (after ab_design_set_number on it). */
+/* Re-read the design's numbers (after ab_design_set_number on it); the
+ * whole design is validated again. */
 int ab_sim_update(ab_sim *sim, const ab_design *d);
+/* Set one number of the sim's own copy of the design: the key named key, or
+ * when key is NULL the key of schema index key_id (ab_schema_name). Checks
+ * only that key's type and range, as ab_design_set_number does; the model
+ * parameters are rebuilt at the next ab_sim_run, which fails with
+ * AB_ERR_UNPHYSICAL if the combination is not physical. For a fit or a
+ * search that moves a few numbers of a design validated once: a run after
+ * ab_sim_set_value gives the same results as ab_design_set_number followed
+ * by ab_sim_update. */
+int ab_sim_set_value(ab_sim *sim, const char *key, int key_id, double value);
+/* The sim's current number of a key (key, or key_id when key is NULL). */
+int ab_sim_get_value(ab_sim *sim, const char *key, int key_id, double *value);
 int ab_sim_run(ab_sim *sim);
 size_t ab_sim_n_samples(const ab_sim *sim);
 const double *ab_sim_column(const ab_sim *sim, int column);

@@ -5,7 +5,7 @@
  * type, the range check, and the cross-key checks of ab_design_validate.
  *
  * Invariant: every value held by a design is NAN (not set) or of its key's
- * type and inside [lo, hi]; both setters go through check_number(), so the
+ * type and inside [lo, hi]; both setters go through des_check_number(), so the
  * model never sees a value the schema forbids. STR keys keep NAN in value[]
  * and their text in text[] (NULL = not set).
  */
@@ -210,7 +210,7 @@ static int parse_bool(const char *text, double *v) {
 }
 
 /* Is v allowed for key id? NAN only for OPT keys (back to "derive it"). */
-static int check_number(ab_ctx *ctx, int id, double v, const char *where) {
+int des_check_number(ab_ctx *ctx, int id, double v, const char *where) {
   const ab_key_info *k = &ab_keys[id];
   if (isnan(v)) {
     if (k->flags & AB_KF_OPT) return AB_OK;
@@ -256,6 +256,8 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
     case AB_T_STR: {
       char *s = dup_text(text);
       if (!s) return ab_fail(ctx, AB_ERR_NOMEM, "%s: key '%s': out of memory", where, k->name);
+      int rc = id == AB_KEY_DRAG_TABLE ? des_drag_table_read(ctx, d, s, where) : AB_OK;
+      if (rc) return free(s), rc;
       free(d->text[id]);
       d->text[id] = s;
       d->line[id] = line;
@@ -285,7 +287,7 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
       break;
     }
   }
-  int rc = check_number(ctx, id, v, where);
+  int rc = des_check_number(ctx, id, v, where);
   if (rc) return rc;
   d->value[id] = v;
   d->line[id] = line;
@@ -316,6 +318,7 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
   for (int i = 0; i < AB_N_KEYS; i++)
     if (src->text[i] && !(d->text[i] = dup_text(src->text[i]))) ok = 0;
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
+  if (des_drag_table_copy(src, d) != AB_OK) ok = 0;
   if (!ok) {
     ab_design_destroy(d);
     return ab_fail(ctx, AB_ERR_NOMEM, "ab_design_copy: out of memory");
@@ -328,7 +331,22 @@ void ab_design_destroy(ab_design *d) {
   if (!d) return;
   for (int i = 0; i < AB_N_KEYS; i++) free(d->text[i]);
   free(d->path);
+  des_drag_table_free(d);
   free(d);
+}
+
+char *des_resolve_path(const ab_design *d, const char *rel) {
+  if (!rel) return NULL;
+  const char *path = d ? d->path : NULL;
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (rel[0] == '/' || !slash) return dup_text(rel);
+  size_t dir = (size_t)(slash - path) + 1; /* keeps the '/' */
+  size_t n = strlen(rel) + 1;
+  char *p = malloc(dir + n);
+  if (!p) return NULL;
+  memcpy(p, path, dir);
+  memcpy(p + dir, rel, n);
+  return p;
 }
 
 int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value) {
@@ -376,7 +394,7 @@ int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double valu
   snprintf(where, sizeof where, "--set %s=%.17g", key, value);
   int id = des_key_id(key);
   if (id < 0) return des_fail_unknown(ctx, where, key);
-  int rc = check_number(ctx, id, value, where);
+  int rc = des_check_number(ctx, id, value, where);
   if (rc) return rc;
   d->value[id] = value;
   d->line[id] = -1;
