@@ -95,9 +95,9 @@ static void fill(const fit_eval *e, double model, double measured, double sigma,
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
   fit_eval *e = user;
   const fit_data *data = e->data;
+  /* one key checked each, the design validated once (fit_eval_init) */
   for (int j = 0; j < e->n_params; j++)
-    if (ab_design_set_number(e->ctx, e->work, e->names[j], x[j] * e->scale[j]) != AB_OK) return 1;
-  if (ab_sim_update(e->sim, e->work) != AB_OK) return 1;
+    if (ab_sim_set_value(e->sim, e->names[j], -1, x[j] * e->scale[j]) != AB_OK) return 1;
   if (ab_sim_set_sensitivity(e->sim, jacobian ? e->n_params : 0, e->names) != AB_OK) return 1;
   int status = ab_sim_run(e->sim);
   e->n_sims++;
