@@ -21,4 +21,4 @@ endforeach()
 # Statistical checks that fit the same rig many times: too slow under the
 # sanitizers, which the ASan run skips with -LE slow.
 set_tests_properties(test_fit_covariance test_fit test_diagnose_friction
-  test_diagnose_geometry test_diagnose_combined PROPERTIES LABELS slow)
+  test_diagnose_geometry test_diagnose_combined test_diagnose_outside PROPERTIES LABELS slow)
