@@ -417,31 +417,3 @@ int ab_fit_run(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const a
   return status;
 }
 
-int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, double horizon_s, double *cost) {
-  fit_data data;
-  fit_eval e;
-  memset(&e, 0, sizeof e);
-  *cost = NAN;
-  int status = fit_data_view(ctx, m, -1, d->value[AB_KEY_BALL_START_PSI], &data);
-  if (status != AB_OK) return status;
-  status = fit_eval_init(&e, d, &data, 0, NULL, NULL);
-  if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);
-  size_t nr = status == AB_OK ? fit_eval_n_residuals(&e) : 0;
-  double *r = nr ? malloc(nr * sizeof *r) : NULL;
-  if (status == AB_OK && !r) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: residuals");
-  if (status == AB_OK && isnan(*cost = cost_at(&e, NULL, r)))
-    status = ab_fail(ctx, AB_ERR_SOLVER, "%s", ab_ctx_errmsg(e.ctx));
-  free(r);
-  fit_eval_free(&e);
-  fit_data_free(&data);
-  return status;
-}
-
-int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double horizon_s, double knot_dt_s,
-                double *cost) {
-  ab_measurement *m = NULL;
-  int status = ab_measurement_prepare(ctx, rec, knot_dt_s > 0 ? knot_dt_s : 1.0, 0, &m);
-  if (status == AB_OK) status = ab_fit_cost_prepared(ctx, d, m, horizon_s, cost);
-  ab_measurement_destroy(m);
-  return status;
-}

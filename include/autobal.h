@@ -325,6 +325,10 @@ int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double
                 double knot_dt_s, double *cost);
 int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
                          double horizon_s, double *cost);
+/* costs[k] for d with keys[j] = points[k * n_keys + j], one evaluator for
+ * all (NAN where the model refuses a point). */
+int ab_fit_cost_points(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, double horizon_s, int n_keys,
+                       const char *const *keys, size_t n_points, const double *points, double *costs);
 /* Drag law of a sim's design at Reynolds numbers re[i]. */
 int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd);
 

@@ -69,6 +69,11 @@ static inline double param_error(const char *key, double value, double truth) {
   return e;
 }
 
+static inline void case_progress(void *user, const char *what) {
+  (void)user;
+  fprintf(stderr, "  [diagnose] %s\n", what);
+}
+
 static inline int run_case(const dx_case *c) {
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = load_reference(ctx);
@@ -91,6 +96,7 @@ static inline int run_case(const dx_case *c) {
   apply_all(ctx, d, c->diagnose, 4);
   dx_options o;
   dx_options_default(&o);
+  if (getenv("AUTOBAL_TEST_VERBOSE")) o.fit.progress = case_progress;
   dx_result r;
   if (dx_diagnose(ctx, d, rec, &o, &r) != AB_OK) {
     fprintf(stderr, "diagnose: %s\n", ab_ctx_errmsg(ctx));

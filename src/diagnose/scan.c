@@ -12,6 +12,7 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "core/design.h"
 #include "diagnose.h"
@@ -22,40 +23,31 @@ static int n_axes(const dx_effect *e) {
   return n;
 }
 
-/* Set the axes to point `index` of the product (mixed radix). */
-static int set_point(ab_ctx *ctx, ab_design *d, const dx_effect *e, int axes, long index, double *values) {
-  for (int a = 0; a < axes; a++) {
-    const dx_axis *ax = &e->scan[a];
-    values[a] = ax->value[index % ax->n];
-    index /= ax->n;
-    char text[32];
-    snprintf(text, sizeof text, "%.17g", values[a]);
-    if (ab_design_set(ctx, d, ax->key, text) != AB_OK) return -1;
-  }
-  return 0;
-}
-
 double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d) {
   int axes = n_axes(e);
   if (axes == 0) return NAN;
-  long points = 1;
-  for (int a = 0; a < axes; a++) points *= e->scan[a].n;
-  double horizon = e->scan_horizon_s > 0 ? e->scan_horizon_s : INFINITY;
-  double best = INFINITY, values[3], best_values[3] = {NAN, NAN, NAN};
-  for (long k = 0; k < points; k++) {
-    double cost;
-    if (set_point(ctx, d, e, axes, k, values) != 0) continue; /* outside a key's range */
-    if (ab_fit_cost_prepared(ctx, d, env->m, horizon, &cost) == AB_OK && cost < best) {
-      best = cost;
-      for (int a = 0; a < axes; a++) best_values[a] = values[a];
-    }
+  size_t points = 1;
+  for (int a = 0; a < axes; a++) points *= (size_t)e->scan[a].n;
+  double *grid = malloc(points * (size_t)axes * sizeof *grid), *cost = malloc(points * sizeof *cost);
+  const char *keys[3];
+  for (int a = 0; a < axes; a++) keys[a] = e->scan[a].key;
+  double best = NAN;
+  size_t at = 0;
+  if (grid && cost) {
+    for (size_t k = 0; k < points; k++) /* mixed radix: axis 0 fastest */
+      for (size_t a = 0, rest = k; a < (size_t)axes; rest /= (size_t)e->scan[a].n, a++)
+        grid[k * (size_t)axes + a] = e->scan[a].value[rest % (size_t)e->scan[a].n];
+    double horizon = e->scan_horizon_s > 0 ? e->scan_horizon_s : INFINITY;
+    if (ab_fit_cost_points(ctx, d, env->m, horizon, axes, keys, points, grid, cost) == AB_OK)
+      for (size_t k = 0; k < points; k++)
+        if (isfinite(cost[k]) && !(cost[k] >= best)) best = cost[k], at = k;
+  }
+  for (int a = 0; a < axes && isfinite(best); a++) {
+    char text[32];
+    snprintf(text, sizeof text, "%.17g", grid[at * (size_t)axes + a]);
+    ab_design_set(ctx, d, keys[a], text);
   }
   ab_ctx_clear(ctx);
-  if (!isfinite(best)) return NAN;
-  for (int a = 0; a < axes; a++) {
-    char text[32];
-    snprintf(text, sizeof text, "%.17g", best_values[a]);
-    ab_design_set(ctx, d, e->scan[a].key, text);
-  }
+  free(grid), free(cost);
   return best;
 }
