@@ -162,41 +162,69 @@ const double *ab_sim_sens_ball_speed(const ab_sim *sim);
 typedef struct ab_recording ab_recording;
 
 /* Frames as a camera tool gives them: absolute angles, possibly wrapped to
- * (-pi, pi], NAN where not detected. Optional columns may be NULL. */
+ * (-pi, pi], NAN where not detected (a ball occluded, or swapped with
+ * another so that neither can be told apart, is NAN in those frames).
+ * Optional columns may be NULL. Several balls: n_balls (0 is read as 1),
+ * ball 0 in ball_angle/ball_speed, ball i >= 1 in more_ball_angle[i] and
+ * more_ball_speed[i] ([0] unused; a speed may be NULL). */
 typedef struct ab_frames {
   size_t n;
   const double *t;           /* s, strictly increasing */
   const double *rotor_angle; /* rad */
-  const double *ball_angle;  /* rad */
+  const double *ball_angle;  /* rad, ball 0 */
   const double *rotor_speed; /* rad/s or NULL */
-  const double *ball_speed;  /* rad/s or NULL */
+  const double *ball_speed;  /* rad/s or NULL, ball 0 */
   const double *x, *y;       /* m or NULL */
   size_t n_meta;             /* "# key: value" metadata lines */
   const char *const *meta_keys;
   const char *const *meta_values;
+  int n_balls;
+  const double *more_ball_angle[AB_MAX_BALLS]; /* rad, ball i >= 1 */
+  const double *more_ball_speed[AB_MAX_BALLS]; /* rad/s or NULL */
 } ab_frames;
 
-/* Read a recording; errors name file and line. Angles are unwrapped. */
+/* Read a recording (docs/recording-format.md); errors name file and line.
+ * Angles are unwrapped. A UTF-8 BOM, CRLF or CR line ends and ';' or tab
+ * delimiters are accepted. */
 int ab_recording_load(ab_ctx *ctx, const char *path, ab_recording **out);
+/* The same with a column map "OLD=NEW,...": header names OLD (a camera
+ * tool's own) are read as the format's NEW; NULL = none. */
+int ab_recording_load_columns(ab_ctx *ctx, const char *path, const char *columns,
+                              ab_recording **out);
 /* The same from frames in memory (source names the origin in messages). */
 int ab_recording_from_frames(ab_ctx *ctx, const ab_frames *f, const char *source,
                              ab_recording **out);
 void ab_recording_destroy(ab_recording *r);
 size_t ab_recording_n_frames(const ab_recording *r);
 const double *ab_recording_time(const ab_recording *r);
-/* Unwrapped angles (NAN in frames where either angle is missing). */
+/* Unwrapped rotor angle: NAN where the rotor was not detected. */
 const double *ab_recording_rotor_angle(const ab_recording *r);
+/* Ball 0: unwrapped angle and psi = ball - rotor, NAN where the ball or the
+ * rotor is missing. */
 const double *ab_recording_ball_angle(const ab_recording *r);
 const double *ab_recording_psi(const ab_recording *r);
-/* Optional column by name (rotor_speed_rad_s, ball_speed_rad_s, x_m, y_m),
- * or NULL when the file has none. */
+/* Several balls: their number (>= 1), and ball b's unwrapped angle, psi
+ * (ball minus rotor, NAN where either is missing) and measured speed (NULL
+ * when the file has no such column); NULL for b outside 0..n_balls-1. */
+int ab_recording_n_balls(const ab_recording *r);
+const double *ab_recording_ball_angle_of(const ab_recording *r, int ball);
+const double *ab_recording_psi_of(const ab_recording *r, int ball);
+const double *ab_recording_ball_speed_of(const ab_recording *r, int ball);
+/* Column by name (rotor_speed_rad_s, ball_speed_rad_s, ball2_angle_rad,
+ * x_m, y_m, psi_rad, ...), or NULL when the file has none. */
 const double *ab_recording_column(const ab_recording *r, const char *name);
 /* Metadata value of "# key: value", or NULL. */
 const char *ab_recording_meta(const ab_recording *r, const char *key);
 size_t ab_recording_n_meta(const ab_recording *r);
 const char *ab_recording_meta_key(const ab_recording *r, size_t i);
 const char *ab_recording_meta_value(const ab_recording *r, size_t i);
-/* Write frames in the §7 format, atomically (temporary file, then rename). */
+/* File line of metadata i (0 when it did not come from a file), and the
+ * file name or source the recording came from: for messages that must
+ * point into the recording. */
+size_t ab_recording_meta_line(const ab_recording *r, size_t i);
+const char *ab_recording_source(const ab_recording *r);
+/* Write frames in the recording format, atomically (temporary file, then
+ * rename); every ball's angle and speed columns included. */
 int ab_recording_write(ab_ctx *ctx, const char *path, const ab_frames *f);
 
 

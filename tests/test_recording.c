@@ -155,7 +155,7 @@ static void make_synth(synth *s, double w_nom, uint64_t seed) {
     s->ball[i] = wrap(s->phi[i] + s->psi[i] + SIGMA * gauss());
     s->missing[i] = 0;
     if (u < 0.01 || (t >= 6.0 && t < 6.4)) s->ball[i] = NAN, s->missing[i] = 1;
-    else if (u < 0.02) s->rot[i] = NAN, s->missing[i] = 1;
+    else if (u < 0.02) s->rot[i] = NAN, s->missing[i] = 2;
   }
 }
 
@@ -165,8 +165,10 @@ static void check_against_truth(const synth *s, const ab_recording *r) {
                *psi = ab_recording_psi(r);
   double er = 0, eb = 0, ep = 0;
   for (size_t i = 0; i < s->n; i++) {
-    if (s->missing[i]) {
-      assert_true(isnan(rot[i]) && isnan(ball[i]) && isnan(psi[i]));
+    if (s->missing[i]) { /* psi needs both; the rotor stands alone */
+      assert_true(isnan(ball[i]) && isnan(psi[i]));
+      assert_true(isnan(rot[i]) == (s->missing[i] == 2));
+      if (s->missing[i] == 1) er = fmax(er, fabs(rot[i] - s->phi[i]));
       continue;
     }
     er = fmax(er, fabs(rot[i] - s->phi[i]));
@@ -264,7 +266,8 @@ static void test_round_trip(void **state) {
   bs[4] = NAN;
   const char *keys[] = {"fps", "fluid_density_kg_m3", "made by", "fps"};
   const char *vals[] = {"25", "760", "test: round trip", "30"};
-  ab_frames f = {N, t, rot, ball, rs, bs, x, y, 4, keys, vals};
+  ab_frames f = {.n = N, .t = t, .rotor_angle = rot, .ball_angle = ball, .rotor_speed = rs,
+                 .ball_speed = bs, .x = x, .y = y, .n_meta = 4, .meta_keys = keys, .meta_values = vals};
   ab_ctx *ctx = ab_ctx_create();
   const char *path = tmp_path("round.csv");
   assert_int_equal(ab_recording_write(ctx, path, &f), AB_OK);
@@ -297,8 +300,8 @@ static void test_round_trip(void **state) {
   const char *names[4] = {"rotor_speed_rad_s", "ball_speed_rad_s", "x_m", "y_m"};
   for (int i = 0; i < N; i++) {
     assert_true(fabs(rt[i] - t[i]) < 1e-9);
-    if (i == 3) {
-      assert_true(isnan(rr[i]) && isnan(rb[i]) && isnan(rp[i]));
+    if (i == 3) { /* the ball was missing: no psi, the rotor is still there */
+      assert_true(isnan(rb[i]) && isnan(rp[i]) && fabs(rr[i] - rot[i]) < 1e-6);
       continue;
     }
     assert_true(fabs(rr[i] - rot[i]) < 1e-6);
@@ -349,7 +352,7 @@ static void test_lenient_format(void **state) {
   assert_int_equal(ab_recording_n_frames(r), 3);
   assert_int_equal(ab_recording_n_meta(r), 1);
   assert_string_equal(ab_recording_meta(r, "fps"), "25");
-  assert_true(isnan(ab_recording_psi(r)[1]) && isnan(ab_recording_rotor_angle(r)[1]));
+  assert_true(isnan(ab_recording_psi(r)[1]) && fabs(ab_recording_rotor_angle(r)[1] - 0.1) < 1e-12);
   assert_true(fabs(ab_recording_psi(r)[2] - 3.0) < 1e-12);
   assert_true(isnan(ab_recording_column(r, "x_m")[1]));
   assert_null(ab_recording_column(r, "rotor_speed_rad_s"));
