@@ -18,10 +18,12 @@
 #include "core/ctx.h"
 #include "core/design.h"
 #include "io/json.h"
+#include "io/recording.h"
 #include "io/run_output.h"
 
-static int write_truth(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
-                       const ab_metrics *m, const char *path) {
+/* The ground truth as JSON into b. */
+static int truth_text(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
+                      const ab_metrics *m, ab_buf *b_out) {
   ab_buf b = {0};
   json_writer w;
   json_init(&w, &b, 1);
@@ -43,8 +45,22 @@ static int write_truth(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
   io_json_metrics(&w, m);
   json_end_object(&w);
   json_end_object(&w);
-  int status = b.p ? ab_file_write_atomic(ctx, path, b.p, b.len) : ab_fail(ctx, AB_ERR_NOMEM, "truth");
-  ab_buf_free(&b);
+  *b_out = b;
+  return b.p ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "record: out of memory for the truth");
+}
+
+/* The recording and, when asked for, its truth: both files or neither. */
+static int write_outputs(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
+                         const ab_metrics *m, const ab_frames *f, const char *out_path,
+                         const char *truth_path) {
+  ab_buf rec = {0}, truth = {0};
+  int status = rec_text(ctx, out_path, f, &rec);
+  if (status == AB_OK && truth_path) status = truth_text(ctx, d, o, m, &truth);
+  if (status == AB_OK && truth_path)
+    status = ab_file_write_atomic_pair(ctx, out_path, rec.p, rec.len, truth_path, truth.p, truth.len);
+  else if (status == AB_OK)
+    status = ab_file_write_atomic(ctx, out_path, rec.p, rec.len);
+  ab_buf_free(&rec), ab_buf_free(&truth);
   return status;
 }
 
@@ -111,9 +127,8 @@ int io_make_recording(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
                    .rotor_speed = o->speeds ? rotor_speed : NULL,
                    .ball_speed = o->speeds ? ball_speed : NULL,
                    .n_meta = sizeof keys / sizeof keys[0], .meta_keys = keys, .meta_values = values};
-    status = ab_recording_write(ctx, out_path, &f);
+    status = write_outputs(ctx, d, o, &m, &f, out_path, truth_path);
   }
-  if (status == AB_OK && truth_path) status = write_truth(ctx, d, o, &m, truth_path);
   gsl_rng_free(rng);
   ab_sim_destroy(sim);
   free(buf);

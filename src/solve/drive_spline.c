@@ -23,6 +23,9 @@
 #include "smooth.h"
 
 #define MAX_REFINEMENTS 6
+/* Knot intervals of one spline: 8x this many breaks must fit an int, and a
+ * recording past ~ten million knot spans (115 days at 1 s) is no run-up. */
+#define MAX_INTERVALS 10000000
 
 typedef struct samples {
   size_t n;
@@ -136,13 +139,23 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
   }
   double t_lo = s.t[0], t_hi = s.t[s.n - 1];
   double min_width = 2.5 * (t_hi - t_lo) / (double)(s.n - 1);
-  int intervals = (int)ceil((t_hi - t_lo) / knot_dt - 1e-9);
-  if (intervals < 1) intervals = 1;
+  /* The knot count is computed in double and bounded before it becomes an
+   * int: a time column with a huge gap would otherwise overflow 8 * n. */
+  double span_knots = ceil((t_hi - t_lo) / knot_dt - 1e-9);
+  if (!(span_knots <= MAX_INTERVALS)) {
+    status = ab_fail(ctx, AB_ERR_RECORDING,
+                     "drive spline: %g s of rotor frames at %g s knot spacing would need %.3g "
+                     "intervals, more than %d",
+                     t_hi - t_lo, knot_dt, span_knots, MAX_INTERVALS);
+    goto done;
+  }
+  int intervals = span_knots < 1 ? 1 : (int)span_knots;
   /* one allocation: breaks (cap) then coefficients (4 per interval) */
-  int cap = 8 * intervals + 8;
-  block = malloc((size_t)(cap + 4 * cap) * sizeof *block);
+  size_t cap_n = 8 * (size_t)intervals + 8;
+  int cap = (int)cap_n;
+  block = malloc(5 * cap_n * sizeof *block);
   if (!block) {
-    status = ab_fail(ctx, AB_ERR_NOMEM, "drive spline");
+    status = ab_fail(ctx, AB_ERR_NOMEM, "drive spline: out of memory for %d intervals", intervals);
     goto done;
   }
   double *breaks = block, *coef = block + cap;
