@@ -44,6 +44,15 @@ void copy_message(fit_outcome *out, const std::string &text) {
   std::snprintf(out->message, sizeof out->message, "%s", text.c_str());
 }
 
+// The evaluator's own reason for its last failure, after Ceres's message.
+void append_failure(const fit_problem *p, fit_outcome *out) {
+  const char *why = p->last_failure ? p->last_failure(p->user) : nullptr;
+  if (!why || !*why) return;
+  std::string text = out->message;
+  while (!text.empty() && (text.back() == '.' || text.back() == ' ')) text.pop_back();
+  copy_message(out, text + " (last failure: " + why + ")");
+}
+
 // Ceres reports some failures through glog (LOG(ERROR)) even with
 // logging_type SILENT, and the library must not print: every failure reaches
 // the caller through the outcome's message instead. glog's threshold is
@@ -89,7 +98,10 @@ extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out
     out->iterations = static_cast<int>(summary.iterations.size()) - 1;
     out->converged = summary.termination_type == ceres::CONVERGENCE;
     copy_message(out, summary.message);
-    if (summary.termination_type == ceres::FAILURE) return -1;
+    if (summary.termination_type == ceres::FAILURE) {
+      append_failure(p, out);
+      return -1;
+    }
 
     ceres::Covariance::Options cov_options;
     cov_options.algorithm_type = ceres::DENSE_SVD;

@@ -28,6 +28,10 @@ typedef struct fit_problem {
   double loss_scale;           /* in residual units (residuals are in sigmas) */
   int max_iterations;
   double function_tolerance, parameter_tolerance, gradient_tolerance;
+  /* Optional: why the last failed call of residuals failed (e.g. CVODES's
+   * flag and time), appended to the message when Ceres gives up, so the
+   * reason is not lost behind "Residual and Jacobian evaluation failed". */
+  const char *(*last_failure)(void *user);
 } fit_problem;
 
 typedef struct fit_outcome {

@@ -61,6 +61,9 @@ int fit_eval_set_horizon(fit_eval *e, double horizon);
 size_t fit_eval_n_residuals(const fit_eval *e);
 /* fit_residual_fn for the Ceres adapter. */
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian);
+/* The message of the last failed fit_eval_residuals call, or NULL (for
+ * fit_problem.last_failure). */
+const char *fit_eval_last_failure(void *user);
 
 /* What the drive bootstrap needs of the fit. */
 typedef struct fit_drive_setup {

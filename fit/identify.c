@@ -123,6 +123,7 @@ static void solve_stage(fit_eval *e, const double *lower, const double *upper, d
   }
   fit_problem p = {.n_params = e->n_params, .n_residuals = (int)fit_eval_n_residuals(e),
                    .lower = lower, .upper = upper, .residuals = fit_eval_residuals, .user = e,
+                   .last_failure = fit_eval_last_failure,
                    .loss = FIT_LOSS_NONE,
                    .max_iterations = o->max_iterations > 0 ? o->max_iterations : 40};
   long sims0 = e->n_sims;

@@ -93,9 +93,15 @@ static void fill(const fit_eval *e, double model, double measured, double sigma,
     for (int j = 0; j < np; j++) jac_row[j] = slope * sens_row[j] * e->scale[j] / sigma;
 }
 
+const char *fit_eval_last_failure(void *user) {
+  const fit_eval *e = user;
+  return ab_ctx_errcode(e->ctx) != AB_OK ? ab_ctx_errmsg(e->ctx) : NULL;
+}
+
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
   fit_eval *e = user;
   const fit_data *data = e->data;
+  ab_ctx_clear(e->ctx); /* fit_eval_last_failure tells only this call's failure */
   for (int j = 0; j < e->n_params; j++)
     if (ab_design_set_number(e->ctx, e->work, e->names[j], x[j] * e->scale[j]) != AB_OK) return 1;
   if (ab_sim_update(e->sim, e->work) != AB_OK) return 1;

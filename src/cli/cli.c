@@ -1,24 +1,18 @@
-/* cli.c -- helpers shared by the subcommands. */
+/* cli.c -- messages and designs shared by the subcommands. */
 #include "cli.h"
 
-#include <errno.h>
 #include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
-
-int cli_add_set(cli_sets *s, const char *assignment, const char *cmd) {
-  if (s->n == CLI_MAX_SETS) return cli_usage(cmd, "at most %d --set options", CLI_MAX_SETS);
-  s->item[s->n++] = assignment;
-  return CLI_OK;
-}
 
 int cli_report(const ab_ctx *ctx, const char *cmd) {
   const char *msg = ab_ctx_errmsg(ctx);
-  fprintf(stderr, "autobal %s: error: %s\n", cmd,
-          msg && *msg ? msg : ab_strerror(ab_ctx_errcode(ctx)));
+  int code = ab_ctx_errcode(ctx);
+  if (!msg || !*msg) msg = ab_strerror(code);
+  /* Say it plainly, whatever the layer that ran out named. */
+  const char *oom = code == AB_ERR_NOMEM && !strstr(msg, "out of memory") ? "out of memory: " : "";
+  fprintf(stderr, "autobal %s: error: %s%s\n", cmd, oom, msg);
   return CLI_FAILED;
 }
 
@@ -30,6 +24,16 @@ int cli_usage(const char *cmd, const char *fmt, ...) {
   fprintf(stderr, "\nTry 'autobal %s --help'.\n", cmd);
   va_end(ap);
   return CLI_USAGE;
+}
+
+int cli_error(const char *cmd, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "autobal %s: error: ", cmd);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+  return CLI_FAILED;
 }
 
 void cli_progress(const char *fmt, ...) {
@@ -61,41 +65,6 @@ ab_design *cli_load_design(ab_ctx *ctx, const char *cmd, const char *path, const
     return NULL;
   }
   return d;
-}
-
-int cli_write(ab_ctx *ctx, const char *cmd, const char *path, const char *text, size_t len) {
-  if (strcmp(path, "-") == 0) {
-    fwrite(text, 1, len, stdout);
-    return CLI_OK;
-  }
-  if (ab_file_write_atomic(ctx, path, text, len) != AB_OK) return cli_report(ctx, cmd);
-  return CLI_OK;
-}
-
-int cli_number(const char *cmd, const char *option, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end != '\0' || errno != 0)
-    return cli_usage(cmd, "%s: '%s' is not a number", option, text);
-  *out = v;
-  return CLI_OK;
-}
-
-int cli_make_dir(const char *cmd, const char *dir) {
-  char path[4096];
-  snprintf(path, sizeof path, "%s", dir);
-  for (char *p = path + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = '\0';
-    if (mkdir(path, 0777) != 0 && errno != EEXIST) goto fail;
-    *p = '/';
-  }
-  if (mkdir(path, 0777) != 0 && errno != EEXIST) goto fail;
-  return CLI_OK;
-fail:
-  fprintf(stderr, "autobal %s: error: %s: %s\n", cmd, path, strerror(errno));
-  return CLI_FAILED;
 }
 
 char *cli_command_line(int argc, char **argv) {

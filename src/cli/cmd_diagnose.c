@@ -1,6 +1,5 @@
 /* cmd_diagnose.c -- `autobal diagnose DESIGN REC.csv`: what the model
  * leaves out of a recording, added, refitted, and shown. */
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +11,8 @@
 
 static const char *help =
     "usage: autobal diagnose DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--json]\n"
-    "                        [--report DIR] [--bic-threshold 10]\n"
+    "                        [--report DIR] [--bic-threshold 10] [--threads N]\n"
+    "                        [--columns OLD=NEW,...]\n"
     "\n"
     "1. fit DESIGN's model to the recording (parameters as in `autobal fit`, default\n"
     "   fluid.beta_fl,friction.mu);\n"
@@ -26,7 +26,9 @@ static const char *help =
     "4. fit each switched on (in parallel), compare by BIC and a likelihood-ratio test;\n"
     "5. add the best significant one (BIC down by more than the threshold, LR test p < 0.01 when\n"
     "   nested, its size more than 5 standard errors from zero) and repeat until none is.\n"
-    "--json prints base, mismatch, added, final, verdict; --report DIR writes DIR/index.html.\n";
+    "--json prints base, mismatch, added, final, verdict; --report DIR writes DIR/index.html\n"
+    "(a folder that cannot be written is reported before the work starts); --threads N runs\n"
+    "the candidates on N threads; --columns maps a camera tool's column names as in `autobal fit`.\n";
 
 static void json_stats(json_writer *w, const char *key, const dx_model_stats *s) {
   json_begin_object(w, key);
@@ -59,7 +61,7 @@ static void json_candidate(json_writer *w, const dx_candidate *c) {
   json_end_object(w);
 }
 
-static void print_json(const dx_result *r, const char *design, const char *recording) {
+static int emit_json(const char *cmd, const dx_result *r, const char *design, const char *recording) {
   ab_buf b = {0};
   json_writer w;
   json_init(&w, &b, 1);
@@ -107,8 +109,9 @@ static void print_json(const dx_result *r, const char *design, const char *recor
   json_number(&w, "wall_time_s", r->wall_time_s);
   json_int(&w, "fits", r->n_fits);
   json_end_object(&w);
-  fputs(b.p, stdout);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
   ab_buf_free(&b);
+  return rc;
 }
 
 static void print_text(const dx_result *r) {
@@ -143,69 +146,73 @@ static void on_progress(void *user, const char *what) {
   cli_progress("diagnose: %s", what);
 }
 
-int cmd_diagnose(int argc, char **argv) {
-  const char *cmd = "diagnose", *report = NULL;
-  char *params = NULL;
-  int json = 0;
-  cli_sets sets = {0};
+typedef struct dx_args {
+  const char *cmd, *columns;
+  char *params;
   dx_options o;
-  dx_options_default(&o);
-  static const struct option options[] = {{"set", required_argument, 0, 's'},
-                                          {"params", required_argument, 0, 'p'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"report", required_argument, 0, 'r'},
-                                          {"bic-threshold", required_argument, 0, 'b'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    int bad = 0;
-    switch (c) {
-    case 's': bad = cli_add_set(&sets, optarg, cmd); break;
-    case 'p': params = optarg; break;
-    case 'j': json = 1; break;
-    case 'r': report = optarg; break;
-    case 'b': bad = cli_number(cmd, "--bic-threshold", optarg, &o.bic_threshold); break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
-    if (bad) return CLI_USAGE;
+} dx_args;
+
+static int on_option(void *user, int val, const char *arg) {
+  dx_args *a = user;
+  switch (val) {
+  case 'p':
+    free(a->params);
+    if (!(a->params = strdup(arg))) return cli_error(a->cmd, "out of memory");
+    return cli_parse_names(a->cmd, "--params", a->params, AB_FIT_MAX_PARAMS, a->o.fit.params,
+                           &a->o.fit.n_params);
+  case 'b': return cli_number(a->cmd, "--bic-threshold", arg, &a->o.bic_threshold);
+  default: a->columns = arg; return CLI_OK;
   }
-  if (optind != argc - 2) return cli_usage(cmd, "expected DESIGN and REC.csv");
-  const char *design_path = argv[optind], *rec_path = argv[optind + 1];
-  if (params) {
-    o.fit.n_params = 0;
-    for (char *tok = strtok(params, ","); tok; tok = strtok(NULL, ",")) {
-      if (o.fit.n_params == AB_FIT_MAX_PARAMS) return cli_usage(cmd, "at most %d --params", AB_FIT_MAX_PARAMS);
-      o.fit.params[o.fit.n_params++] = tok;
-    }
-  }
-  o.fit.progress = on_progress;
+}
+
+static int run(const char *cmd, const cli_common *c, dx_args *a, const char *design_path,
+               const char *rec_path) {
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, design_path, &sets);
+  ab_design *d = cli_load_design(ctx, cmd, design_path, &c->sets);
   ab_recording *rec = NULL;
+  cli_report_dir dir = {0};
   int rc = d ? CLI_OK : CLI_FAILED;
-  if (rc == CLI_OK && ab_recording_load(ctx, rec_path, &rec) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && ab_recording_load_columns(ctx, rec_path, a->columns, &rec) != AB_OK)
+    rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c->report, &dir);
   dx_result r;
   int have = 0;
   if (rc == CLI_OK) {
-    if (dx_diagnose(ctx, d, rec, &o, &r) != AB_OK) rc = cli_report(ctx, cmd);
+    if (dx_diagnose(ctx, d, rec, &a->o, &r) != AB_OK) rc = cli_report(ctx, cmd);
     else have = 1;
     cli_progress("%s", "");
   }
-  if (rc == CLI_OK && report) {
-    rc = cli_make_dir(cmd, report);
-    if (rc == CLI_OK && rp_diagnose_report_write(ctx, &r, design_path, rec_path, report) != AB_OK)
-      rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && c->report) {
+    if (rp_diagnose_report_write(ctx, &r, design_path, rec_path, dir.tmp) != AB_OK) rc = cli_report(ctx, cmd);
+    else rc = cli_report_commit(ctx, cmd, &dir);
   }
-  if (rc == CLI_OK) {
-    if (json) print_json(&r, design_path, rec_path);
-    else print_text(&r);
-  }
+  if (rc == CLI_OK && c->json) rc = emit_json(cmd, &r, design_path, rec_path);
+  else if (rc == CLI_OK) print_text(&r);
+  cli_report_abort(&dir);
   if (have) dx_result_free(&r);
   ab_recording_destroy(rec);
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);
   return rc;
+}
+
+int cmd_diagnose(int argc, char **argv) {
+  const char *cmd = "diagnose";
+  dx_args a = {.cmd = cmd};
+  dx_options_default(&a.o);
+  a.o.fit.progress = on_progress;
+  static const struct option own[] = {{"params", required_argument, 0, 'p'},
+                                      {"bic-threshold", required_argument, 0, 'b'},
+                                      {"columns", required_argument, 0, 'c'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
+                   on_option, &a, 2, "DESIGN and REC.csv"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc == CLI_OK) {
+    if (c.n_threads) a.o.n_threads = c.n_threads;
+    rc = run(cmd, &c, &a, argv[first], argv[first + 1]);
+  }
+  free(a.params);
+  return rc == CLI_HELP ? CLI_OK : rc;
 }

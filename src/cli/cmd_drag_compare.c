@@ -1,5 +1,4 @@
 /* cmd_drag_compare.c -- `autobal drag-compare DESIGN`: the paper's Table 1. */
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,12 +16,12 @@ static const char *help =
     "from the wall law, beside the paper's numbers. --plot draws the ball speeds (the paper's\n"
     "fig. 11); --markdown prints the table for a README.\n";
 
-static void print_table(const dsg_drag_compare *r, int markdown) {
+static void print_table(FILE *to, const dsg_drag_compare *r, int markdown) {
   if (markdown) {
-    printf("| drag model | \u0394t [s] (autobal) | deviation from wall law | \u0394t [s] (paper) | deviation (paper) |\n");
-    printf("|---|---|---|---|---|\n");
+    fprintf(to, "| drag model | \u0394t [s] (autobal) | deviation from wall law | \u0394t [s] (paper) | deviation (paper) |\n");
+    fprintf(to, "|---|---|---|---|---|\n");
   } else {
-    printf("%-16s %12s %12s %12s %12s\n", "drag model", "dt [s]", "deviation", "paper dt", "paper dev");
+    fprintf(to, "%-16s %12s %12s %12s %12s\n", "drag model", "dt [s]", "deviation", "paper dt", "paper dev");
   }
   const double paper_wall = r->cases[DSG_DRAG_CASES - 1].paper_sync_delay_s;
   for (int i = 0; i < DSG_DRAG_CASES; i++) {
@@ -33,69 +32,73 @@ static void print_table(const dsg_drag_compare *r, int markdown) {
     snprintf(dev, sizeof dev, is_wall ? "—" : "%+.0f %%", 100 * c->deviation);
     snprintf(pdev, sizeof pdev, is_wall ? "—" : "%+.0f %%", 100 * paper_dev);
     if (markdown)
-      printf("| %s | %.2f%s | %s | %.2f | %s |\n", c->label, c->metrics.sync_delay_s,
+      fprintf(to, "| %s | %.2f%s | %s | %.2f | %s |\n", c->label, c->metrics.sync_delay_s,
              c->metrics.synchronised ? "" : " (not synchronised)", dev, c->paper_sync_delay_s, pdev);
     else
-      printf("%-16s %12.2f %12s %12.2f %12s\n", c->label, c->metrics.sync_delay_s, dev,
+      fprintf(to, "%-16s %12.2f %12s %12.2f %12s\n", c->label, c->metrics.sync_delay_s, dev,
              c->paper_sync_delay_s, pdev);
   }
 }
 
-int cmd_drag_compare(int argc, char **argv) {
-  const char *cmd = "drag-compare", *plot = NULL;
-  int json = 0, markdown = 0;
-  cli_sets sets = {0};
-  static const struct option options[] = {{"set", required_argument, 0, 's'},
-                                          {"plot", required_argument, 0, 'p'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"markdown", no_argument, 0, 'm'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    switch (c) {
-    case 's': if (cli_add_set(&sets, optarg, cmd)) return CLI_USAGE; break;
-    case 'p': plot = optarg; break;
-    case 'j': json = 1; break;
-    case 'm': markdown = 1; break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
+typedef struct dc_args {
+  const char *plot;
+  int markdown;
+} dc_args;
+
+static int on_option(void *user, int val, const char *arg) {
+  dc_args *a = user;
+  if (val == 'p') a->plot = arg;
+  else a->markdown = 1;
+  return CLI_OK;
+}
+
+static int emit_json(const char *cmd, const dsg_drag_compare *r) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  json_begin_object(&w, NULL);
+  json_begin_array(&w, "cases");
+  for (int i = 0; i < DSG_DRAG_CASES; i++) {
+    json_begin_object(&w, NULL);
+    json_string(&w, "model", r->cases[i].label);
+    json_number(&w, "cd", r->cases[i].cd);
+    json_number(&w, "sync_delay_s", r->cases[i].metrics.sync_delay_s);
+    json_bool(&w, "synchronised", r->cases[i].metrics.synchronised);
+    json_number(&w, "deviation", r->cases[i].deviation);
+    json_number(&w, "paper_sync_delay_s", r->cases[i].paper_sync_delay_s);
+    json_end_object(&w);
   }
-  if (optind != argc - 1) return cli_usage(cmd, "expected one DESIGN file");
+  json_end_array(&w);
+  json_end_object(&w);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
+  ab_buf_free(&b);
+  return rc;
+}
+
+int cmd_drag_compare(int argc, char **argv) {
+  const char *cmd = "drag-compare";
+  dc_args a = {0};
+  static const struct option own[] = {{"plot", required_argument, 0, 'p'},
+                                      {"markdown", no_argument, 0, 'm'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON, own, on_option, &a, 1, "one DESIGN file"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc) return rc == CLI_HELP ? CLI_OK : rc;
+  int plot_on_stdout = cli_is_stdout(a.plot);
+  if (plot_on_stdout && c.json)
+    return cli_usage(cmd, "--json and --plot - would mix two streams on stdout; write the plot to a file");
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, argv[optind], &sets);
+  ab_design *d = cli_load_design(ctx, cmd, argv[first], &c.sets);
   dsg_drag_compare r;
-  int rc = d ? CLI_OK : CLI_FAILED;
+  rc = d ? CLI_OK : CLI_FAILED;
   if (rc == CLI_OK && dsg_drag_compare_run(ctx, d, &r) != AB_OK) rc = cli_report(ctx, cmd);
   if (rc == CLI_OK) {
-    if (json) {
-      ab_buf b = {0};
-      json_writer w;
-      json_init(&w, &b, 1);
-      json_begin_object(&w, NULL);
-      json_begin_array(&w, "cases");
-      for (int i = 0; i < DSG_DRAG_CASES; i++) {
-        json_begin_object(&w, NULL);
-        json_string(&w, "model", r.cases[i].label);
-        json_number(&w, "cd", r.cases[i].cd);
-        json_number(&w, "sync_delay_s", r.cases[i].metrics.sync_delay_s);
-        json_bool(&w, "synchronised", r.cases[i].metrics.synchronised);
-        json_number(&w, "deviation", r.cases[i].deviation);
-        json_number(&w, "paper_sync_delay_s", r.cases[i].paper_sync_delay_s);
-        json_end_object(&w);
-      }
-      json_end_array(&w);
-      json_end_object(&w);
-      fputs(b.p, stdout);
-      ab_buf_free(&b);
-    } else {
-      print_table(&r, markdown);
-    }
-    if (plot) {
+    if (c.json) rc = emit_json(cmd, &r);
+    else print_table(cli_summary_stream(plot_on_stdout), &r, a.markdown);
+    if (rc == CLI_OK && a.plot) {
       char *svg = rp_drag_compare_svg(&r, "Ball speed with four drag models (cf. the paper's fig. 11)");
-      rc = svg ? cli_write(ctx, cmd, plot, svg, strlen(svg)) : CLI_FAILED;
+      rc = svg ? cli_write(ctx, cmd, a.plot, svg, strlen(svg)) : cli_error(cmd, "out of memory for the plot");
       free(svg);
     }
     dsg_drag_compare_free(&r);

@@ -1,7 +1,6 @@
 /* cmd_fit.c -- `autobal fit DESIGN REC.csv`: identify design parameters from
  * a camera recording (ab_fit_run), print them as a table or JSON, and
  * optionally write the HTML report (src/report/fit_report.c). */
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,6 +38,8 @@ static const char *help =
     "  --starts N       starting points of the first stage (default 5): the design's values and\n"
     "                   points spread over a factor 0.5..2 of them\n"
     "  --threads N      starts run in parallel on N threads (default: OpenMP's choice)\n"
+    "  --columns MAP    read a camera tool's own column names: OLD=NEW pairs, comma-separated,\n"
+    "                   e.g. --columns time=t_s,disc=rotor_angle_rad,ball=ball_angle_rad\n"
     "  --json           print one JSON object: design, recording, params (name, value, stderr,\n"
     "                   initial), correlation (matrix), cost_initial, cost_final (1/2 chi^2),\n"
     "                   rms_angle_rad, rms_speed_rad_s, sigma_psi_rad, sigma_speed_rad_s,\n"
@@ -46,6 +47,8 @@ static const char *help =
     "                   (summed over threads), wall_time_s\n"
     "  --report DIR     write DIR/index.html: a self-contained page with the fit's numbers,\n"
     "                   measured and fitted speeds and psi, residuals, and C_D* against Re*\n"
+    "                   (built aside and moved in when complete; a folder that cannot be\n"
+    "                   written is reported before the fit runs)\n"
     "Without --json a table is printed: parameter, fitted value +- standard error, relative\n"
     "standard error, start value; then costs, RMS residuals and the solver's effort.\n"
     "Standard errors come from the fit's covariance with the noise estimated from the data;\n"
@@ -58,30 +61,6 @@ static void progress(void *user, const char *what) {
   cli_progress("fit: %s", what);
 }
 
-/* Split the comma-separated --params list into o (pointers into buf). */
-static int parse_params(const char *cmd, char *buf, ab_fit_options *o) {
-  o->n_params = 0;
-  for (char *save = NULL, *k = strtok_r(buf, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
-    while (*k == ' ') k++;
-    if (!*k) continue;
-    if (o->n_params == AB_FIT_MAX_PARAMS)
-      return cli_usage(cmd, "--params: at most %d parameters", AB_FIT_MAX_PARAMS);
-    o->params[o->n_params++] = k;
-  }
-  if (o->n_params == 0) return cli_usage(cmd, "--params: no parameter named");
-  return CLI_OK;
-}
-
-/* Positive integer option; usage error otherwise. */
-static int parse_count(const char *cmd, const char *option, const char *text, int min, int *out) {
-  double v;
-  if (cli_number(cmd, option, text, &v) != CLI_OK) return CLI_USAGE;
-  if (!(v >= min && v <= 100000 && v == floor(v)))
-    return cli_usage(cmd, "%s: '%s' is not an integer >= %d", option, text, min);
-  *out = (int)v;
-  return CLI_OK;
-}
-
 /* Every named key must be a real-valued design key: checked before the
  * recording is read, so a typo is reported at once and names the key. */
 static int check_params(ab_ctx *ctx, const char *cmd, const ab_fit_options *o) {
@@ -92,16 +71,15 @@ static int check_params(ab_ctx *ctx, const char *cmd, const ab_fit_options *o) {
       return cli_report(ctx, cmd);
     }
     if (ab_keys[id].type != AB_T_NUM) {
-      fprintf(stderr, "autobal %s: error: --params: key '%s' has type %s; only number keys "
-                      "can be fitted\n", cmd, o->params[j], ab_schema_type(id));
-      return CLI_FAILED;
+      return cli_error(cmd, "--params: key '%s' has type %s; only number keys can be fitted",
+                       o->params[j], ab_schema_type(id));
     }
   }
   return CLI_OK;
 }
 
-static void print_json(const char *design, const char *rec, const ab_fit *fit,
-                       const ab_fit_summary *s) {
+static int emit_json(const char *cmd, const char *design, const char *rec, const ab_fit *fit,
+                     const ab_fit_summary *s) {
   ab_buf b = {0};
   json_writer w;
   json_init(&w, &b, 1);
@@ -140,8 +118,9 @@ static void print_json(const char *design, const char *rec, const ab_fit *fit,
   json_number(&w, "cvodes_time_s", s->cvodes_time_s);
   json_number(&w, "wall_time_s", s->wall_time_s);
   json_end_object(&w);
-  if (b.p) fputs(b.p, stdout);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
   ab_buf_free(&b);
+  return rc;
 }
 
 static void print_text(const char *design, const char *rec, const ab_fit *fit,
@@ -192,92 +171,93 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
          s->n_stages, s->iterations, s->n_simulations, s->cvodes_time_s, s->wall_time_s);
 }
 
-int cmd_fit(int argc, char **argv) {
-  const char *cmd = "fit", *report = NULL;
-  int json = 0;
-  cli_sets sets = {0};
+typedef struct fit_args {
+  const char *cmd, *columns;
+  char *params_buf;
   ab_fit_options o;
-  ab_fit_options_default(&o);
-  char *params_buf = NULL;
-  static const struct option options[] = {{"params", required_argument, 0, 'p'},
-                                          {"set", required_argument, 0, 's'},
-                                          {"speed", no_argument, 0, 'v'},
-                                          {"loss", required_argument, 0, 'l'},
-                                          {"loss-scale", required_argument, 0, 'L'},
-                                          {"starts", required_argument, 0, 'n'},
-                                          {"threads", required_argument, 0, 't'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"report", required_argument, 0, 'r'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c, bad = CLI_OK;
-  while (bad == CLI_OK && (c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    switch (c) {
-    case 'p':
-      free(params_buf);
-      params_buf = strdup(optarg);
-      bad = params_buf ? parse_params(cmd, params_buf, &o) : CLI_FAILED;
-      break;
-    case 's': bad = cli_add_set(&sets, optarg, cmd); break;
-    case 'v': o.use_speed = 1; break;
-    case 'l':
-      if (strcmp(optarg, "none") == 0) o.loss = 0;
-      else if (strcmp(optarg, "huber") == 0) o.loss = 1;
-      else if (strcmp(optarg, "cauchy") == 0) o.loss = 2;
-      else bad = cli_usage(cmd, "--loss: '%s' is not none, huber or cauchy", optarg);
-      break;
-    case 'L':
-      bad = cli_number(cmd, "--loss-scale", optarg, &o.loss_scale);
-      if (bad == CLI_OK && !(o.loss_scale > 0)) bad = cli_usage(cmd, "--loss-scale must be positive");
-      break;
-    case 'n': bad = parse_count(cmd, "--starts", optarg, 1, &o.n_starts); break;
-    case 't': bad = parse_count(cmd, "--threads", optarg, 1, &o.n_threads); break;
-    case 'j': json = 1; break;
-    case 'r': report = optarg; break;
-    case 'h': fputs(help, stdout); free(params_buf); return CLI_OK;
-    default: bad = cli_usage(cmd, "unknown option"); break;
-    }
-  }
-  if (bad == CLI_OK && optind != argc - 2) bad = cli_usage(cmd, "expected DESIGN and REC.csv");
-  if (bad != CLI_OK) {
-    free(params_buf);
-    return bad;
-  }
-  const char *design_path = argv[optind], *rec_path = argv[optind + 1];
+} fit_args;
 
+static int on_option(void *user, int val, const char *arg) {
+  fit_args *a = user;
+  ab_fit_options *o = &a->o;
+  const char *cmd = a->cmd;
+  switch (val) {
+  case 'p':
+    free(a->params_buf);
+    if (!(a->params_buf = strdup(arg))) return cli_error(cmd, "out of memory");
+    return cli_parse_names(cmd, "--params", a->params_buf, AB_FIT_MAX_PARAMS, o->params, &o->n_params);
+  case 'v': o->use_speed = 1; return CLI_OK;
+  case 'l':
+    if (strcmp(arg, "none") == 0) o->loss = 0;
+    else if (strcmp(arg, "huber") == 0) o->loss = 1;
+    else if (strcmp(arg, "cauchy") == 0) o->loss = 2;
+    else return cli_usage(cmd, "--loss: '%s' is not none, huber or cauchy", arg);
+    return CLI_OK;
+  case 'L':
+    if (cli_number(cmd, "--loss-scale", arg, &o->loss_scale)) return CLI_USAGE;
+    return o->loss_scale > 0 ? CLI_OK : cli_usage(cmd, "--loss-scale must be positive");
+  case 'n': return cli_parse_count(cmd, "--starts", arg, 1, 100000, &o->n_starts);
+  default: a->columns = arg; return CLI_OK;
+  }
+}
+
+/* Design, recording and fit; the numbers are printed before the report is
+ * written, so a report that cannot be written does not lose them. */
+static int run(const char *cmd, const cli_common *c, fit_args *a, const char *design_path,
+               const char *rec_path) {
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = ctx ? cli_load_design(ctx, cmd, design_path, &sets) : NULL;
+  if (!ctx) return cli_error(cmd, "out of memory");
+  ab_design *d = cli_load_design(ctx, cmd, design_path, &c->sets);
   ab_recording *rec = NULL;
   ab_fit *fit = NULL;
-  int rc = d ? check_params(ctx, cmd, &o) : CLI_FAILED;
-  if (rc == CLI_OK && ab_recording_load(ctx, rec_path, &rec) != AB_OK) rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
+  cli_report_dir dir = {0};
+  int rc = d ? check_params(ctx, cmd, &a->o) : CLI_FAILED;
+  if (rc == CLI_OK && ab_recording_load_columns(ctx, rec_path, a->columns, &rec) != AB_OK)
+    rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c->report, &dir);
   if (rc == CLI_OK) {
-    o.progress = progress;
-    int status = ab_fit_run(ctx, d, rec, &o, &fit);
+    a->o.progress = progress;
+    int status = ab_fit_run(ctx, d, rec, &a->o, &fit);
     cli_progress("%s", "");
     if (status != AB_OK) rc = cli_report(ctx, cmd);
   }
   ab_fit_summary s;
   if (rc == CLI_OK && ab_fit_get_summary(fit, &s) != AB_OK) rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK) { /* the numbers first: a report that cannot be written does not lose them */
-    if (json)
-      print_json(design_path, rec_path, fit, &s);
-    else
-      print_text(design_path, rec_path, fit, &s);
-    fflush(stdout);
-  }
-  if (rc == CLI_OK && report) {
-    cli_progress("fit: writing %s/index.html", report);
-    int status = rp_fit_report_write(ctx, fit, design_path, rec_path, report);
+  if (rc == CLI_OK && c->json) rc = emit_json(cmd, design_path, rec_path, fit, &s);
+  else if (rc == CLI_OK) print_text(design_path, rec_path, fit, &s), fflush(stdout);
+  if (rc == CLI_OK && c->report) {
+    cli_progress("fit: writing %s/index.html", c->report);
+    int status = rp_fit_report_write(ctx, fit, design_path, rec_path, dir.tmp);
     cli_progress("%s", "");
-    if (status != AB_OK) rc = cli_report(ctx, cmd);
+    rc = status == AB_OK ? cli_report_commit(ctx, cmd, &dir) : cli_report(ctx, cmd);
   }
+  cli_report_abort(&dir);
   ab_fit_destroy(fit);
   ab_recording_destroy(rec);
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);
-  free(params_buf);
   return rc;
+}
+
+int cmd_fit(int argc, char **argv) {
+  const char *cmd = "fit";
+  fit_args a = {.cmd = cmd};
+  ab_fit_options_default(&a.o);
+  static const struct option own[] = {{"params", required_argument, 0, 'p'},
+                                      {"speed", no_argument, 0, 'v'},
+                                      {"loss", required_argument, 0, 'l'},
+                                      {"loss-scale", required_argument, 0, 'L'},
+                                      {"starts", required_argument, 0, 'n'},
+                                      {"columns", required_argument, 0, 'c'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
+                   on_option, &a, 2, "DESIGN and REC.csv"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc == CLI_OK) {
+    if (c.n_threads) a.o.n_threads = c.n_threads;
+    rc = run(cmd, &c, &a, argv[first], argv[first + 1]);
+  }
+  free(a.params_buf);
+  return rc == CLI_HELP ? CLI_OK : rc;
 }

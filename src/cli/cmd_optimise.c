@@ -1,7 +1,6 @@
 /* cmd_optimise.c -- `autobal optimise DESIGN`: Pareto fronts of peak whirl
  * amplitude against synchronisation delay over fluid density and
  * viscosity, one per run-up acceleration. */
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,29 +32,6 @@ static const char *help =
     "  --json           print fronts, hypervolume, knee, evaluations, wall_time_s as JSON\n"
     "  --report DIR     write DIR/index.html: fronts, design space, run-ups, table\n";
 
-/* "2,6,10" -> values; CLI_* code. */
-static int parse_list(const char *cmd, const char *text, int *n, double *v) {
-  char buf[512];
-  snprintf(buf, sizeof buf, "%s", text);
-  *n = 0;
-  for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-    if (*n == DSG_MAX_ACCELS) return cli_usage(cmd, "--accel: at most %d values", DSG_MAX_ACCELS);
-    if (cli_number(cmd, "--accel", tok, &v[*n]) != CLI_OK) return CLI_USAGE;
-    if (!(v[*n] > 0)) return cli_usage(cmd, "--accel: %s is not a positive acceleration", tok);
-    (*n)++;
-  }
-  if (*n == 0) return cli_usage(cmd, "--accel: no value");
-  return CLI_OK;
-}
-
-static int parse_count(const char *cmd, const char *option, const char *text, int lo, int *out) {
-  double v;
-  if (cli_number(cmd, option, text, &v) != CLI_OK) return CLI_USAGE;
-  if (v != floor(v) || v < lo || v > 1e7) return cli_usage(cmd, "%s: '%s' is not a whole number >= %d", option, text, lo);
-  *out = (int)v;
-  return CLI_OK;
-}
-
 static void on_progress(void *user, const char *what) {
   (void)user;
   cli_progress("optimise: %s", what);
@@ -84,81 +60,89 @@ static void print_summary(const char *path, const dsg_study *s, const dsg_catalo
   }
 }
 
-int cmd_optimise(int argc, char **argv) {
-  const char *cmd = "optimise", *report = NULL, *fluids = NULL;
-  int json = 0, n_accel = 0;
+typedef struct opt_args {
+  const char *cmd, *fluids;
+  int n_accel;
   double accel[DSG_MAX_ACCELS];
-  cli_sets sets = {0};
   dsg_search_options o;
-  dsg_search_options_default(&o);
-  static const struct option options[] = {{"accel", required_argument, 0, 'a'},
-                                          {"set", required_argument, 0, 's'},
-                                          {"fluids", required_argument, 0, 'f'},
-                                          {"budget", required_argument, 0, 'b'},
-                                          {"threads", required_argument, 0, 't'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"report", required_argument, 0, 'r'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    switch (c) {
-    case 'a': if (parse_list(cmd, optarg, &n_accel, accel)) return CLI_USAGE; break;
-    case 's': if (cli_add_set(&sets, optarg, cmd)) return CLI_USAGE; break;
-    case 'f': fluids = optarg; break;
-    case 'b': if (parse_count(cmd, "--budget", optarg, DSG_MIN_BUDGET, &o.budget)) return CLI_USAGE; break;
-    case 't': if (parse_count(cmd, "--threads", optarg, 1, &o.n_threads)) return CLI_USAGE; break;
-    case 'j': json = 1; break;
-    case 'r': report = optarg; break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
+} opt_args;
+
+static int on_option(void *user, int val, const char *arg) {
+  opt_args *a = user;
+  switch (val) {
+  case 'a': return cli_parse_list(a->cmd, "--accel", arg, DSG_MAX_ACCELS, a->accel, &a->n_accel);
+  case 'f': a->fluids = arg; return CLI_OK;
+  default: return cli_parse_count(a->cmd, "--budget", arg, DSG_MIN_BUDGET, 10000000, &a->o.budget);
   }
-  if (optind != argc - 1) return cli_usage(cmd, "expected one DESIGN file");
-  const char *path = argv[optind];
+}
+
+static int emit_json(const char *cmd, const char *path, const dsg_study *study,
+                     const dsg_catalogue *cat) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  json_begin_object(&w, NULL);
+  json_string(&w, "design", path);
+  if (study->n > 0) dsg_json_problem(&w, &study->front[0].problem);
+  dsg_json_study(&w, study, cat);
+  json_end_object(&w);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
+  ab_buf_free(&b);
+  return rc;
+}
+
+static int write_report(ab_ctx *ctx, const char *cmd, int argc, char **argv, const char *path,
+                        const opt_args *a, const dsg_study *study, const dsg_catalogue *cat,
+                        cli_report_dir *dir) {
+  char *line = cli_command_line(argc, argv); /* argv[0] is "optimise" */
+  char file[4096];
+  cli_report_file(dir, "index.html", file, sizeof file);
+  cli_progress("optimise: writing %s/index.html", dir->dir);
+  int rc = rp_pareto_optimise_report(ctx, file, path, line ? line : "autobal optimise", study, cat,
+                                     a->o.n_threads) == AB_OK
+               ? cli_report_commit(ctx, cmd, dir)
+               : cli_report(ctx, cmd);
+  cli_progress("%s", "");
+  free(line);
+  return rc;
+}
+
+int cmd_optimise(int argc, char **argv) {
+  const char *cmd = "optimise";
+  opt_args a = {.cmd = cmd};
+  dsg_search_options_default(&a.o);
+  static const struct option own[] = {{"accel", required_argument, 0, 'a'},
+                                      {"fluids", required_argument, 0, 'f'},
+                                      {"budget", required_argument, 0, 'b'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
+                   on_option, &a, 1, "one DESIGN file"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc) return rc == CLI_HELP ? CLI_OK : rc;
+  if (c.n_threads) a.o.n_threads = c.n_threads;
+  const char *path = argv[first];
 
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, path, &sets);
-  int rc = d ? CLI_OK : CLI_FAILED;
+  ab_design *d = cli_load_design(ctx, cmd, path, &c.sets);
+  rc = d ? CLI_OK : CLI_FAILED;
   dsg_catalogue cat = {0};
-  if (rc == CLI_OK && fluids && dsg_catalogue_load(ctx, fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
+  const dsg_catalogue *catp = a.fluids ? &cat : NULL;
+  cli_report_dir dir = {0};
+  if (rc == CLI_OK && a.fluids && dsg_catalogue_load(ctx, a.fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c.report, &dir);
   dsg_study study = {0};
   if (rc == CLI_OK) {
-    o.progress = on_progress;
-    if (dsg_study_run(ctx, d, n_accel ? n_accel : 1, n_accel ? accel : NULL, fluids ? &cat : NULL,
-                      &o, &study) != AB_OK)
+    a.o.progress = on_progress;
+    if (dsg_study_run(ctx, d, a.n_accel ? a.n_accel : 1, a.n_accel ? a.accel : NULL, catp, &a.o,
+                      &study) != AB_OK)
       rc = cli_report(ctx, cmd);
     cli_progress("%s", "");
   }
-  if (rc == CLI_OK && report) {
-    char *line = cli_command_line(argc, argv); /* argv[0] is "optimise" */
-    char file[4096];
-    snprintf(file, sizeof file, "%s/index.html", report);
-    cli_progress("optimise: writing %s", file);
-    if (rp_pareto_optimise_report(ctx, file, path, line ? line : "autobal optimise", &study,
-                                  fluids ? &cat : NULL, o.n_threads) != AB_OK)
-      rc = cli_report(ctx, cmd);
-    cli_progress("%s", "");
-    free(line);
-  }
-  if (rc == CLI_OK) {
-    if (json) {
-      ab_buf b = {0};
-      json_writer w;
-      json_init(&w, &b, 1);
-      json_begin_object(&w, NULL);
-      json_string(&w, "design", path);
-      if (study.n > 0) dsg_json_problem(&w, &study.front[0].problem);
-      dsg_json_study(&w, &study, fluids ? &cat : NULL);
-      json_end_object(&w);
-      fputs(b.p, stdout);
-      ab_buf_free(&b);
-    } else {
-      print_summary(path, &study, &cat);
-    }
-  }
+  if (rc == CLI_OK && c.report) rc = write_report(ctx, cmd, argc, argv, path, &a, &study, catp, &dir);
+  if (rc == CLI_OK && c.json) rc = emit_json(cmd, path, &study, catp);
+  else if (rc == CLI_OK) print_summary(path, &study, &cat);
+  cli_report_abort(&dir);
   dsg_study_free(&study);
   dsg_catalogue_free(&cat);
   ab_design_destroy(d);

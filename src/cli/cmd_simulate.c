@@ -1,5 +1,4 @@
 /* cmd_simulate.c -- `autobal simulate DESIGN`: one run-up. */
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,78 +14,95 @@ static const char *help =
     "Simulate the run-up of DESIGN (a YAML design file, keys: autobal keys).\n"
     "  --set KEY=VALUE  override a design key (repeatable), e.g. --set drag.law=constant\n"
     "  --out FILE       write the samples as CSV: time, rotor/ball/fluid speed, psi, x, y,\n"
-    "                   whirl amplitude, Re, C_D, normal force ('-' = stdout)\n"
-    "  --plot FILE      write an SVG of speeds and whirl amplitude over time\n"
+    "                   whirl amplitude, Re, C_D, normal force ('-' = stdout; the summary\n"
+    "                   then goes to stderr)\n"
+    "  --plot FILE      write an SVG of speeds and whirl amplitude over time ('-' = stdout)\n"
     "  --json           print a JSON summary: sync_delay_s, peak_amplitude_m,\n"
     "                   residual_amplitude_m, positioning_error_rad, steps, rhs_evals, wall_time_s\n"
-    "Without --json a short human summary is printed.\n";
+    "                   (not with --out - or --plot -: stdout holds one stream)\n"
+    "Without --json a short human summary is printed.\n"
+    "Exit status: 0 success, 1 bad design, failed run or write error, 2 bad usage.\n";
 
-int cmd_simulate(int argc, char **argv) {
-  const char *cmd = "simulate", *out = NULL, *plot = NULL;
-  int json = 0;
-  cli_sets sets = {0};
-  static const struct option options[] = {{"set", required_argument, 0, 's'},
-                                          {"out", required_argument, 0, 'o'},
-                                          {"plot", required_argument, 0, 'p'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    switch (c) {
-    case 's': if (cli_add_set(&sets, optarg, cmd)) return CLI_USAGE; break;
-    case 'o': out = optarg; break;
-    case 'p': plot = optarg; break;
-    case 'j': json = 1; break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
-  }
-  if (optind != argc - 1) return cli_usage(cmd, "expected one DESIGN file");
-  const char *path = argv[optind];
+typedef struct sim_args {
+  const char *out, *plot;
+} sim_args;
 
-  ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, path, &sets);
-  ab_sim *sim = NULL;
-  int rc = d ? CLI_OK : CLI_FAILED;
-  if (rc == CLI_OK && (ab_sim_create(ctx, d, &sim) != AB_OK || ab_sim_run(sim) != AB_OK))
-    rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK && out) {
+static int on_option(void *user, int val, const char *arg) {
+  sim_args *a = user;
+  if (val == 'o') a->out = arg;
+  else a->plot = arg;
+  return CLI_OK;
+}
+
+static void print_summary(FILE *to, const char *path, const ab_metrics *m) {
+  fprintf(to, "%s: rotor at nominal speed at %.3f s; ball %s after %.3f s\n", path, m->t_nominal_s,
+          m->synchronised ? "synchronised" : "NOT synchronised", m->sync_delay_s);
+  fprintf(to, "  peak whirl until nominal %.4g mm, residual (last 2 s) %.4g mm, positioning error %.4g rad\n",
+          1e3 * m->peak_amplitude_m, 1e3 * m->residual_amplitude_m, m->positioning_error_rad);
+  fprintf(to, "  CVODES: %ld steps, %ld RHS evaluations, %ld Jacobians, %.2f ms\n", m->steps,
+          m->rhs_evals, m->jac_evals, 1e3 * m->wall_time_s);
+}
+
+static int emit_json(const char *cmd, const char *path, const ab_metrics *m) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  json_begin_object(&w, NULL);
+  json_string(&w, "design", path);
+  io_json_metrics(&w, m);
+  json_end_object(&w);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON summary");
+  ab_buf_free(&b);
+  return rc;
+}
+
+static int write_outputs(ab_ctx *ctx, const char *cmd, const char *path, const sim_args *a,
+                         const ab_sim *sim) {
+  int rc = CLI_OK;
+  if (a->out) {
     ab_buf csv = {0};
     if (io_run_csv_text(ctx, sim, &csv) != AB_OK) rc = cli_report(ctx, cmd);
-    else rc = cli_write(ctx, cmd, out, csv.p, csv.len); /* "-" is stdout */
+    else rc = cli_write(ctx, cmd, a->out, csv.p, csv.len);
     ab_buf_free(&csv);
   }
-  if (rc == CLI_OK && plot) {
+  if (rc == CLI_OK && a->plot) {
     char title[512];
     snprintf(title, sizeof title, "Run-up of %s", path);
     char *svg = rp_run_figure_svg(sim, title);
-    rc = svg ? cli_write(ctx, cmd, plot, svg, strlen(svg)) : CLI_FAILED;
+    rc = svg ? cli_write(ctx, cmd, a->plot, svg, strlen(svg)) : cli_error(cmd, "out of memory for the plot");
     free(svg);
   }
+  return rc;
+}
+
+int cmd_simulate(int argc, char **argv) {
+  const char *cmd = "simulate";
+  sim_args a = {0};
+  static const struct option own[] = {{"out", required_argument, 0, 'o'},
+                                      {"plot", required_argument, 0, 'p'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON, own, on_option, &a, 1, "one DESIGN file"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc) return rc == CLI_HELP ? CLI_OK : rc;
+  int data_on_stdout = cli_is_stdout(a.out) + cli_is_stdout(a.plot);
+  if (data_on_stdout > 1) return cli_usage(cmd, "--out - and --plot - cannot both go to stdout");
+  if (data_on_stdout && c.json)
+    return cli_usage(cmd, "--json and '-' (stdout) for --out/--plot would mix two streams on "
+                          "stdout; write one of them to a file");
+  const char *path = argv[first];
+
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = cli_load_design(ctx, cmd, path, &c.sets);
+  ab_sim *sim = NULL;
+  rc = d ? CLI_OK : CLI_FAILED;
+  if (rc == CLI_OK && (ab_sim_create(ctx, d, &sim) != AB_OK || ab_sim_run(sim) != AB_OK))
+    rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = write_outputs(ctx, cmd, path, &a, sim);
   ab_metrics m;
-  if (rc == CLI_OK && ab_sim_metrics(sim, &m) == AB_OK) {
-    if (json) {
-      ab_buf b = {0};
-      json_writer w;
-      json_init(&w, &b, 1);
-      json_begin_object(&w, NULL);
-      json_string(&w, "design", path);
-      io_json_metrics(&w, &m);
-      json_end_object(&w);
-      fputs(b.p, stdout);
-      ab_buf_free(&b);
-    } else {
-      printf("%s: rotor at nominal speed at %.3f s; ball %s", path, m.t_nominal_s,
-             m.synchronised ? "synchronised" : "NOT synchronised");
-      printf(" after %.3f s\n", m.sync_delay_s);
-      printf("  peak whirl until nominal %.4g mm, residual (last 2 s) %.4g mm, positioning error %.4g rad\n",
-             1e3 * m.peak_amplitude_m, 1e3 * m.residual_amplitude_m, m.positioning_error_rad);
-      printf("  CVODES: %ld steps, %ld RHS evaluations, %ld Jacobians, %.2f ms\n", m.steps,
-             m.rhs_evals, m.jac_evals, 1e3 * m.wall_time_s);
-    }
-  }
+  if (rc == CLI_OK && ab_sim_metrics(sim, &m) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && c.json) rc = emit_json(cmd, path, &m);
+  else if (rc == CLI_OK) print_summary(cli_summary_stream(data_on_stdout), path, &m);
   ab_sim_destroy(sim);
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);

@@ -1,11 +1,9 @@
 /* cmd_sweep.c -- `autobal sweep DESIGN --fluids FILE`: every fluid of a
  * catalogue on a design, at one or more run-up accelerations. */
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 #include "design/design_json.h"
@@ -26,25 +24,6 @@ static const char *help =
     "  --json           print every fluid's objectives, the non-dominated ones, hypervolumes\n"
     "  --report DIR     write DIR/index.html: the fluids in objective and design space\n";
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int parse_list(const char *cmd, const char *text, int *n, double *v) {
-  char buf[512];
-  snprintf(buf, sizeof buf, "%s", text);
-  *n = 0;
-  for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-    if (*n == DSG_MAX_ACCELS) return cli_usage(cmd, "--accel: at most %d values", DSG_MAX_ACCELS);
-    if (cli_number(cmd, "--accel", tok, &v[*n]) != CLI_OK) return CLI_USAGE;
-    if (!(v[*n] > 0)) return cli_usage(cmd, "--accel: %s is not a positive acceleration", tok);
-    (*n)++;
-  }
-  return *n ? CLI_OK : cli_usage(cmd, "--accel: no value");
-}
-
 static void print_table(const dsg_sweep *s, const dsg_catalogue *cat) {
   printf("\na = %g rad/s^2 (hypervolume %.4g m s, %.3f of the reference box)\n", s->accel_rad_s2,
          s->hypervolume_m_s, s->hypervolume_normalised);
@@ -61,90 +40,86 @@ static void print_table(const dsg_sweep *s, const dsg_catalogue *cat) {
   }
 }
 
-int cmd_sweep(int argc, char **argv) {
-  const char *cmd = "sweep", *report = NULL, *fluids = NULL;
-  int json = 0, n_accel = 0, n_threads = 0;
+typedef struct sweep_args {
+  const char *cmd, *fluids;
+  int n_accel;
   double accel[DSG_MAX_ACCELS];
-  cli_sets sets = {0};
-  static const struct option options[] = {{"fluids", required_argument, 0, 'f'},
-                                          {"accel", required_argument, 0, 'a'},
-                                          {"set", required_argument, 0, 's'},
-                                          {"threads", required_argument, 0, 't'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"report", required_argument, 0, 'r'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  double v;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    switch (c) {
-    case 'f': fluids = optarg; break;
-    case 'a': if (parse_list(cmd, optarg, &n_accel, accel)) return CLI_USAGE; break;
-    case 's': if (cli_add_set(&sets, optarg, cmd)) return CLI_USAGE; break;
-    case 't':
-      if (cli_number(cmd, "--threads", optarg, &v) != CLI_OK) return CLI_USAGE;
-      if (v != floor(v) || v < 1 || v > 4096) return cli_usage(cmd, "--threads: '%s' is not a count", optarg);
-      n_threads = (int)v;
-      break;
-    case 'j': json = 1; break;
-    case 'r': report = optarg; break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
-  }
-  if (optind != argc - 1) return cli_usage(cmd, "expected one DESIGN file");
-  if (!fluids) return cli_usage(cmd, "--fluids FILE is required (e.g. data/fluids.csv)");
-  const char *path = argv[optind];
-  if (!n_accel) accel[0] = NAN, n_accel = 1;
+} sweep_args;
 
-  double t0 = now_s();
+static int on_option(void *user, int val, const char *arg) {
+  sweep_args *a = user;
+  if (val == 'f') return a->fluids = arg, CLI_OK;
+  return cli_parse_list(a->cmd, "--accel", arg, DSG_MAX_ACCELS, a->accel, &a->n_accel);
+}
+
+static int emit_json(const char *cmd, const char *path, const char *fluids, int n,
+                     const dsg_problem *pb, const dsg_sweep *sw, const dsg_catalogue *cat,
+                     double t0) {
+  ab_buf b = {0};
+  json_writer w;
+  json_init(&w, &b, 1);
+  json_begin_object(&w, NULL);
+  json_string(&w, "design", path);
+  json_string(&w, "catalogue", fluids);
+  dsg_json_problem(&w, &pb[0]);
+  dsg_json_sweeps(&w, n, pb, sw, cat);
+  json_int(&w, "evaluations", (long)(cat->n * (size_t)n));
+  json_number(&w, "wall_time_s", cli_now_s() - t0);
+  json_end_object(&w);
+  int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
+  ab_buf_free(&b);
+  return rc;
+}
+
+int cmd_sweep(int argc, char **argv) {
+  const char *cmd = "sweep";
+  sweep_args a = {.cmd = cmd};
+  static const struct option own[] = {{"fluids", required_argument, 0, 'f'},
+                                      {"accel", required_argument, 0, 'a'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
+                   on_option, &a, 1, "one DESIGN file"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc) return rc == CLI_HELP ? CLI_OK : rc;
+  if (!a.fluids) return cli_usage(cmd, "--fluids FILE is required (e.g. data/fluids.csv)");
+  const char *path = argv[first];
+  if (!a.n_accel) a.accel[0] = NAN, a.n_accel = 1;
+  int n = a.n_accel;
+
+  double t0 = cli_now_s();
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, path, &sets);
-  int rc = d ? CLI_OK : CLI_FAILED;
+  ab_design *d = cli_load_design(ctx, cmd, path, &c.sets);
+  rc = d ? CLI_OK : CLI_FAILED;
   dsg_catalogue cat = {0};
-  if (rc == CLI_OK && dsg_catalogue_load(ctx, fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
+  cli_report_dir dir = {0};
+  if (rc == CLI_OK && dsg_catalogue_load(ctx, a.fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c.report, &dir);
   dsg_problem pb[DSG_MAX_ACCELS] = {0};
   dsg_sweep sw[DSG_MAX_ACCELS] = {0};
-  int n = n_accel;
-  for (int i = 0; rc == CLI_OK && i < n_accel; i++) {
-    cli_progress("sweep: %zu fluids at %d of %d accelerations", cat.n, i + 1, n_accel);
-    if (dsg_problem_init(ctx, d, accel[i], &pb[i]) != AB_OK ||
-        dsg_sweep_run(ctx, &pb[i], &cat, n_threads, &sw[i]) != AB_OK)
+  for (int i = 0; rc == CLI_OK && i < n; i++) {
+    cli_progress("sweep: %zu fluids at %d of %d accelerations", cat.n, i + 1, n);
+    if (dsg_problem_init(ctx, d, a.accel[i], &pb[i]) != AB_OK ||
+        dsg_sweep_run(ctx, &pb[i], &cat, c.n_threads, &sw[i]) != AB_OK)
       rc = cli_report(ctx, cmd);
   }
   cli_progress("%s", "");
-  if (rc == CLI_OK && report) {
+  if (rc == CLI_OK && c.report) {
     char file[4096];
-    snprintf(file, sizeof file, "%s/index.html", report);
     char *line = cli_command_line(argc, argv);
-    if (rp_pareto_sweep_report(ctx, file, path, line ? line : "autobal sweep", n, pb, sw, &cat,
-                               n_threads) != AB_OK)
+    if (rp_pareto_sweep_report(ctx, cli_report_file(&dir, "index.html", file, sizeof file), path,
+                               line ? line : "autobal sweep", n, pb, sw, &cat, c.n_threads) != AB_OK)
       rc = cli_report(ctx, cmd);
+    else rc = cli_report_commit(ctx, cmd, &dir);
     free(line);
   }
-  if (rc == CLI_OK) {
-    if (json) {
-      ab_buf b = {0};
-      json_writer w;
-      json_init(&w, &b, 1);
-      json_begin_object(&w, NULL);
-      json_string(&w, "design", path);
-      json_string(&w, "catalogue", fluids);
-      dsg_json_problem(&w, &pb[0]);
-      dsg_json_sweeps(&w, n, pb, sw, &cat);
-      json_int(&w, "evaluations", (long)(cat.n * (size_t)n));
-      json_number(&w, "wall_time_s", now_s() - t0);
-      json_end_object(&w);
-      fputs(b.p, stdout);
-      ab_buf_free(&b);
-    } else {
-      printf("%s: %zu fluids of %s", path, cat.n, fluids);
-      for (int i = 0; i < n; i++) print_table(&sw[i], &cat);
-    }
+  if (rc == CLI_OK && c.json) rc = emit_json(cmd, path, a.fluids, n, pb, sw, &cat, t0);
+  else if (rc == CLI_OK) {
+    printf("%s: %zu fluids of %s", path, cat.n, a.fluids);
+    for (int i = 0; i < n; i++) print_table(&sw[i], &cat);
   }
-  for (int i = 0; i < n_accel; i++) dsg_sweep_free(&sw[i]), dsg_problem_free(&pb[i]);
+  cli_report_abort(&dir);
+  for (int i = 0; i < n; i++) dsg_sweep_free(&sw[i]), dsg_problem_free(&pb[i]);
   dsg_catalogue_free(&cat);
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);

@@ -1,5 +1,6 @@
 /* main.c -- `autobal SUBCOMMAND ...`: dispatch, and the process-wide
- * settings a library may not make (GSL's abort-on-error handler off). */
+ * settings a library may not make (GSL's abort-on-error handler off).
+ * A new subcommand is one line in the table below (and its cmd_*.c). */
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -33,10 +34,11 @@ int main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
     usage(stdout);
-    return CLI_OK;
+    return cli_close_stdout("help", CLI_OK);
   }
   for (size_t i = 0; i < N_COMMANDS; i++)
-    if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+    if (strcmp(argv[1], commands[i].name) == 0)
+      return cli_close_stdout(commands[i].name, commands[i].run(argc - 1, argv + 1));
   fprintf(stderr, "autobal: unknown command '%s'\n", argv[1]);
   usage(stderr);
   return CLI_USAGE;
