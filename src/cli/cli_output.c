@@ -34,10 +34,8 @@ int cli_close_stdout(const char *cmd, int rc) {
   int earlier = ferror(stdout);
   int closed = fclose(stdout) == 0;
   int err = errno;
-  if (earlier || !closed) {
-    int printed = stdout_error(cmd, closed ? 0 : err);
-    return rc ? rc : printed;
-  }
+  /* A command that failed has said why (a failed cli_emit included). */
+  if (rc == CLI_OK && (earlier || !closed)) return stdout_error(cmd, closed ? 0 : err);
   return rc;
 }
 

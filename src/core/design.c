@@ -182,6 +182,9 @@ static int parse_real(const char *text, double *v) {
     *v = neg ? -INFINITY : INFINITY;
     return 1;
   }
+  /* Decimal only: strtod would also take hex floats (0x1.8p1) and words
+   * (infinity, nan), which in a design file are typos, not numbers. */
+  if (strpbrk(s, "xXiInN")) return 0;
   char *end;
   double x = strtod(text, &end);
   if (end == text) return 0;

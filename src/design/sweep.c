@@ -1,7 +1,8 @@
 /* sweep.c -- the fluid catalogue reader and the catalogue sweep.
  *
- * The reader takes the file line by line (libcsv for quoting), so every
- * message can name the line; a row must have exactly the header's fields.
+ * The reader takes the file line by line (io/csv_line.h: BOM, any line
+ * end, UTF-8 checked, libcsv for quoting), so every message can name the
+ * line; a row must have exactly the header's fields.
  */
 #include "sweep.h"
 
@@ -94,14 +95,15 @@ static int header(reader *R, size_t line) {
   return AB_OK;
 }
 
+/* csv_number's syntax: a value too small for a double (1e-400) is not a
+ * parse error, a hex float or "nan" is. */
 static int number(reader *R, size_t line, const char *column, const char *text, double *out) {
-  char buf[128];
-  snprintf(buf, sizeof buf, "%s", text);
-  char *s = trim(buf), *end;
-  errno = 0;
-  double v = strtod(s, &end);
-  if (!*s || *end || errno || !isfinite(v))
-    return rfail(R, line, "column '%s': '%s' is not a number", column, s);
+  double v;
+  if (csv_number(text, 0, &v) != 0) {
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", text);
+    return rfail(R, line, "column '%s': '%s' is not a number", column, trim(buf));
+  }
   if (!(v > 0)) return rfail(R, line, "column '%s': %g is not positive", column, v);
   *out = v;
   return AB_OK;
@@ -150,40 +152,44 @@ static int fluid_row(reader *R, size_t line) {
   return AB_OK;
 }
 
-static int blank(const char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  return *s == '\0';
+/* The lines of the file text (csv_line.h: BOM, any line end). */
+static int read_lines(reader *R, const char *text, size_t len) {
+  csv_lines L;
+  csv_lines_init(&L, text, len);
+  const char *s;
+  size_t n, ln = 0;
+  int have_header = 0, status = AB_OK;
+  while (status == AB_OK && csv_lines_next(&L, &s, &n)) {
+    ln = L.line;
+    size_t k = 0;
+    while (k < n && (s[k] == ' ' || s[k] == '\t')) k++;
+    if (csv_is_blank(s, n) || s[k] == '#') continue;
+    status = split(R, ln, s, n);
+    if (status != AB_OK) break;
+    if (!have_header) status = header(R, ln), have_header = 1;
+    else status = fluid_row(R, ln);
+  }
+  if (status == AB_OK && !have_header)
+    status = rfail(R, ln ? ln : 1, "no header (expected name,density_kg_m3,viscosity_mm2_s,source)");
+  else if (status == AB_OK && R->cat->n == 0)
+    status = rfail(R, ln, "no fluids after the header");
+  return status;
 }
 
 int dsg_catalogue_load(ab_ctx *ctx, const char *path, dsg_catalogue *out) {
   memset(out, 0, sizeof *out);
   if (!path) return ab_fail(ctx, AB_ERR_ARG, "fluid catalogue: no path");
-  FILE *f = fopen(path, "r");
-  if (!f) return ab_fail_io(ctx, path, errno);
   reader R = {.ctx = ctx, .path = path, .cat = out};
   csv_init(&R.csv, CSV_STRICT | CSV_STRICT_FINI);
-  out->path = strdup(path);
-  int status = out->path ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
-  char *line = NULL;
-  size_t cap = 0, ln = 0;
-  int have_header = 0;
-  ssize_t len;
-  while (status == AB_OK && (len = getline(&line, &cap, f)) >= 0) {
-    ln++;
-    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
-    if (blank(line) || line[strspn(line, " \t")] == '#') continue;
-    status = split(&R, ln, line, (size_t)len);
-    if (status != AB_OK) break;
-    if (!have_header) status = header(&R, ln), have_header = 1;
-    else status = fluid_row(&R, ln);
+  ab_buf text = {0};
+  /* UTF-8 checked on input: names go into JSON and HTML as they are. */
+  int status = csv_text_load(ctx, path, 1, AB_ERR_PARSE, &text);
+  if (status == AB_OK) {
+    out->path = strdup(path);
+    status = out->path ? read_lines(&R, text.p, text.len)
+                       : ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
   }
-  if (status == AB_OK && ferror(f)) status = ab_fail_io(ctx, path, errno ? errno : EIO);
-  if (status == AB_OK && !have_header)
-    status = rfail(&R, ln ? ln : 1, "no header (expected name,density_kg_m3,viscosity_mm2_s,source)");
-  else if (status == AB_OK && out->n == 0)
-    status = rfail(&R, ln, "no fluids after the header");
-  free(line);
-  fclose(f);
+  ab_buf_free(&text);
   csv_free(&R.csv);
   ab_buf_free(&R.rw.text);
   if (status != AB_OK) dsg_catalogue_free(out);

@@ -33,6 +33,18 @@ typedef struct reader {
   int n_seen;
 } reader;
 
+/* Line (1-based) of byte offset off in f, read again from the start. */
+static size_t line_at_offset(FILE *f, size_t off) {
+  size_t line = 1;
+  if (fseek(f, 0, SEEK_SET) != 0) return line;
+  for (size_t i = 0; i < off; i++) {
+    int c = getc(f);
+    if (c == EOF) break;
+    line += c == '\n';
+  }
+  return line;
+}
+
 /* libyaml failed: its problem text and line (1-based), and the last key. */
 static int syntax_error(reader *r, FILE *f) {
   const yaml_parser_t *p = &r->parser;
@@ -40,11 +52,15 @@ static int syntax_error(reader *r, FILE *f) {
     return ab_fail(r->ctx, AB_ERR_NOMEM, "%s: out of memory reading the design", r->path);
   if (p->error == YAML_READER_ERROR && ferror(f))
     return ab_fail(r->ctx, AB_ERR_IO, "%s: cannot read the design: %s", r->path, strerror(errno));
-  size_t line = p->problem_mark.line + 1;
+  /* libyaml's reader (bad UTF-8, control bytes) sets only a byte offset;
+   * its scanner and parser set the mark. */
+  size_t line = p->error == YAML_READER_ERROR ? line_at_offset(f, p->problem_offset)
+                                              : p->problem_mark.line + 1;
   char ctxt[160] = "", after[NAME_LEN + 32] = "";
   if (p->context)
     snprintf(ctxt, sizeof ctxt, " (%s at line %zu)", p->context, p->context_mark.line + 1);
   if (r->last_key[0]) snprintf(after, sizeof after, "; last key read: '%s'", r->last_key);
+  if (p->error == YAML_READER_ERROR) snprintf(ctxt, sizeof ctxt, " (a design file is UTF-8 text)");
   return ab_fail(r->ctx, AB_ERR_PARSE, "%s:%zu: YAML syntax error: %s%s%s", r->path, line,
                  p->problem ? p->problem : "malformed YAML", ctxt, after);
 }
@@ -125,6 +141,14 @@ static int read_scalar(reader *r, const char *name, const yaml_event_t *ev, int 
   int line = event_line(ev);
   if (is_null(ev))
     return ab_fail(r->ctx, AB_ERR_SCHEMA, "%s:%d: key '%s': has no value; expected %s", r->path,
+                   line, name, kind_of(ab_keys[id].type));
+  /* Quoting is only how the text is written: "2.90" is read by the key's
+   * type like 2.90. An explicit string tag says it is text, which a
+   * number, integer or boolean key cannot take. */
+  const char *tag = (const char *)ev->data.scalar.tag;
+  if (tag && strcmp(tag, YAML_STR_TAG) == 0 && ab_keys[id].type != AB_T_STR &&
+      ab_keys[id].type != AB_T_ENUM)
+    return ab_fail(r->ctx, AB_ERR_SCHEMA, "%s:%d: key '%s': tagged !!str, but expected %s", r->path,
                    line, name, kind_of(ab_keys[id].type));
   char where[NAME_LEN + 32];
   snprintf(where, sizeof where, "%s:%d", r->path, line);

@@ -1,74 +1,131 @@
-/* drag_table.c -- reads a measured C_D(Re) curve for the table drag law. */
+/* drag_table.c -- reads a measured C_D(Re) curve for the table drag law.
+ *
+ * The same text layer as the recordings and the catalogue (csv_line.h):
+ * the whole file, any line end, a BOM, comments of any length, libcsv for
+ * the fields, one number syntax; every message names file and line.
+ */
 #include "drag_table.h"
 
-#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/ctx.h"
+#include "csv_line.h"
 #include "design_yaml.h"
 
-#define MAX_ROWS 4096
+/* A measured curve has tens to hundreds of points; this bounds a runaway file. */
+#define MAX_ROWS 1000000
 
-static int parse_row(const char *line, double *re, double *cd) {
-  char *end;
-  *re = strtod(line, &end);
-  if (end == line) return -1;
-  while (*end == ' ' || *end == '\t') end++;
-  if (*end != ',') return -1;
-  const char *second = end + 1;
-  *cd = strtod(second, &end);
-  if (end == second) return -1;
-  while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n') end++;
-  return *end == '\0' ? 0 : -1;
+typedef struct table_reader {
+  ab_ctx *ctx;
+  const char *path;
+  struct csv_parser csv;
+  csv_row rw;
+  int rows, cap;
+  double *re, *cd; /* ln Re, ln C_D */
+} table_reader;
+
+static int tfail(table_reader *T, int code, size_t line, const char *fmt, ...) AB_PRINTF(4, 5);
+static int tfail(table_reader *T, int code, size_t line, const char *fmt, ...) {
+  char msg[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return ab_fail(T->ctx, code, "%s:%zu: drag table: %s", T->path, line, msg);
+}
+
+static int split(table_reader *T, const char *s, size_t n, size_t line) {
+  int rc = csv_line_split(&T->csv, &T->rw, s, n);
+  if (rc == 1)
+    return tfail(T, AB_ERR_PARSE, line, "malformed CSV (%s)", csv_strerror(csv_error(&T->csv)));
+  if (rc) return ab_fail(T->ctx, AB_ERR_NOMEM, "%s: out of memory reading the drag table", T->path);
+  return AB_OK;
+}
+
+/* The header is exactly the two columns re and cd. */
+static int header(table_reader *T, const char *s, size_t n, size_t line) {
+  if (T->rw.n == 2 && strcmp(csv_line_field(&T->rw, 0), "re") == 0 &&
+      strcmp(csv_line_field(&T->rw, 1), "cd") == 0)
+    return AB_OK;
+  return tfail(T, AB_ERR_PARSE, line, "expected the header 're,cd', found '%.*s%s'",
+               (int)(n < 60 ? n : 60), s, n > 60 ? "..." : "");
+}
+
+static int add_row(table_reader *T, double r, double c, size_t line) {
+  if (T->rows > 0 && !(log(r) > T->re[T->rows - 1]))
+    return tfail(T, AB_ERR_PARSE, line, "re must increase (%g after %g)", r, exp(T->re[T->rows - 1]));
+  if (T->rows == MAX_ROWS) return tfail(T, AB_ERR_PARSE, line, "more than %d rows", MAX_ROWS);
+  if (T->rows == T->cap) {
+    int cap = T->cap ? 2 * T->cap : 64;
+    double *re = realloc(T->re, (size_t)cap * sizeof *re);
+    if (re) T->re = re;
+    double *cd = re ? realloc(T->cd, (size_t)cap * sizeof *cd) : NULL;
+    if (!cd) return ab_fail(T->ctx, AB_ERR_NOMEM, "%s: out of memory for %d drag table rows", T->path, cap);
+    T->cd = cd, T->cap = cap;
+  }
+  T->re[T->rows] = log(r), T->cd[T->rows] = log(c);
+  T->rows++;
+  return AB_OK;
+}
+
+static int row(table_reader *T, size_t line) {
+  double v[2];
+  if (T->rw.n != 2)
+    return tfail(T, AB_ERR_PARSE, line, "expected two numbers 're,cd', found %zu fields", T->rw.n);
+  for (int k = 0; k < 2; k++)
+    if (csv_number(csv_line_field(&T->rw, (size_t)k), 0, &v[k]) != 0)
+      return tfail(T, AB_ERR_PARSE, line, "%s: '%.40s' is not a number", k ? "cd" : "re",
+                   csv_line_field(&T->rw, (size_t)k));
+  if (!(v[0] > 0) || !(v[1] > 0))
+    return tfail(T, AB_ERR_UNPHYSICAL, line, "re and cd must be positive (%g, %g)", v[0], v[1]);
+  return add_row(T, v[0], v[1], line);
+}
+
+static int parse(table_reader *T, const char *text, size_t len) {
+  csv_lines L;
+  csv_lines_init(&L, text, len);
+  const char *s;
+  size_t n;
+  int header_seen = 0, rc = AB_OK;
+  while (!rc && csv_lines_next(&L, &s, &n)) {
+    size_t k = 0;
+    while (k < n && (s[k] == ' ' || s[k] == '\t')) k++;
+    if (k == n || s[k] == '#') continue; /* blank or comment, whatever its length */
+    rc = split(T, s, n, L.line);
+    if (!rc) rc = header_seen ? row(T, L.line) : header(T, s, n, L.line);
+    header_seen = 1;
+  }
+  if (!rc && T->rows < 2)
+    rc = ab_fail(T->ctx, AB_ERR_PARSE, "%s: drag table: needs at least two rows after the header 're,cd'",
+                 T->path);
+  return rc;
 }
 
 int drag_table_load(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, double **log_re,
                     double **log_cd) {
   char *path = des_resolve_path(d, rel);
-  if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drag table path");
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    int code = ab_fail(ctx, AB_ERR_IO, "%s: drag.table: %s", path, strerror(errno));
-    free(path);
-    return code;
-  }
-  double *re = malloc(MAX_ROWS * sizeof *re), *cd = malloc(MAX_ROWS * sizeof *cd);
-  int rows = 0, line_no = 0, header_seen = 0, status = AB_OK;
-  char line[512];
-  if (!re || !cd) status = ab_fail(ctx, AB_ERR_NOMEM, "drag table");
-  while (status == AB_OK && fgets(line, sizeof line, f)) {
-    line_no++;
-    if (line[0] == '#' || line[strspn(line, " \t\r\n")] == '\0') continue;
-    if (!header_seen) {
-      header_seen = 1;
-      if (strncmp(line, "re,cd", 5) != 0)
-        status = ab_fail(ctx, AB_ERR_PARSE, "%s:%d: expected header 're,cd'", path, line_no);
-      continue;
-    }
-    double r, c;
-    if (parse_row(line, &r, &c) != 0)
-      status = ab_fail(ctx, AB_ERR_PARSE, "%s:%d: expected two numbers 're,cd'", path, line_no);
-    else if (!(r > 0) || !(c > 0) || !isfinite(r) || !isfinite(c))
-      status = ab_fail(ctx, AB_ERR_UNPHYSICAL, "%s:%d: re and cd must be positive", path, line_no);
-    else if (rows > 0 && !(log(r) > re[rows - 1]))
-      status = ab_fail(ctx, AB_ERR_PARSE, "%s:%d: re must increase", path, line_no);
-    else if (rows == MAX_ROWS)
-      status = ab_fail(ctx, AB_ERR_PARSE, "%s:%d: more than %d rows", path, line_no, MAX_ROWS);
-    else {
-      re[rows] = log(r), cd[rows] = log(c);
-      rows++;
-    }
-  }
-  fclose(f);
-  if (status == AB_OK && rows < 2)
-    status = ab_fail(ctx, AB_ERR_PARSE, "%s: a drag table needs at least two rows", path);
+  if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drag table: out of memory for its path");
+  table_reader T = {.ctx = ctx, .path = path};
+  csv_init(&T.csv, CSV_STRICT | CSV_STRICT_FINI);
+  ab_buf text = {0};
+  int rc = csv_text_load(ctx, path, 0, AB_ERR_PARSE, &text);
+  if (rc == AB_ERR_IO) { /* say which key named the file */
+    char why[AB_ERRMSG_LEN];
+    snprintf(why, sizeof why, "%s", ab_ctx_errmsg(ctx));
+    rc = ab_fail(ctx, AB_ERR_IO, "drag.table: %s", why);
+  } else if (!rc) rc = parse(&T, text.p, text.len);
+  csv_free(&T.csv);
+  ab_buf_free(&T.rw.text);
+  ab_buf_free(&text);
   free(path);
-  if (status != AB_OK) {
-    free(re), free(cd);
-    return status;
+  if (rc) {
+    free(T.re), free(T.cd);
+    return rc;
   }
-  *n = rows, *log_re = re, *log_cd = cd;
+  *n = T.rows, *log_re = T.re, *log_cd = T.cd;
   return AB_OK;
 }
