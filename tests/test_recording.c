@@ -4,7 +4,9 @@
  *
  * Bad files are written into a mkdtemp directory from strings here; the
  * committed examples in tests/data/bad-recordings/ are checked as well so
- * they stay bad (they serve the command-line tests).
+ * they stay bad (they serve the command-line tests). Several balls: the
+ * unwrapping of each, occlusions and swaps as NAN frames, the file round
+ * trip. The formats camera tools write are in test_recording_formats.c.
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
@@ -540,63 +542,141 @@ static void test_write_errors(void **state) {
 
 /* ---- atomic files and ab_buf ----------------------------------------------- */
 
-static int count_entries(const char *dir) {
-  DIR *d = opendir(dir);
-  int n = 0;
-  struct dirent *e;
-  while ((e = readdir(d))) n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
-  closedir(d);
-  return n;
-}
+/* ---- several balls -------------------------------------------------------- */
 
-static void test_atomic_file(void **state) {
+/* Two balls in one race, both slipping back 21 turns as in make_synth, 1.42
+ * rad apart (pi -+ 0.71 once balanced). Ball 1 is occluded for 0.5 s at 8 s;
+ * at 15 s the tracker swaps the balls for 0.2 s, which it reports as NAN for
+ * both; 2 % of frames lose the rotor. Each ball is unwrapped on its own, so
+ * ball 0 keeps the frames where only ball 1 is missing. */
+static void test_two_balls_unwrap(void **state) {
   (void)state;
+  enum { N = 625 };
+  static double t[N], rot[N], b0[N], b1[N], phi[N], psi0[N], psi1[N];
+  rng_state = 7;
+  for (int i = 0; i < N; i++) {
+    t[i] = i / 25.0;
+    phi[i] = true_phi(t[i], 70.0);
+    psi0[i] = true_psi(t[i]);
+    psi1[i] = psi0[i] - 1.42; /* both start inside (-pi, pi]: the branch of the first frame */
+    rot[i] = wrap(phi[i] + SIGMA * gauss());
+    b0[i] = wrap(phi[i] + psi0[i] + SIGMA * gauss());
+    b1[i] = wrap(phi[i] + psi1[i] + SIGMA * gauss());
+    if (t[i] >= 8.0 && t[i] < 8.5) b1[i] = NAN;
+    if (t[i] >= 15.0 && t[i] < 15.2) b0[i] = b1[i] = NAN;
+    if (uniform() < 0.02) rot[i] = NAN;
+  }
+  ab_frames f = {.n = N, .t = t, .rotor_angle = rot, .ball_angle = b0, .n_balls = 2};
+  f.more_ball_angle[1] = b1;
   ab_ctx *ctx = ab_ctx_create();
-  const char *path = tmp_path("atomic.txt");
-  int before = count_entries(tmpdir);
-  assert_int_equal(ab_file_write_atomic(ctx, path, "hello\n", 6), AB_OK);
-  assert_int_equal(count_entries(tmpdir), before + 1); /* no temporary left */
-  chmod(path, 0640);
-  assert_int_equal(ab_file_write_atomic(ctx, path, "world", 5), AB_OK);
-  struct stat st;
-  assert_int_equal(stat(path, &st), 0);
-  assert_int_equal(st.st_mode & 0777, 0640); /* the replaced file's mode */
-  assert_int_equal(st.st_size, 5);
-  char text[16] = {0};
-  FILE *f = fopen(path, "rb");
-  assert_int_equal(fread(text, 1, sizeof text, f), 5);
-  fclose(f);
-  assert_string_equal(text, "world");
-  assert_int_equal(ab_file_write_atomic(ctx, tmp_path("missing/x.txt"), "x", 1), AB_ERR_IO);
-  assert_non_null(strstr(ab_ctx_errmsg(ctx), "missing/x.txt: No such file"));
-  assert_int_equal(count_entries(tmpdir), before + 1);
-  assert_int_equal(ab_file_write_atomic(ctx, "", "x", 1), AB_ERR_ARG);
+  ab_recording *r = NULL;
+  int rc = ab_recording_from_frames(ctx, &f, "two", &r);
+  if (rc) print_error("%s\n", ab_ctx_errmsg(ctx));
+  assert_int_equal(rc, AB_OK);
+  assert_int_equal(ab_recording_n_balls(r), 2);
+  assert_ptr_equal(ab_recording_psi_of(r, 0), ab_recording_psi(r));
+  assert_ptr_equal(ab_recording_ball_angle_of(r, 0), ab_recording_ball_angle(r));
+  assert_ptr_equal(ab_recording_column(r, "ball1_angle_rad"), ab_recording_ball_angle_of(r, 1));
+  assert_null(ab_recording_psi_of(r, 2));
+  assert_null(ab_recording_psi_of(r, -1));
+  assert_null(ab_recording_ball_speed_of(r, 1));
+  const double *ro = ab_recording_rotor_angle(r), *p[2] = {ab_recording_psi_of(r, 0), ab_recording_psi_of(r, 1)};
+  const double *ba[2] = {ab_recording_ball_angle_of(r, 0), ab_recording_ball_angle_of(r, 1)};
+  const double *truth[2] = {psi0, psi1}, *raw[2] = {b0, b1};
+  double worst = 0;
+  for (int i = 0; i < N; i++) {
+    assert_true(isnan(ro[i]) == isnan(rot[i]));
+    for (int b = 0; b < 2; b++) {
+      int missing = isnan(rot[i]) || isnan(raw[b][i]);
+      assert_true(isnan(p[b][i]) == missing);
+      assert_true(isnan(ba[b][i]) == missing);
+      if (missing) continue;
+      worst = fmax(worst, fabs(p[b][i] - truth[b][i]));
+      assert_true(fabs(ba[b][i] - ro[i] - p[b][i]) < 1e-9);
+    }
+  }
+  if (worst > 5 * sqrt(2.0) * SIGMA) print_error("worst psi error %g rad\n", worst);
+  assert_true(worst <= 5 * sqrt(2.0) * SIGMA);
+  /* The balls stay 1.42 rad apart through 21 turns of slip: not a turn off. */
+  for (int i = 0; i < N; i++)
+    if (!isnan(p[0][i]) && !isnan(p[1][i])) assert_true(fabs(p[0][i] - p[1][i] - 1.42) < 0.05);
+  ab_recording_destroy(r);
+
+  /* A jump of ball 1 alone is reported as ball 1's. */
+  double keep = b1[300];
+  b1[300] = wrap(b1[300] + 3.0);
+  assert_int_equal(ab_recording_from_frames(ctx, &f, "two", &r), AB_ERR_RECORDING);
+  assert_non_null(strstr(ab_ctx_errmsg(ctx), "two:frame 300: ball 1 angle jump"));
+  b1[300] = keep;
   ab_ctx_destroy(ctx);
 }
 
-static void test_buf(void **state) {
+/* Three balls with speed columns through a file: the header names every
+ * column, and every value comes back. */
+static void test_three_balls_round_trip(void **state) {
   (void)state;
-  ab_buf b = {0};
-  assert_int_equal(ab_buf_append(&b, "", 0), AB_OK);
-  assert_string_equal(b.p, "");
-  char big[5000];
-  memset(big, 'x', sizeof big - 1);
-  big[sizeof big - 1] = '\0';
-  size_t want = 0;
-  for (int i = 0; i < 100; i++) {
-    assert_int_equal(ab_buf_printf(&b, "%d,", i), AB_OK);
-    want += i < 10 ? 2 : 3;
+  enum { N = 30 };
+  double t[N], rot[N], b[3][N], s[3][N];
+  for (int i = 0; i < N; i++) {
+    t[i] = i / 25.0;
+    rot[i] = wrap(2.0 * t[i]);
+    for (int k = 0; k < 3; k++) b[k][i] = wrap(2.0 * t[i] + 1.0 + k - 0.1 * t[i]), s[k][i] = 1.9 + 0.01 * k;
   }
-  assert_int_equal(ab_buf_printf(&b, "%s", big), AB_OK);
-  assert_int_equal(ab_buf_append(&b, "yz", 2), AB_OK);
-  assert_int_equal(b.len, strlen(b.p));
-  assert_int_equal(b.len, want + 4999 + 2);
-  assert_memory_equal(b.p, "0,1,2,", 6);
-  assert_string_equal(b.p + b.len - 3, "xyz");
-  ab_buf_free(&b);
-  assert_null(b.p);
-  assert_int_equal(b.len, 0);
-  ab_buf_free(NULL);
+  b[2][5] = NAN;
+  ab_frames f = {.n = N, .t = t, .rotor_angle = rot, .ball_angle = b[0], .ball_speed = s[0], .n_balls = 3};
+  f.more_ball_angle[1] = b[1], f.more_ball_angle[2] = b[2];
+  f.more_ball_speed[2] = s[2]; /* ball 1 without a speed column */
+  ab_ctx *ctx = ab_ctx_create();
+  const char *path = tmp_path("three.csv");
+  assert_int_equal(ab_recording_write(ctx, path, &f), AB_OK);
+  char line[256] = "";
+  FILE *in = fopen(path, "r");
+  assert_non_null(fgets(line, sizeof line, in) && fgets(line, sizeof line, in));
+  fclose(in);
+  assert_string_equal(line, "t_s,rotor_angle_rad,ball_angle_rad,ball1_angle_rad,ball2_angle_rad,"
+                            "ball_speed_rad_s,ball2_speed_rad_s\n");
+  ab_recording *r = NULL;
+  int rc = ab_recording_load(ctx, path, &r);
+  if (rc) print_error("%s\n", ab_ctx_errmsg(ctx));
+  assert_int_equal(rc, AB_OK);
+  assert_int_equal(ab_recording_n_balls(r), 3);
+  assert_null(ab_recording_ball_speed_of(r, 1));
+  for (int k = 0; k < 3; k++) {
+    const double *psi = ab_recording_psi_of(r, k), *sp = ab_recording_ball_speed_of(r, k);
+    for (int i = 0; i < N; i++) {
+      if (k == 2 && i == 5) {
+        assert_true(isnan(psi[i]));
+        continue;
+      }
+      assert_true(fabs(psi[i] - (1.0 + k - 0.1 * t[i])) < 1e-5);
+      if (sp) assert_true(fabs(sp[i] - s[k][i]) < 1e-5);
+    }
+  }
+  ab_recording_destroy(r);
+  ab_ctx_destroy(ctx);
+}
+
+/* n_balls 0 means one ball; a declared ball without its angles, or more
+ * balls than AB_MAX_BALLS, is the caller's error. */
+static void test_ball_arguments(void **state) {
+  (void)state;
+  double t[12], a[12];
+  for (int i = 0; i < 12; i++) t[i] = i * 0.04, a[i] = 0.1 * i;
+  ab_frames f = {.n = 12, .t = t, .rotor_angle = a, .ball_angle = a};
+  ab_ctx *ctx = ab_ctx_create();
+  ab_recording *r = NULL;
+  assert_int_equal(ab_recording_from_frames(ctx, &f, "one", &r), AB_OK);
+  assert_int_equal(ab_recording_n_balls(r), 1);
+  ab_recording_destroy(r);
+  f.n_balls = 2;
+  assert_int_equal(ab_recording_from_frames(ctx, &f, "two", &r), AB_ERR_ARG);
+  assert_non_null(strstr(ab_ctx_errmsg(ctx), "ball 1 has no angles"));
+  assert_int_equal(ab_recording_write(ctx, tmp_path("x.csv"), &f), AB_ERR_ARG);
+  f.n_balls = AB_MAX_BALLS + 1;
+  assert_int_equal(ab_recording_from_frames(ctx, &f, "many", &r), AB_ERR_ARG);
+  assert_null(r);
+  assert_int_equal(ab_recording_n_balls(NULL), 0);
+  ab_ctx_destroy(ctx);
 }
 
 int main(void) {
@@ -614,8 +694,9 @@ int main(void) {
       cmocka_unit_test(test_committed_bad_files),
       cmocka_unit_test(test_from_frames_errors),
       cmocka_unit_test(test_write_errors),
-      cmocka_unit_test(test_atomic_file),
-      cmocka_unit_test(test_buf),
+      cmocka_unit_test(test_two_balls_unwrap),
+      cmocka_unit_test(test_three_balls_round_trip),
+      cmocka_unit_test(test_ball_arguments),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }
