@@ -10,12 +10,20 @@ endif()
 
 option(AUTOBAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUTOBAL_MPI "Build the MPI sweep runner" OFF)
+option(AUTOBAL_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # POSIX and BSD names (clock_gettime, strdup, mkstemp, M_PI) on glibc.
 add_compile_definitions(_DEFAULT_SOURCE)
 if(AUTOBAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(AUTOBAL_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AUTOBAL_FUZZ needs clang: CC=clang CXX=clang++ cmake -DAUTOBAL_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -69,4 +77,7 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+if(AUTOBAL_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 add_subdirectory(bench)

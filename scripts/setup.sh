@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES="build-essential cmake pkg-config libsundials-dev libnlopt-dev libceres-dev libyaml-dev
 libcmocka-dev libgsl-dev libcsv-dev libopenmpi-dev openmpi-bin chromium"
+PACKAGES="$PACKAGES clang libomp-dev" # tests/fuzz: libFuzzer (scripts/fuzz.sh, AUTOBAL_FUZZ=ON)
 missing=()
 for p in $PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then
