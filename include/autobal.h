@@ -223,6 +223,11 @@ const char *ab_recording_meta_value(const ab_recording *r, size_t i);
  * point into the recording. */
 size_t ab_recording_meta_line(const ab_recording *r, size_t i);
 const char *ab_recording_source(const ab_recording *r);
+/* Does the fluid the recording's metadata states (fluid_density_kg_m3,
+ * fluid_viscosity_mm2_s, which a fit puts in place of the design's unless
+ * a --set gave them) make a valid design with d? AB_OK, or the design's
+ * complaint naming the recording's file and line. */
+int ab_recording_check_design(ab_ctx *ctx, const ab_recording *r, const ab_design *d);
 /* Write frames in the recording format, atomically (temporary file, then
  * rename); every ball's angle and speed columns included. */
 int ab_recording_write(ab_ctx *ctx, const char *path, const ab_frames *f);

@@ -174,6 +174,7 @@ static int run(const char *cmd, const cli_common *c, dx_args *a, const char *des
   int rc = d ? CLI_OK : CLI_FAILED;
   if (rc == CLI_OK && ab_recording_load_columns(ctx, rec_path, a->columns, &rec) != AB_OK)
     rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && ab_recording_check_design(ctx, rec, d) != AB_OK) rc = cli_report(ctx, cmd);
   if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c->report, &dir);
   dx_result r;
   int have = 0;

@@ -214,6 +214,7 @@ static int run(const char *cmd, const cli_common *c, fit_args *a, const char *de
   int rc = d ? check_params(ctx, cmd, &a->o) : CLI_FAILED;
   if (rc == CLI_OK && ab_recording_load_columns(ctx, rec_path, a->columns, &rec) != AB_OK)
     rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && ab_recording_check_design(ctx, rec, d) != AB_OK) rc = cli_report(ctx, cmd);
   if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c->report, &dir);
   if (rc == CLI_OK) {
     a->o.progress = progress;

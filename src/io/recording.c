@@ -119,6 +119,60 @@ const char *rec_meta_value_problem(const char *k, const char *v, char *why, size
   return NULL;
 }
 
+/* The design's own message for a metadata value, without the "--set K=V: "
+ * it starts with (the value came from the recording, not the command line). */
+static const char *without_set(const char *msg) {
+  if (strncmp(msg, "--set ", 6) != 0) return msg;
+  const char *colon = strstr(msg, ": ");
+  return colon ? colon + 2 : msg;
+}
+
+/* Metadata entry i of r that the failure message names (by its design
+ * key), or -1. */
+static long meta_named(const ab_recording *r, const char *msg, const size_t *applied, int n) {
+  for (int k = 0; k < n; k++) {
+    const char *key = NULL;
+    for (size_t j = 0; j < sizeof number_meta / sizeof number_meta[0]; j++)
+      if (strcmp(r->meta[applied[k]].key, number_meta[j].meta) == 0) key = number_meta[j].design_key;
+    char quoted[80];
+    snprintf(quoted, sizeof quoted, "'%s'", key ? key : "");
+    if (key && strstr(msg, quoted)) return (long)applied[k];
+  }
+  return -1;
+}
+
+int ab_recording_check_design(ab_ctx *ctx, const ab_recording *r, const ab_design *d) {
+  if (!r || !d) return ab_fail(ctx, AB_ERR_ARG, "ab_recording_check_design: NULL argument");
+  ab_design *copy = NULL;
+  int rc = ab_design_copy(ctx, d, &copy);
+  size_t applied[sizeof number_meta / sizeof number_meta[0]];
+  int n = 0;
+  for (size_t j = 0; j < sizeof number_meta / sizeof number_meta[0] && !rc; j++) {
+    int id = number_meta[j].design_key ? des_key_id(number_meta[j].design_key) : -1;
+    if (id < 0 || copy->line[id] == -1) continue; /* a --set on the command line wins */
+    for (size_t i = 0; i < r->n_meta; i++) {
+      if (strcmp(r->meta[i].key, number_meta[j].meta) != 0) continue;
+      applied[n++] = i;
+      rc = ab_design_set(ctx, copy, number_meta[j].design_key, r->meta[i].value);
+      break; /* the first of a repeated key, as ab_recording_meta */
+    }
+  }
+  if (!rc) rc = ab_design_validate(ctx, copy);
+  ab_design_destroy(copy);
+  if (rc && rc != AB_ERR_NOMEM) {
+    char msg[AB_ERRMSG_LEN];
+    snprintf(msg, sizeof msg, "%s", without_set(ab_ctx_errmsg(ctx)));
+    long i = meta_named(r, msg, applied, n);
+    if (i >= 0 && r->meta[i].line)
+      return ab_fail(ctx, rc, "%s:%zu: metadata '%s: %s' does not fit the design: %s", r->source,
+                     r->meta[i].line, r->meta[i].key, r->meta[i].value, msg);
+    if (i >= 0)
+      return ab_fail(ctx, rc, "%s: metadata '%s: %s' does not fit the design: %s", r->source,
+                     r->meta[i].key, r->meta[i].value, msg);
+  }
+  return rc;
+}
+
 /* ---- construction ------------------------------------------------------------- */
 
 void ab_recording_destroy(ab_recording *r) {

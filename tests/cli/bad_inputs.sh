@@ -14,6 +14,8 @@ expect_exit "all angles nan" 1 "rec-all-nan.csv: no frame has a rotor angle" -- 
 expect_exit "ball never seen" 1 "rec-ball-never-seen.csv: no frame has both rotor_angle_rad and ball_angle_rad" -- "$AUTOBAL" diagnose "$D" "$B/rec-ball-never-seen.csv"
 expect_exit "density metadata out of range" 1 "rec-bad-density-meta.csv:3: metadata 'fluid_density_kg_m3'" "physical range" -- "$AUTOBAL" fit "$D" "$B/rec-bad-density-meta.csv"
 expect_exit "density metadata text" 1 "rec-text-density-meta.csv:3: metadata 'fluid_density_kg_m3': 'oil' is not a positive number" -- "$AUTOBAL" fit "$D" "$B/rec-text-density-meta.csv"
+expect_exit "metadata fluid denser than the ball" 1 "rec-denser-than-ball.csv:3: metadata 'fluid_density_kg_m3: 9000' does not fit the design" "not below the ball density" -- "$AUTOBAL" diagnose "$D" "$B/rec-denser-than-ball.csv"
+expect_exit "--set wins over the metadata" 1 "CV_TOO_MUCH_WORK" -- "$AUTOBAL" fit "$D" "$B/rec-denser-than-ball.csv" --set fluid.density_kg_m3=760 --set solver.max_steps=10
 expect_exit "hex number" 1 "rec-hex-number.csv:8: column 't_s': '0x1p-2' is not a number" -- "$AUTOBAL" fit "$D" "$B/rec-hex-number.csv"
 expect_exit "decimal comma" 1 "rec-decimal-comma.csv:3:" "decimal point, not a comma" -- "$AUTOBAL" fit "$D" "$B/rec-decimal-comma.csv"
 expect_exit "ball numbers with a gap" 1 "rec-ball-gap.csv:2: header has ball2_angle_rad but lacks the column 'ball1_angle_rad'" -- "$AUTOBAL" fit "$D" "$B/rec-ball-gap.csv"
