@@ -14,7 +14,7 @@
 static const char *help =
     "usage: autobal fit DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--speed]\n"
     "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--threads N]\n"
-    "                   [--json] [--report DIR]\n"
+    "                   [--columns OLD=NEW,...] [--json] [--report DIR]\n"
     "\n"
     "Identify parameters of DESIGN from a recording REC.csv (MODEL.md §7: rotor and ball angles\n"
     "at the frame times). The rotor of the model is driven by the recorded rotor angle, smoothed\n"
@@ -54,7 +54,8 @@ static const char *help =
     "Standard errors come from the fit's covariance with the noise estimated from the data;\n"
     "they hold when the model describes the recording, i.e. when the psi residual (see\n"
     "--report) scatters like noise, and are optimistic when it shows a pattern.\n"
-    "Exit status: 0 success, 1 bad design, recording or parameter, or a failed fit, 2 bad usage.\n";
+    "Exit status: 0 success, 1 bad design, recording or parameter, a failed fit or a write\n"
+    "error (a full disk behind stdout included), 2 bad usage.\n";
 
 static void progress(void *user, const char *what) {
   (void)user;

@@ -70,7 +70,7 @@ expect_exit "--json with --out -" 2 "would mix two streams" -- "$AUTOBAL" simula
 expect_exit "drag-compare --json with --plot -" 2 "would mix two streams" -- "$AUTOBAL" drag-compare "$D" --plot - --json
 
 # ---- out of memory, said plainly ----
-expect_exit "huge output grid" 1 "error: out of memory: output grid of" -- "$AUTOBAL" simulate "$D" --set solver.output_dt_s=1e-6 --set drive.end_s=1e5
+expect_exit "huge output grid" 1 "error: out of memory: output grid of" -- env ASAN_OPTIONS=allocator_may_return_null=1 "$AUTOBAL" simulate "$D" --set solver.output_dt_s=1e-6 --set drive.end_s=1e5
 
 # ---- temporaries of killed writes; paired files; report folders ----
 sleep 0 & dead=$!; wait $dead
