@@ -60,7 +60,8 @@ if [[ -w /dev/full ]]; then
   expect_exit "simulate --json > /dev/full" 1 "standard output: No space left on device" -- sh -c '"$0" simulate "$1" --json > /dev/full' "$AUTOBAL" "$D"
   expect_exit "simulate summary > /dev/full" 1 "standard output" -- sh -c '"$0" simulate "$1" > /dev/full' "$AUTOBAL" "$D"
   expect_exit "keys > /dev/full" 1 "standard output" -- sh -c '"$0" keys > /dev/full' "$AUTOBAL"
-  expect_exit "fit --json > /dev/full" 1 "standard output: No space left on device" -- sh -c '"$0" fit "$1" "$2" --starts 1 --json > /dev/full' "$AUTOBAL" "$D" "$REC"
+  head -n 210 "$REC" > "$TMP/short.csv" # the first 8 s: one stage, a fraction of a second
+  expect_exit "fit --json > /dev/full" 1 "standard output: No space left on device" -- sh -c '"$0" fit "$1" "$2" --starts 1 --json > /dev/full' "$AUTOBAL" "$D" "$TMP/short.csv"
 fi
 "$AUTOBAL" simulate "$D" --out - >"$TMP/stdout.csv" 2>"$TMP/stderr.txt"
 if head -1 "$TMP/stdout.csv" | grep -q '^t_s,' && ! grep -q synchronised "$TMP/stdout.csv" && grep -q synchronised "$TMP/stderr.txt"; then
@@ -90,6 +91,7 @@ expect_ok "sweep --report into the existing folder" -- "$AUTOBAL" sweep "$D" --f
 touch "$TMP/plainfile"
 start=$(date +%s%N)
 expect_exit "report folder that cannot be made, found before the fit" 1 "plainfile" -- "$AUTOBAL" fit "$D" "$REC" --report "$TMP/plainfile/rep"
+expect_exit "report folder that is a file" 1 "plainfile: exists and is not a directory" -- "$AUTOBAL" diagnose "$D" "$REC" --report "$TMP/plainfile"
 (( ($(date +%s%N) - start) / 1000000 < 1500 )) && echo "ok: refused within 1.5 s" || fail "report folder checked only after the fit"
 if [[ $(id -u) -ne 0 ]]; then
   mkdir "$TMP/ro" && chmod 555 "$TMP/ro"
