@@ -93,9 +93,17 @@ start=$(date +%s%N)
 expect_exit "report folder that cannot be made, found before the fit" 1 "plainfile" -- "$AUTOBAL" fit "$D" "$REC" --report "$TMP/plainfile/rep"
 expect_exit "report folder that is a file" 1 "plainfile: exists and is not a directory" -- "$AUTOBAL" diagnose "$D" "$REC" --report "$TMP/plainfile"
 (( ($(date +%s%N) - start) / 1000000 < 1500 )) && echo "ok: refused within 1.5 s" || fail "report folder checked only after the fit"
-if [[ $(id -u) -ne 0 ]]; then
-  mkdir "$TMP/ro" && chmod 555 "$TMP/ro"
-  expect_exit "read-only report folder" 1 "ro" "Permission denied" -- "$AUTOBAL" fit "$D" "$REC" --report "$TMP/ro"
+# A read-only folder (as root, checked as user nobody when setpriv can make one).
+mkdir "$TMP/ro" && chmod 555 "$TMP/ro"
+as=()
+if [[ $(id -u) -eq 0 ]] && command -v setpriv >/dev/null; then
+  chmod 755 "$TMP" && as=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+fi
+if [[ $(id -u) -ne 0 || ${#as[@]} -gt 0 ]]; then
+  start=$(date +%s%N)
+  expect_exit "read-only report folder" 1 "/ro: Permission denied" -- "${as[@]}" "$AUTOBAL" fit "$D" "$REC" --report "$TMP/ro"
+  (( ($(date +%s%N) - start) / 1000000 < 1500 )) && echo "ok: read-only folder refused within 1.5 s" || fail "read-only folder found only after the fit"
+  [[ -z $(ls -A "$TMP/ro") ]] && ! ls -a "$TMP" | grep -q '^\.ro\.' && echo "ok: nothing left behind" || fail "read-only folder: leftovers"
 fi
 expect_exit "record --truth that cannot be written" 1 "nodir/truth.json" -- "$AUTOBAL" record "$D" --out "$TMP/rec.csv" --truth "$TMP/nodir/truth.json"
 [[ ! -e $TMP/rec.csv ]] && echo "ok: no recording without its truth" || fail "the recording appeared without its truth"
