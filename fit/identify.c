@@ -144,6 +144,7 @@ static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result 
   }
   fit_problem p = {.n_params = e->n_params, .n_residuals = (int)fit_eval_n_residuals(e),
                    .lower = job->lower, .upper = job->upper, .residuals = fit_eval_residuals, .user = e,
+                   .last_failure = fit_eval_last_failure,
                    .loss = FIT_LOSS_NONE, .max_iterations = job->o->max_iterations};
   res->status = fit_ceres_solve(&p, res->x, &res->outcome);
   if (res->status != 0 && e->ctx->errmsg[0]) /* the evaluator's reason (CVODE's flag) */
