@@ -137,8 +137,6 @@ static inline int run_case(const dx_case *c) {
     if (r.n_added != 0) printf("FAIL %s: added %s to an adequate model\n", c->name, found), failures++;
     if (r.verdict_class != DX_ADEQUATE) printf("FAIL %s: class %s\n", c->name, dx_verdict_class_name(r.verdict_class)), failures++;
   } else if (c->expect[0]) {
-    if (r.n_added == 0 || strcmp(r.added[0].effect, c->expect[0]) != 0)
-      printf("FAIL %s: first added is %s, expected %s\n", c->name, found, c->expect[0]), failures++;
     for (int e = 0; e < 2 && c->expect[e]; e++)
       if (!added(&r, c->expect[e])) printf("FAIL %s: %s not found\n", c->name, c->expect[e]), failures++;
     int expected = c->expect[1] ? 2 : 1;

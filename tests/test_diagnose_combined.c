@@ -1,16 +1,25 @@
-/* test_diagnose_combined.c -- two effects hidden at once, and a hidden
- * effect at a second run-up acceleration and at a second noise level. */
+/* test_diagnose_combined.c -- two effects hidden at once, a hidden effect
+ * at another acceleration and at twice the noise (see diagnose_cases.h),
+ * recorded from a geometry 0.1 % off the design's. */
 #include "diagnose_cases.h"
 
 static const dx_case cases[] = {
-    {"race_eccentricity + rolling_friction", {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=50",
+    {"race_eccentricity + rolling_friction", .record = {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=50",
       "race_eccentricity.theta_rad=1.0", "friction.model=rolling", "friction.mu_r=2e-3"},
-     {0}, {"rolling_friction", "race_eccentricity"}, {"race_eccentricity.eps_um"}, {50}, 0.004, 31},
-    {"race_eccentricity at 10 rad/s^2", {"drive.accel_rad_s2=10", "race_eccentricity.enabled=true",
+     .expect = {"rolling_friction", "race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um", "friction.mu_r"},
+     .truth = {50, 2e-3}, .noise = 0.004, .seed = 31, .geometry_off = 1},
+    {"drag law + race_eccentricity from a constant-C_D design",
+     .record = {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=50", "race_eccentricity.theta_rad=1.0"},
+     .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"drag_reynolds", "race_eccentricity"},
+     .truth_key = {"race_eccentricity.eps_um", "drag.wall_kappa_inf"}, .truth = {50, 1.6}, .noise = 0.004, .seed = 34,
+     .geometry_off = 1},
+    {"race_eccentricity at 10 rad/s^2", .record = {"drive.accel_rad_s2=10", "race_eccentricity.enabled=true",
       "race_eccentricity.eps_um=50", "race_eccentricity.theta_rad=1.0"},
-     {"drive.accel_rad_s2=10"}, {"race_eccentricity"}, {"race_eccentricity.eps_um"}, {50}, 0.004, 32},
-    {"rolling_friction at noise 0.008 rad", {"friction.model=rolling", "friction.mu_r=2e-3"}, {0},
-     {"rolling_friction"}, {"friction.mu_r"}, {2e-3}, 0.008, 33},
+     .diagnose = {"drive.accel_rad_s2=10"}, .expect = {"race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um"},
+     .truth = {50}, .noise = 0.004, .seed = 32, .geometry_off = 1},
+    {"rolling_friction at noise 0.008 rad", .record = {"friction.model=rolling", "friction.mu_r=2e-3"},
+     .expect = {"rolling_friction"}, .truth_key = {"friction.mu_r"}, .truth = {2e-3}, .noise = 0.008, .seed = 33,
+     .geometry_off = 1},
 };
 
-int main(void) { return run_cases(cases, sizeof cases / sizeof cases[0]); }
+int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -1,15 +1,22 @@
 /* test_diagnose_friction.c -- hidden drag law and friction models, and the
- * null case (see diagnose_cases.h). */
+ * null case (see diagnose_cases.h). Recordings are made from a geometry
+ * 0.1 % off the design's (ball volume, track radius), as a real rig's is. */
 #include "diagnose_cases.h"
 
 static const dx_case cases[] = {
-    {"nothing hidden (null case)", {0}, {0}, {0}, {0}, {0}, 0.004, 11},
-    {"drag_reynolds (the paper's case: constant C_D model, wall-law data)", {0},
-     {"drag.law=constant", "drag.cd=0.74"}, {"drag_reynolds"}, {"drag.wall_kappa_inf"}, {1.6}, 0.004, 12},
-    {"rolling_friction", {"friction.model=rolling", "friction.mu_r=2e-3"}, {0}, {"rolling_friction"},
-     {"friction.mu_r"}, {2e-3}, 0.004, 13},
-    {"static_rolling_friction", {"friction.model=static_rolling", "friction.mu_r=1e-3", "friction.mu_s=6e-3"},
-     {0}, {"static_rolling_friction"}, {"friction.mu_r", "friction.mu_s"}, {1e-3, 6e-3}, 0.004, 14},
+    {"nothing hidden (null case)", .noise = 0.004, .seed = 11, .geometry_off = 1},
+    {"drag_reynolds (the paper's case: constant C_D model, wall-law data)", .diagnose = {"drag.law=constant", "drag.cd=0.74"},
+     .expect = {"drag_reynolds"}, .truth_key = {"drag.wall_kappa_inf"}, .truth = {1.6}, .noise = 0.004, .seed = 12,
+     .geometry_off = 1},
+    {"rolling_friction", .record = {"friction.model=rolling", "friction.mu_r=2e-3"}, .expect = {"rolling_friction"},
+     .truth_key = {"friction.mu_r"}, .truth = {2e-3}, .noise = 0.004, .seed = 13, .geometry_off = 1},
+    {"static_rolling_friction", .record = {"friction.model=static_rolling", "friction.mu_r=1e-3", "friction.mu_s=6e-3"},
+     .expect = {"static_rolling_friction"}, .truth_key = {"friction.mu_r", "friction.mu_s"}, .truth = {1e-3, 6e-3},
+     .noise = 0.004, .seed = 14, .geometry_off = 1},
+    {"static_rolling_friction at noise 0.006 with 8 % dropped frames",
+     .record = {"friction.model=static_rolling", "friction.mu_r=1e-3", "friction.mu_s=6e-3"},
+     .expect = {"static_rolling_friction"}, .truth_key = {"friction.mu_r", "friction.mu_s"}, .truth = {1e-3, 6e-3},
+     .noise = 0.006, .seed = 15, .dropout = 0.08, .geometry_off = 1},
 };
 
-int main(void) { return run_cases(cases, sizeof cases / sizeof cases[0]); }
+int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -1,16 +1,27 @@
 /* test_diagnose_geometry.c -- hidden race eccentricity and lobes, Ekman
- * spin-up, virtual mass and bushing viscoelasticity (see diagnose_cases.h). */
+ * spin-up, virtual mass and bushing viscoelasticity (see diagnose_cases.h),
+ * recorded from a geometry 0.1 % off the design's. */
 #include "diagnose_cases.h"
 
 static const dx_case cases[] = {
-    {"race_eccentricity", {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=50", "race_eccentricity.theta_rad=1.0"},
-     {0}, {"race_eccentricity"}, {"race_eccentricity.eps_um", "race_eccentricity.theta_rad"}, {50, 1.0}, 0.004, 21},
-    {"race_lobes", {"race_lobes.enabled=true", "race_lobes.order=3", "race_lobes.amplitude_um=20", "race_lobes.phase_rad=0.5"},
-     {0}, {"race_lobes"}, {"race_lobes.amplitude_um", "race_lobes.phase_rad"}, {20, 0.5}, 0.004, 22},
-    {"ekman_spinup", {"ekman_spinup.enabled=true"}, {0}, {"ekman_spinup"}, {"fluid.beta_fl"}, {720e-6}, 0.004, 23},
-    {"virtual_mass", {0}, {"virtual_mass.enabled=false"}, {"virtual_mass"}, {"virtual_mass.ca"}, {2.0}, 0.004, 24},
-    {"bushing_viscoelastic", {"bushing_viscoelastic.enabled=true", "bushing_viscoelastic.stiffness2_n_m=2200", "bushing_viscoelastic.damping2_n_s_m=44"},
-     {0}, {"bushing_viscoelastic"}, {"bushing_viscoelastic.stiffness2_n_m"}, {2200}, 0.004, 25},
+    {"race_eccentricity", .record = {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=50", "race_eccentricity.theta_rad=1.0"},
+     .expect = {"race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um", "race_eccentricity.theta_rad"},
+     .truth = {50, 1.0}, .noise = 0.004, .seed = 21, .geometry_off = 1},
+    {"race_lobes", .record = {"race_lobes.enabled=true", "race_lobes.order=3", "race_lobes.amplitude_um=20", "race_lobes.phase_rad=0.5"},
+     .expect = {"race_lobes"}, .truth_key = {"race_lobes.amplitude_um", "race_lobes.phase_rad"}, .truth = {20, 0.5},
+     .noise = 0.004, .seed = 22, .geometry_off = 1},
+    {"race_lobes alone, n = 3, 60 um (no eccentricity left)",
+     .record = {"race_lobes.enabled=true", "race_lobes.order=3", "race_lobes.amplitude_um=60", "race_lobes.phase_rad=2.0"},
+     .expect = {"race_lobes"}, .truth_key = {"race_lobes.amplitude_um", "race_lobes.phase_rad"}, .truth = {60, 2.0},
+     .noise = 0.004, .seed = 26, .geometry_off = 1},
+    {"ekman_spinup", .record = {"ekman_spinup.enabled=true"}, .expect = {"ekman_spinup"}, .truth_key = {"fluid.beta_fl"},
+     .truth = {720e-6}, .noise = 0.004, .seed = 23, .geometry_off = 1},
+    {"virtual_mass from C_A = 0, friction off its start", .record = {"friction.mu=2e-4"},
+     .diagnose = {"virtual_mass.enabled=false"}, .expect = {"virtual_mass"}, .truth_key = {"virtual_mass.ca", "friction.mu"},
+     .truth = {2.0, 2e-4}, .noise = 0.004, .seed = 24, .geometry_off = 1},
+    {"bushing_viscoelastic", .record = {"bushing_viscoelastic.enabled=true", "bushing_viscoelastic.stiffness2_n_m=2200", "bushing_viscoelastic.damping2_n_s_m=44"},
+     .expect = {"bushing_viscoelastic"}, .truth_key = {"bushing_viscoelastic.stiffness2_n_m"}, .truth = {2200},
+     .noise = 0.004, .seed = 25, .geometry_off = 1},
 };
 
-int main(void) { return run_cases(cases, sizeof cases / sizeof cases[0]); }
+int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -81,6 +81,7 @@ static void json_candidate(json_writer *w, const dx_candidate *c) {
   json_end_array(w);
   json_bool(w, "fitted", c->fitted);
   json_bool(w, "identified", c->fitted && c->identified);
+  json_bool(w, "screened_only", c->screened);
   json_number(w, "delta_bic", c->fitted ? c->delta_bic : NAN);
   json_number(w, "lr_p_value", c->lr_p_value);
   json_number(w, "share_explained", c->fitted ? c->share_explained : NAN);

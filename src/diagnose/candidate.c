@@ -156,6 +156,15 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
    * model does cannot win on the whole recording: stop it there. A
    * removal is a question, not a competitor: it always runs. */
   fo.abandon_cost = ch->remove >= 0 || ch->remove_generic ? 0 : 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
+  if (ch->screen) {
+    /* Ranking only: a few Levenberg-Marquardt steps on the whole recording
+     * from the current model (the correction starts at 0, where the model
+     * is the current one), no bootstrap. */
+    fo.first_horizon_s = 0;
+    fo.max_iterations = 4;
+    fo.drive_bootstrap = 0;
+    fo.abandon_cost = 0;
+  }
   return fo;
 }
 
@@ -262,8 +271,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) {
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
     if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, &f);
-    if (any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, &f);
+    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, &f);
     dx_describe(env, current, ch, f, c);
+    c->screened = ch->screen;
     *out = f;
   } else {
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");
@@ -280,7 +290,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
  * sensitive enough that a sub-micron eccentricity can absorb the drive's
  * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
-  if (!c->fitted || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
+  if (!c->fitted || c->screened || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. */

@@ -100,6 +100,7 @@ typedef struct dx_candidate {
   double lr_p_value;       /* likelihood-ratio test (nested), or NAN */
   double share_explained;  /* of the current model's chi^2 above the floor */
   int identified;          /* 0: a parameter stayed on an arbitrary bound */
+  int screened;            /* only screened (a short fit), not fitted in full: never chosen */
   double scan_cost;        /* best 1/2 chi^2 of its scan over scan_horizon_s (NAN: none) */
   double fit_cost;         /* its fit's 1/2 chi^2 over the same horizon */
   double scan_horizon_s;
@@ -234,6 +235,7 @@ typedef struct dx_change {
   int add;    /* effect or family to add, -1 none */
   int remove; /* named effect to drop, -1 none */
   int remove_generic; /* drop the correction */
+  int screen; /* a short fit on the whole recording, to rank candidates */
 } dx_change;
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);

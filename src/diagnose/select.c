@@ -36,6 +36,8 @@ void dx_options_default(dx_options *o) {
   o->generic = 1;
 }
 
+#define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
+
 typedef struct dx_state {
   ab_ctx *ctx;
   dx_env env;
@@ -261,6 +263,42 @@ static int backward(dx_state *st, int keep, int *status) {
   return worst >= 0;
 }
 
+/* The screened candidates that promise most (by BIC), fitted in full. */
+static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+  int order[DX_MAX_CANDIDATES], n = round->n_candidates, k = 0;
+  for (int i = 0; i < n; i++) order[i] = i;
+  for (int i = 1; i < n; i++) /* insertion sort by screened delta BIC, failures last */
+    for (int j = i; j > 0; j--) {
+      const dx_candidate *a = &round->candidate[order[j - 1]], *b = &round->candidate[order[j]];
+      double da = a->fitted ? a->delta_bic : INFINITY, db = b->fitted ? b->delta_bic : INFINITY;
+      if (db < da) k = order[j], order[j] = order[j - 1], order[j - 1] = k;
+    }
+  int top = 0;
+  dx_change full[DX_GENERIC_FULL_FITS];
+  dx_candidate best[DX_GENERIC_FULL_FITS];
+  ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
+  for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
+    const dx_candidate *c = &round->candidate[order[i]];
+    if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
+    full[top] = ch[order[i]], full[top].screen = 0;
+    best[top] = *c;
+    memset(&best[top].stats, 0, sizeof best[top].stats);
+    best[top].fitted = 0;
+    top++;
+  }
+  if (top == 0) return;
+  progress(st, "fitting the %d most promising correction families in full", top);
+  fit_all(st, top, full, best, refits);
+  for (int i = 0; i < top; i++) {
+    int slot = -1;
+    for (int j = 0; j < n; j++)
+      if (ch[j].add == full[i].add) slot = j;
+    round->candidate[slot] = best[i];
+    ab_fit_destroy(fits[slot]);
+    fits[slot] = refits[i];
+  }
+}
+
 /* The generic round: every correction family on the current model. */
 static int forward_generic(dx_state *st, int *status) {
   dx_round *round = new_round(st, DX_GENERIC);
@@ -272,13 +310,14 @@ static int forward_generic(dx_state *st, int *status) {
     c->effect = corr_families[f].name;
     c->signature = corr_families[f].interpretation;
     c->kind = DX_GENERIC, c->index = f;
-    ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1};
+    ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1};
   }
   round->n_candidates = n;
-  progress(st, "round %d: no named effect reaches the noise floor; fitting %d correction families",
+  progress(st, "round %d: no named effect reaches the noise floor; screening %d correction families",
            st->r->n_rounds, n);
   ab_fit *fits[DX_MAX_CANDIDATES] = {0};
   fit_all(st, n, ch, round->candidate, fits);
+  refit_best_screened(st, round, ch, fits);
   int best = choose(st, round);
   if (best >= 0) {
     round->chosen = best;
