@@ -51,10 +51,19 @@ target_link_libraries(autobal_core PUBLIC
   SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   NLopt::nlopt Ceres::ceres PkgConfig::YAML PkgConfig::GSL OpenMP::OpenMP_C ${CSV_LIB} m)
 
+# Video (issue 11): render test videos with cairo, decode and track with
+# FFmpeg's libraries. A layer of its own above the core, used by the CLI.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+file(GLOB AUTOBAL_VIDEO_SOURCES CONFIGURE_DEPENDS src/video/*.c)
+add_library(autobal_video STATIC ${AUTOBAL_VIDEO_SOURCES})
+target_include_directories(autobal_video PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(autobal_video PUBLIC autobal_core PkgConfig::LIBAV PkgConfig::CAIRO PkgConfig::GSL m)
+
 file(GLOB AUTOBAL_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.c)
 add_executable(autobal ${AUTOBAL_CLI_SOURCES})
 target_include_directories(autobal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(autobal PRIVATE autobal_core)
+target_link_libraries(autobal PRIVATE autobal_core autobal_video)
 
 install(TARGETS autobal)
 

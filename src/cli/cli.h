@@ -51,5 +51,7 @@ int cmd_fit(int argc, char **argv);
 int cmd_diagnose(int argc, char **argv);
 int cmd_optimise(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_track(int argc, char **argv);
 
 #endif

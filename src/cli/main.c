@@ -14,6 +14,8 @@ static const cli_command commands[] = {
     {"diagnose", cmd_diagnose, "find the physics a fitted model leaves out, add it, refit"},
     {"optimise", cmd_optimise, "search fluid density and viscosity: Pareto fronts per acceleration"},
     {"sweep", cmd_sweep, "evaluate every fluid of a catalogue on a design"},
+    {"render", cmd_render, "film a simulated run-up from above: a test video and its true angles"},
+    {"track", cmd_track, "follow the rotor marker and the balls in a video: a recording"},
     {"keys", cmd_keys, "list every design-file key with its unit and meaning"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

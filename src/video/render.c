@@ -1,0 +1,237 @@
+/* render.c -- simulate, draw, blur, add noise, encode.
+ *
+ * Times: frame i is shown at t_i = i / fps; with an exposure e it integrates
+ * light over [t_i - e/2, t_i + e/2], sampled at K instants. The simulation
+ * starts at rest at t = 0, so instants before 0 take the state at 0. All
+ * instants (and the t_i themselves, for the truth) go into one increasing
+ * output grid for a single simulation.
+ */
+#include "render.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/ctx.h"
+
+/* Blur steps of at most this many pixels along the fastest-moving circle
+ * look continuous; at most this many instants per frame. */
+#define BLUR_STEP_PX 0.5
+#define MAX_SUBFRAMES 64
+
+typedef struct grid {
+  size_t n_frames;
+  int k;              /* instants per frame */
+  size_t n;           /* output times */
+  double *t;          /* output times, increasing, t[0] = 0 */
+  size_t *sub;        /* n_frames * k: grid index of instant j of frame i */
+  size_t *mid;        /* n_frames: grid index of t_i */
+} grid;
+
+static void grid_free(grid *g) {
+  free(g->t);
+  free(g->sub);
+  free(g->mid);
+}
+
+/* Append time s to the grid (clamped at 0, merged with an equal last time). */
+static size_t grid_add(grid *g, double s) {
+  if (s <= 0) return 0;
+  if (s > g->t[g->n - 1] + 1e-12) g->t[g->n++] = s;
+  return g->n - 1;
+}
+
+static int grid_build(ab_ctx *ctx, grid *g, double end_s, double fps, double exposure_s, int k) {
+  g->n_frames = (size_t)floor(end_s * fps + 1e-9) + 1;
+  g->k = k;
+  g->t = malloc(g->n_frames * (size_t)(k + 1) * sizeof *g->t);
+  g->sub = malloc(g->n_frames * (size_t)k * sizeof *g->sub);
+  g->mid = malloc(g->n_frames * sizeof *g->mid);
+  if (!g->t || !g->sub || !g->mid) return ab_fail(ctx, AB_ERR_NOMEM, "render: %zu frames", g->n_frames);
+  g->t[0] = 0;
+  g->n = 1;
+  for (size_t i = 0; i < g->n_frames; i++) {
+    double ti = (double)i / fps;
+    int mid_done = 0;
+    for (int j = 0; j < k; j++) {
+      double s = k == 1 ? ti : ti + exposure_s * ((j + 0.5) / k - 0.5);
+      if (!mid_done && s >= ti) {
+        g->mid[i] = grid_add(g, ti);
+        mid_done = 1;
+      }
+      g->sub[i * (size_t)k + (size_t)j] = grid_add(g, s);
+    }
+    if (!mid_done) g->mid[i] = grid_add(g, ti);
+  }
+  return AB_OK;
+}
+
+/* Instants per frame: enough that the fastest point (a ball at 1.3 x the
+ * nominal speed on the race) moves at most BLUR_STEP_PX between them. */
+static int subframes(const ab_design *d, const vid_scene *s, double exposure_s) {
+  if (!(exposure_s > 0)) return 1;
+  double w = NAN;
+  ab_design_get_number(NULL, d, "drive.nominal_rad_s", &w);
+  double px = 1.3 * fabs(w) * exposure_s * s->race_r_px;
+  int k = (int)ceil(px / BLUR_STEP_PX);
+  return k < 2 ? 2 : k > MAX_SUBFRAMES ? MAX_SUBFRAMES : k;
+}
+
+static int run_sim(ab_ctx *ctx, const ab_design *d, const grid *g, ab_sim **sim) {
+  int status = ab_sim_create(ctx, d, sim);
+  if (!status) status = ab_sim_set_output_times(*sim, g->n, g->t);
+  if (!status) status = ab_sim_run(*sim);
+  return status;
+}
+
+static void pose_at(const ab_sim *sim, int n_balls, size_t i, vid_pose *p) {
+  const double *phi = ab_sim_column(sim, AB_COL_ROTOR_ANGLE);
+  p->x_m = ab_sim_column(sim, AB_COL_X)[i];
+  p->y_m = ab_sim_column(sim, AB_COL_Y)[i];
+  p->rotor_rad = phi[i];
+  for (int k = 0; k < n_balls; k++) p->ball_rad[k] = phi[i] + ab_sim_ball_psi(sim, k)[i];
+}
+
+typedef struct canvas {
+  int stride;            /* bytes per row */
+  size_t bytes;
+  uint8_t *img;          /* one instant */
+  uint8_t *base;         /* the layer that stays put within an exposure */
+  uint16_t *sum;         /* sum over the instants, per byte (64 x 255 fits) */
+  gsl_rng *rng;
+} canvas;
+
+/* Average the K instants of frame i into c->img and add noise. */
+static int draw_frame(ab_ctx *ctx, const vid_scene *sc, const vid_render_opts *o, const ab_sim *sim,
+                      const grid *g, size_t i, canvas *c) {
+  vid_pose p;
+  if (g->k == 1) {
+    pose_at(sim, sc->n_balls, g->sub[i], &p);
+    int status = vid_draw_pose(ctx, sc, &p, c->img, c->stride);
+    if (status) return status;
+  } else {
+    memset(c->sum, 0, c->bytes * sizeof *c->sum);
+    pose_at(sim, sc->n_balls, g->mid[i], &p);
+    int status = vid_draw_base(ctx, sc, &p, c->base, c->stride);
+    for (int j = 0; j < g->k && !status; j++) {
+      pose_at(sim, sc->n_balls, g->sub[i * (size_t)g->k + (size_t)j], &p);
+      memcpy(c->img, c->base, c->bytes);
+      status = vid_draw_moving(ctx, sc, &p, c->img, c->stride);
+      for (size_t b = 0; b < c->bytes; b++) c->sum[b] = (uint16_t)(c->sum[b] + c->img[b]);
+    }
+    if (status) return status;
+    unsigned half = (unsigned)g->k / 2;
+    for (size_t b = 0; b < c->bytes; b++) c->img[b] = (uint8_t)((c->sum[b] + half) / (unsigned)g->k);
+  }
+  if (o->noise_grey > 0) {
+    /* One draw per pixel on all three channels: noise in brightness. */
+    for (int y = 0; y < sc->height; y++) {
+      uint8_t *row = c->img + (size_t)y * (size_t)c->stride;
+      for (int x = 0; x < sc->width; x++) {
+        double e = gsl_ran_gaussian_ziggurat(c->rng, o->noise_grey);
+        for (int ch = 0; ch < 3; ch++) {
+          double v = row[4 * x + ch] + e;
+          row[4 * x + ch] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : lrint(v));
+        }
+      }
+    }
+  }
+  return AB_OK;
+}
+
+static int open_video(ab_ctx *ctx, const ab_design *d, const vid_render_opts *o, const char *path,
+                      vid_writer **w) {
+  char fps[32], exposure[32], noise[32], seed[32];
+  snprintf(fps, sizeof fps, "%g", o->fps);
+  snprintf(exposure, sizeof exposure, "%g", o->exposure_s);
+  snprintf(noise, sizeof noise, "%g", o->noise_grey);
+  snprintf(seed, sizeof seed, "%lu", o->seed);
+  const char *keys[] = {"title", "made_by", "design", "synthetic", "fps", "exposure_s",
+                        "noise_grey", "seed"};
+  const char *values[] = {"autobal render", o->command ? o->command : "autobal render",
+                          ab_design_path(d), "true", fps, exposure, noise, seed};
+  vid_writer_opts wo = {.width = o->width, .height = o->height, .fps = o->fps, .codec = o->codec,
+                        .crf = o->crf, .n_meta = sizeof keys / sizeof keys[0],
+                        .meta_keys = keys, .meta_values = values};
+  return vid_writer_open(ctx, path, &wo, w);
+}
+
+static int keep_truth(ab_ctx *ctx, const ab_sim *sim, const grid *g, double fps, vid_truth *tr) {
+  tr->n = g->n_frames;
+  tr->t = malloc(tr->n * sizeof *tr->t);
+  tr->rotor = malloc(tr->n * sizeof *tr->rotor);
+  int oom = !tr->t || !tr->rotor;
+  for (int k = 0; k < tr->n_balls; k++) oom |= !(tr->ball[k] = malloc(tr->n * sizeof *tr->ball[k]));
+  if (oom) return ab_fail(ctx, AB_ERR_NOMEM, "render: truth");
+  for (size_t i = 0; i < tr->n; i++) {
+    vid_pose p;
+    pose_at(sim, tr->n_balls, g->mid[i], &p);
+    tr->t[i] = (double)i / fps;
+    tr->rotor[i] = p.rotor_rad;
+    for (int k = 0; k < tr->n_balls; k++) tr->ball[k][i] = p.ball_rad[k];
+  }
+  return ab_sim_metrics(sim, &tr->metrics);
+}
+
+static int encode_all(ab_ctx *ctx, const vid_render_opts *o, const vid_scene *sc, const ab_sim *sim,
+                      const grid *g, vid_writer *w) {
+  canvas c = {.stride = 4 * sc->width};
+  c.bytes = (size_t)c.stride * (size_t)sc->height;
+  c.img = malloc(c.bytes);
+  c.sum = g->k > 1 ? malloc(c.bytes * sizeof *c.sum) : NULL;
+  c.base = g->k > 1 ? malloc(c.bytes) : NULL;
+  c.rng = gsl_rng_alloc(gsl_rng_mt19937);
+  int status = (!c.img || (g->k > 1 && (!c.sum || !c.base)) || !c.rng)
+                   ? ab_fail(ctx, AB_ERR_NOMEM, "render: image")
+                   : AB_OK;
+  if (c.rng) gsl_rng_set(c.rng, o->seed);
+  for (size_t i = 0; i < g->n_frames && !status; i++) {
+    status = draw_frame(ctx, sc, o, sim, g, i, &c);
+    if (!status) status = vid_writer_put(w, c.img, c.stride, (double)i / o->fps);
+    if (o->progress) o->progress(o->progress_user, (long)i + 1, (long)g->n_frames);
+  }
+  free(c.img);
+  free(c.base);
+  free(c.sum);
+  gsl_rng_free(c.rng);
+  return status;
+}
+
+int vid_render(ab_ctx *ctx, const ab_design *d, const vid_render_opts *o, const char *video_path,
+               vid_truth *truth) {
+  memset(truth, 0, sizeof *truth);
+  if (!(o->fps > 0) || !(o->exposure_s >= 0 && o->exposure_s < 1.0 / o->fps) || !(o->noise_grey >= 0))
+    return ab_fail(ctx, AB_ERR_ARG, "render: need fps > 0, 0 <= exposure < 1/fps, noise >= 0");
+  int status = vid_scene_from_design(ctx, d, o->width, o->height, &truth->scene);
+  if (status) return status;
+  truth->scene.occluder_rad = o->occluder_rad;
+  truth->n_balls = truth->scene.n_balls;
+  double end_s = NAN;
+  ab_design_get_number(ctx, d, "drive.end_s", &end_s);
+  grid g = {0};
+  ab_sim *sim = NULL;
+  vid_writer *w = NULL;
+  truth->subframes = subframes(d, &truth->scene, o->exposure_s);
+  status = grid_build(ctx, &g, end_s, o->fps, o->exposure_s, truth->subframes);
+  if (!status) status = run_sim(ctx, d, &g, &sim);
+  if (!status) status = open_video(ctx, d, o, video_path, &w);
+  if (!status) status = encode_all(ctx, o, &truth->scene, sim, &g, w);
+  if (!status) status = vid_writer_finish(w);
+  if (!status) status = keep_truth(ctx, sim, &g, o->fps, truth);
+  vid_writer_destroy(w);
+  ab_sim_destroy(sim);
+  grid_free(&g);
+  if (status) vid_truth_free(truth);
+  return status;
+}
+
+void vid_truth_free(vid_truth *t) {
+  if (!t) return;
+  free(t->t);
+  free(t->rotor);
+  for (int k = 0; k < AB_MAX_BALLS; k++) free(t->ball[k]);
+  memset(t, 0, sizeof *t);
+}
