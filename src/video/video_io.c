@@ -292,7 +292,7 @@ int vid_reader_open(ab_ctx *ctx, const char *path, int threads, vid_reader **out
   else if (st.st_size == 0) status = ab_fail(ctx, AB_ERR_PARSE, "%s: empty file, not a video", path);
   int rc;
   if (!status && (rc = avformat_open_input(&r->fmt, path, NULL, NULL)) < 0)
-    status = fail_av(ctx, AB_ERR_PARSE, path, "not a video", rc);
+    status = fail_av(ctx, AB_ERR_PARSE, path, "not a video, or damaged beyond reading", rc);
   if (!status && (rc = avformat_find_stream_info(r->fmt, NULL)) < 0)
     status = fail_av(ctx, AB_ERR_PARSE, path, "cannot read the stream", rc);
   if (!status) status = open_decoder(r, threads);
@@ -384,7 +384,8 @@ static int frame_out(vid_reader *r, vid_frame *f) {
 /* After the last packet: a stream ending well before the stated duration
  * lost its tail (a copy cut short), and no frame at all is no video. */
 static int check_end(vid_reader *r) {
-  if (r->index == 0) return ab_fail(r->ctx, AB_ERR_PARSE, "%s: no decodable video frame", r->path);
+  if (r->index == 0)
+    return ab_fail(r->ctx, AB_ERR_PARSE, "%s: no decodable video frame (truncated or damaged)", r->path);
   double dur = vid_reader_duration(r), fps = vid_reader_fps(r);
   double frame_s = fps > 0 ? 1.0 / fps : 0.1;
   if (dur > 0 && r->last_t + 2.5 * frame_s < dur)
