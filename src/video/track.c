@@ -73,12 +73,12 @@ static double seg_distance(const vid_segment *s, double pos, size_t m, double *o
 
 static int claim(const vid_ring *g, const vid_segment *seg, int ns, double pred, double tol_rad,
                  double *offset) {
-  double pos = vid_ring_angle(g, 0) + fmod(pred, TWO_PI) * (double)g->m / TWO_PI;
-  double tol = tol_rad * (double)g->m / TWO_PI, best_d = INFINITY;
+  double m = (double)g->m, pos = vid_ring_angle(g, pred * m / TWO_PI) * m / TWO_PI;
+  double tol = tol_rad * m / TWO_PI, best_d = INFINITY;
   int best = -1;
   for (int i = 0; i < ns; i++) {
     double off, d = seg_distance(&seg[i], pos, g->m, &off);
-    double dc = fabs(fmod(pos - seg[i].centroid + 1.5 * g->m, (double)g->m) - 0.5 * g->m);
+    double dc = fabs(remainder(pos - seg[i].centroid, m)); /* to its centre, either way round */
     if (d <= tol && dc < best_d) best_d = dc, best = i, *offset = off;
   }
   return best;

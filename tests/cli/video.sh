@@ -48,6 +48,12 @@ done
 n_png=$(ls "$TMP/dbg"/*.png 2>/dev/null | wc -l)
 [[ $n_png -ge 4 ]] || fail "expected >= 4 debug PNGs, got $n_png"
 head -c 8 "$(ls "$TMP"/dbg/*.png | head -1)" | od -An -c | grep -q 'P   N   G' || fail "debug frame is not a PNG"
+# A region of interest and a given centre: the same angles, whole-frame coordinates.
+"$AUTOBAL" track "$V" --out "$TMP/roi.csv" --roi 10,10,300,300 --center 160,160 --json > "$TMP/roi.json" \
+  || fail "track with --roi failed"
+grep -A1 '"center_px"' "$TMP/roi.json" | grep -q ' 16[01]\.' || fail "--roi: centre not in whole-frame pixels"
+e=$(rms_error "$TMP/ref.truth.csv" "$TMP/roi.csv" 3) && awk -v e="$e" 'BEGIN { exit !(e < 0.005) }' \
+  || fail "--roi: ball RMS $e"
 # The recording is one that fit reads.
 "$AUTOBAL" fit "$D" "$TMP/ref.csv" "${FAST[@]}" --params fluid.beta_fl --starts 1 --threads 1 > /dev/null \
   || fail "fit cannot read the tracked recording"
