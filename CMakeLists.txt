@@ -54,7 +54,7 @@ target_link_libraries(autobal_core PUBLIC
 # Video (issue 11): render test videos with cairo, decode and track with
 # FFmpeg's libraries. A layer of its own above the core, used by the CLI.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo fontconfig)
 file(GLOB AUTOBAL_VIDEO_SOURCES CONFIGURE_DEPENDS src/video/*.c)
 add_library(autobal_video STATIC ${AUTOBAL_VIDEO_SOURCES})
 target_include_directories(autobal_video PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -25,3 +25,5 @@ endforeach()
 # sanitizers, which the ASan run skips with -LE slow.
 set_tests_properties(test_fit_covariance test_fit test_diagnose_friction
   test_diagnose_geometry test_diagnose_combined PROPERTIES LABELS slow)
+# The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
+set_tests_properties(cli_video_fit PROPERTIES LABELS slow)

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "io/json.h"
 #include "video/angles_out.h"
+#include "video/debug_png.h"
 #include "video/track.h"
 
 static const char *help =
@@ -212,5 +213,6 @@ int cmd_track(int argc, char **argv) {
   vid_track_result_free(&r);
   free(line);
   ab_ctx_destroy(ctx);
+  if (a.o.debug_dir) vid_debug_release_fonts();
   return rc;
 }

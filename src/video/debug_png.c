@@ -6,6 +6,7 @@
 #include "debug_png.h"
 
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -113,4 +114,9 @@ int vid_debug_png(ab_ctx *ctx, const char *dir, const vid_image *im, const vid_d
   }
   ab_buf_free(&b);
   return status;
+}
+
+void vid_debug_release_fonts(void) {
+  cairo_debug_reset_static_data();
+  FcFini();
 }

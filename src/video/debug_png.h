@@ -20,4 +20,9 @@ typedef struct vid_debug_info {
 /* Write DIR/frame-NNNNNN.png atomically. */
 int vid_debug_png(ab_ctx *ctx, const char *dir, const vid_image *im, const vid_debug_info *d);
 
+/* Release cairo's and fontconfig's process-wide caches (the captions' fonts),
+ * so a leak checker sees none. Process-wide: only a program calls it, once,
+ * when no other thread draws. */
+void vid_debug_release_fonts(void);
+
 #endif

@@ -95,37 +95,128 @@ static void pose_at(const ab_sim *sim, int n_balls, size_t i, vid_pose *p) {
   for (int k = 0; k < n_balls; k++) p->ball_rad[k] = phi[i] + ab_sim_ball_psi(sim, k)[i];
 }
 
+/* Where the moving layer can differ from the base in one frame: for each
+ * object the box it sweeps over the exposure, and the occluder's (it is
+ * drawn over the balls). Only these pixels are redrawn and averaged, so a
+ * blurred frame costs little more than a sharp one. */
+#define MAX_BOXES (2 + AB_MAX_BALLS)
+#define BOX_MARGIN_PX 2
+
+typedef struct box {
+  double x0, y0, x1, y1; /* pixels */
+} box;
+
+typedef struct span {
+  int y, x0, x1; /* pixels [x0, x1) of row y */
+} span;
+
 typedef struct canvas {
   int stride;            /* bytes per row */
   size_t bytes;
   uint8_t *img;          /* one instant */
   uint8_t *base;         /* the layer that stays put within an exposure */
   uint16_t *sum;         /* sum over the instants, per byte (64 x 255 fits) */
+  span *spans;           /* height x MAX_BOXES */
   gsl_rng *rng;
 } canvas;
 
-/* Average the K instants of frame i into c->img and add noise. */
+static void box_add(box *b, double x, double y, double r) {
+  b->x0 = fmin(b->x0, x - r), b->x1 = fmax(b->x1, x + r);
+  b->y0 = fmin(b->y0, y - r), b->y1 = fmax(b->y1, y + r);
+}
+
+static int moving_boxes(const vid_scene *sc, const ab_sim *sim, const grid *g, size_t i, box *b) {
+  int n = 1 + sc->n_balls;
+  for (int k = 0; k < n; k++) b[k] = (box){INFINITY, INFINITY, -INFINITY, -INFINITY};
+  for (int j = 0; j < g->k; j++) {
+    vid_pose p;
+    pose_at(sim, sc->n_balls, g->sub[i * (size_t)g->k + (size_t)j], &p);
+    double x = sc->cx + p.x_m * sc->px_per_m, y = sc->cy - p.y_m * sc->px_per_m;
+    box_add(&b[0], x + sc->marker_r_px * cos(p.rotor_rad), y - sc->marker_r_px * sin(p.rotor_rad),
+            0.5 * sc->marker_d_px + BOX_MARGIN_PX);
+    for (int k = 0; k < sc->n_balls; k++)
+      box_add(&b[1 + k], x + sc->race_r_px * cos(p.ball_rad[k]), y - sc->race_r_px * sin(p.ball_rad[k]),
+              0.5 * sc->ball_d_px + BOX_MARGIN_PX);
+  }
+  if (isfinite(sc->occluder_rad)) { /* the whole bar, from inside the race to the image edge */
+    box *o = &b[n++];
+    *o = (box){INFINITY, INFINITY, -INFINITY, -INFINITY};
+    double c = cos(sc->occluder_rad), s = -sin(sc->occluder_rad);
+    double r0 = sc->race_r_px - sc->race_half_px - 0.3 * sc->ball_d_px, r1 = sc->width + sc->height;
+    box_add(o, sc->cx + r0 * c, sc->cy + r0 * s, 0.5 * sc->occluder_w_px + BOX_MARGIN_PX);
+    box_add(o, sc->cx + r1 * c, sc->cy + r1 * s, 0.5 * sc->occluder_w_px + BOX_MARGIN_PX);
+  }
+  return n;
+}
+
+/* The boxes as merged runs of pixels, row by row, clipped to the image. */
+static size_t make_spans(const box *b, int nb, int width, int height, span *out) {
+  size_t n = 0;
+  for (int y = 0; y < height; y++) {
+    int lo[MAX_BOXES], hi[MAX_BOXES], m = 0;
+    for (int k = 0; k < nb; k++) {
+      if (!(y >= floor(b[k].y0) && y < ceil(b[k].y1))) continue;
+      int x0 = (int)fmax(0, floor(b[k].x0)), x1 = (int)fmin(width, ceil(b[k].x1));
+      if (x1 <= x0) continue;
+      int j = m++;
+      for (; j > 0 && lo[j - 1] > x0; j--) lo[j] = lo[j - 1], hi[j] = hi[j - 1];
+      lo[j] = x0, hi[j] = x1;
+    }
+    for (int j = 0; j < m; j++) {
+      if (n > 0 && out[n - 1].y == y && lo[j] <= out[n - 1].x1) {
+        if (hi[j] > out[n - 1].x1) out[n - 1].x1 = hi[j];
+      } else {
+        out[n++] = (span){y, lo[j], hi[j]};
+      }
+    }
+  }
+  return n;
+}
+
+/* The K instants of frame i averaged over the base, into c->img. */
+static int blur_frame(ab_ctx *ctx, const vid_scene *sc, const ab_sim *sim, const grid *g, size_t i,
+                      canvas *c) {
+  box b[MAX_BOXES];
+  size_t ns = make_spans(b, moving_boxes(sc, sim, g, i, b), sc->width, sc->height, c->spans);
+  vid_pose p;
+  pose_at(sim, sc->n_balls, g->mid[i], &p);
+  int status = vid_draw_base(ctx, sc, &p, c->base, c->stride);
+  memcpy(c->img, c->base, c->bytes);
+  for (size_t s = 0; s < ns; s++) {
+    size_t off = (size_t)c->spans[s].y * (size_t)c->stride + 4 * (size_t)c->spans[s].x0;
+    memset(c->sum + off, 0, 4 * (size_t)(c->spans[s].x1 - c->spans[s].x0) * sizeof *c->sum);
+  }
+  for (int j = 0; j < g->k && !status; j++) {
+    pose_at(sim, sc->n_balls, g->sub[i * (size_t)g->k + (size_t)j], &p);
+    status = vid_draw_moving(ctx, sc, &p, c->img, c->stride);
+    for (size_t s = 0; s < ns; s++) {
+      size_t off = (size_t)c->spans[s].y * (size_t)c->stride + 4 * (size_t)c->spans[s].x0;
+      size_t len = 4 * (size_t)(c->spans[s].x1 - c->spans[s].x0);
+      for (size_t q = off; q < off + len; q++) c->sum[q] = (uint16_t)(c->sum[q] + c->img[q]);
+      memcpy(c->img + off, c->base + off, len); /* ready for the next instant */
+    }
+  }
+  unsigned half = (unsigned)g->k / 2;
+  for (size_t s = 0; s < ns; s++) {
+    size_t off = (size_t)c->spans[s].y * (size_t)c->stride + 4 * (size_t)c->spans[s].x0;
+    size_t len = 4 * (size_t)(c->spans[s].x1 - c->spans[s].x0);
+    for (size_t q = off; q < off + len; q++) c->img[q] = (uint8_t)((c->sum[q] + half) / (unsigned)g->k);
+  }
+  return status;
+}
+
+/* Frame i into c->img, with noise. */
 static int draw_frame(ab_ctx *ctx, const vid_scene *sc, const vid_render_opts *o, const ab_sim *sim,
                       const grid *g, size_t i, canvas *c) {
   vid_pose p;
+  int status;
   if (g->k == 1) {
     pose_at(sim, sc->n_balls, g->sub[i], &p);
-    int status = vid_draw_pose(ctx, sc, &p, c->img, c->stride);
-    if (status) return status;
+    status = vid_draw_pose(ctx, sc, &p, c->img, c->stride);
   } else {
-    memset(c->sum, 0, c->bytes * sizeof *c->sum);
-    pose_at(sim, sc->n_balls, g->mid[i], &p);
-    int status = vid_draw_base(ctx, sc, &p, c->base, c->stride);
-    for (int j = 0; j < g->k && !status; j++) {
-      pose_at(sim, sc->n_balls, g->sub[i * (size_t)g->k + (size_t)j], &p);
-      memcpy(c->img, c->base, c->bytes);
-      status = vid_draw_moving(ctx, sc, &p, c->img, c->stride);
-      for (size_t b = 0; b < c->bytes; b++) c->sum[b] = (uint16_t)(c->sum[b] + c->img[b]);
-    }
-    if (status) return status;
-    unsigned half = (unsigned)g->k / 2;
-    for (size_t b = 0; b < c->bytes; b++) c->img[b] = (uint8_t)((c->sum[b] + half) / (unsigned)g->k);
+    status = blur_frame(ctx, sc, sim, g, i, c);
   }
+  if (status) return status;
   if (o->noise_grey > 0) {
     /* One draw per pixel on all three channels: noise in brightness. */
     for (int y = 0; y < sc->height; y++) {
@@ -183,8 +274,9 @@ static int encode_all(ab_ctx *ctx, const vid_render_opts *o, const vid_scene *sc
   c.img = malloc(c.bytes);
   c.sum = g->k > 1 ? malloc(c.bytes * sizeof *c.sum) : NULL;
   c.base = g->k > 1 ? malloc(c.bytes) : NULL;
+  c.spans = g->k > 1 ? malloc((size_t)sc->height * MAX_BOXES * sizeof *c.spans) : NULL;
   c.rng = gsl_rng_alloc(gsl_rng_mt19937);
-  int status = (!c.img || (g->k > 1 && (!c.sum || !c.base)) || !c.rng)
+  int status = (!c.img || (g->k > 1 && (!c.sum || !c.base || !c.spans)) || !c.rng)
                    ? ab_fail(ctx, AB_ERR_NOMEM, "render: image")
                    : AB_OK;
   if (c.rng) gsl_rng_set(c.rng, o->seed);
@@ -196,6 +288,7 @@ static int encode_all(ab_ctx *ctx, const vid_render_opts *o, const vid_scene *sc
   free(c.img);
   free(c.base);
   free(c.sum);
+  free(c.spans);
   gsl_rng_free(c.rng);
   return status;
 }
