@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PACKAGES="build-essential cmake pkg-config libsundials-dev libnlopt-dev libceres-dev libyaml-dev
 libcmocka-dev libgsl-dev libcsv-dev libopenmpi-dev openmpi-bin chromium
-libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libcairo2-dev"
+libavformat-dev libavcodec-dev libswscale-dev libavutil-dev libcairo2-dev libfontconfig-dev"
 missing=()
 for p in $PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then

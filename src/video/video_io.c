@@ -130,8 +130,12 @@ static int open_output(vid_writer *w, const vid_writer_opts *o) {
   for (size_t i = 0; i < o->n_meta; i++) av_dict_set(&w->fmt->metadata, o->meta_keys[i], o->meta_values[i], 0);
   if ((rc = avio_open(&w->fmt->pb, w->tmp, AVIO_FLAG_WRITE)) < 0)
     return fail_av(w->ctx, AB_ERR_IO, w->path, "cannot open for writing", rc);
-  if ((rc = avformat_write_header(w->fmt, NULL)) < 0)
-    return fail_av(w->ctx, AB_ERR_UNSUPPORTED, w->path, "the container refuses this stream", rc);
+  if ((rc = avformat_write_header(w->fmt, NULL)) < 0) {
+    char what[160];
+    snprintf(what, sizeof what, "the %s container cannot hold %s video (FFV1 goes in .mkv or .nut)",
+             of->name, w->enc->codec->name);
+    return fail_av(w->ctx, AB_ERR_UNSUPPORTED, w->path, what, rc);
+  }
   return AB_OK;
 }
 

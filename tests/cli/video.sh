@@ -95,6 +95,7 @@ expect_error missing "no-such.mkv" -- "$AUTOBAL" track "$TMP/no-such.mkv" --out 
 expect_error bad-codec "--codec" -- "$AUTOBAL" render "$D" --out "$TMP/x.mkv" --codec vp9
 expect_error odd-size "--size" -- "$AUTOBAL" render "$D" --out "$TMP/x.mkv" --size 161x160
 expect_error long-exposure "--exposure" -- "$AUTOBAL" render "$D" --out "$TMP/x.mkv" --exposure 0.05
+expect_error ffv1-in-mp4 "x.mp4" "mp4 container cannot hold ffv1" -- "$AUTOBAL" render "$D" --out "$TMP/x.mp4" --size 160x160
 expect_error bad-set "drive.end_ss" -- "$AUTOBAL" render "$D" --out "$TMP/x.mkv" --set drive.end_ss=3
 # A failed render leaves an existing video as it was.
 cp "$V" "$TMP/keep.mkv"
