@@ -1,7 +1,8 @@
 /* bench_track.c -- tracking speed as a multiple of real time.
- * usage: bench_track [DESIGN] [seconds] [size] [noise]
+ * usage: bench_track [DESIGN] [seconds] [size] [noise] [crf]
  * Renders SECONDS (default 25) of the design's run-up at SIZE x SIZE
- * (default 640) and 25 fps, with blur and noise, as FFV1 and as H.264, then
+ * (default 640) and 25 fps, with 4 ms blur and NOISE (default 3 grey levels), as
+ * FFV1 and as H.264 (quality CRF, default 18), then
  * tracks each with one decoder thread on one core and prints the wall and
  * CPU time, the share spent decoding, and video seconds per wall second. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, clock_gettime */
@@ -60,6 +61,7 @@ int main(int argc, char **argv) {
   double seconds = argc > 2 ? atof(argv[2]) : 25;
   int size = argc > 3 ? atoi(argv[3]) : 640;
   double noise = argc > 4 ? atof(argv[4]) : 3;
+  int crf = argc > 5 ? atoi(argv[5]) : 18;
   vid_quiet_ffmpeg();
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = NULL;
@@ -68,7 +70,7 @@ int main(int argc, char **argv) {
   int status = ab_design_load(ctx, design, &d);
   if (!status) status = ab_design_set_number(ctx, d, "drive.end_s", seconds);
   vid_render_opts ro = {.width = size, .height = size, .fps = 25, .exposure_s = 0.004,
-                        .noise_grey = noise, .seed = 1, .crf = 18, .occluder_rad = NAN};
+                        .noise_grey = noise, .seed = 1, .crf = crf, .occluder_rad = NAN};
   const char *label[2] = {"ffv1", "h264"};
   for (int c = 0; c < 2 && !status; c++) {
     snprintf(path[c], sizeof path[c], "%s/run.%s", dir, c ? "mp4" : "mkv");
