@@ -10,6 +10,7 @@
 #include "profile.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define SMOOTH(p, m, j) ((at(p, m, (j) - 1) + at(p, m, j) + at(p, m, (j) + 1)) / 3.0)
@@ -190,65 +191,102 @@ void vid_template_take(const double *p, size_t m, const vid_levels *lv, double c
   }
 }
 
-/* Template blurred by a box of 2q + 1 samples, centred: out[u + half + q]. */
+/* Template blurred by a box of 2q + 1 samples, centred: out[u + half + q]
+ * (running sums: linear in the template's length whatever q). */
 static int blur_template(const vid_template *tp, int q, double *out) {
-  int n = 2 * (tp->half + q) + 1;
+  int n = 2 * (tp->half + q) + 1, len = 2 * tp->half + 1;
+  double run = 0;
   for (int i = 0; i < n; i++) {
-    double sum = 0;
-    for (int v = -q; v <= q; v++) {
-      int u = i - q - v; /* index into tp->t */
-      if (u >= 0 && u <= 2 * tp->half) sum += tp->t[u];
-    }
-    out[i] = sum / (2 * q + 1);
+    /* window over tp->t[i - 2q .. i] */
+    if (i < len) run += tp->t[i];
+    if (i - 2 * q - 1 >= 0 && i - 2 * q - 1 < len) run -= tp->t[i - 2 * q - 1];
+    out[i] = run / (2 * q + 1);
   }
   return n;
 }
 
-static double model_at(const double *tb, int n, double x) {
-  double u = x + 0.5 * (n - 1);
-  if (u <= 0 || u >= n - 1) return 0;
-  int j = (int)u;
-  double f = u - j;
-  return (1 - f) * tb[j] + f * tb[j + 1];
-}
-
-/* Sum of squared residuals of k copies spaced s about centre c. */
-static double group_sse(const double *p, size_t m, const vid_levels *lv, long a, long b, const double *tb,
-                        int n, int k, double c, double s) {
+/* Sum of squared residuals of k copies of the blurred template tb (n
+ * samples, centred) spaced sp about centre c, against win[0 .. len - 1] (the
+ * profile minus its background from sample a on). Each copy's offset has the
+ * same fraction at every sample, so it is one interpolation weight. */
+static double group_sse(const double *win, long len, long a, const double *tb, int n, int k, double c,
+                        double sp, double *model) {
+  for (long t = 0; t < len; t++) model[t] = 0;
+  for (int i = 0; i < k; i++) {
+    double u0 = (double)a - (c + (i - 0.5 * (k - 1)) * sp) + 0.5 * (n - 1);
+    long j0 = (long)floor(u0);
+    double f = u0 - (double)j0;
+    long t_lo = j0 < 0 ? -j0 : 0, t_hi = (n - 2) - j0; /* need 0 <= j0 + t, j0 + t + 1 <= n - 1 */
+    if (t_hi > len - 1) t_hi = len - 1;
+    for (long t = t_lo; t <= t_hi; t++) model[t] += (1 - f) * tb[j0 + t] + f * tb[j0 + t + 1];
+  }
   double sse = 0;
-  for (long j = a; j <= b; j++) {
-    double model = 0;
-    for (int i = 0; i < k; i++) model += model_at(tb, n, (double)j - (c + (i - 0.5 * (k - 1)) * s));
-    double r = at(p, m, j) - lv->bg - model;
+  for (long t = 0; t < len; t++) {
+    double r = win[t] - model[t];
     sse += r * r;
   }
   return sse;
 }
 
-int vid_profile_fit_group(const double *p, size_t m, const vid_levels *lv, const vid_segment *s,
-                          int k, const vid_template *tp, double *centres) {
-  double w = s->trail - s->lead, c = s->centroid;
-  int qmax = (int)ceil(0.5 * w);
-  if (qmax > 128) qmax = 128;
-  long a = s->i0 - tp->half - qmax / 2, b = s->i1 + tp->half + qmax / 2;
-  double best = INFINITY, best_s = NAN, tb[2 * (VID_MAX_TEMPLATE + 128) + 1];
+#define MAX_WINDOW 4096
+
+typedef struct group_fit {
+  long a, len;                 /* samples compared: a .. a + len - 1 */
+  double win[MAX_WINDOW];      /* the profile there, minus the background */
+  double model[MAX_WINDOW];
+  int k;
+  double c;       /* the run's centroid: the group's centre */
+  const vid_template *tp;
+  double tb[2 * (VID_MAX_TEMPLATE + 128) + 1];
+  int n, q;       /* blurred template and its blur */
+} group_fit;
+
+static double fit_sse(group_fit *g, int q, double sp) {
+  if (q != g->q) g->n = blur_template(g->tp, g->q = q, g->tb);
+  return group_sse(g->win, g->len, g->a, g->tb, g->n, g->k, g->c, sp, g->model);
+}
+
+/* The search: every blur (in steps of an eighth), the spacing every 2
+ * samples; then every half sample at the best blur and its neighbours; then
+ * a parabola through the best spacing's neighbours. */
+static int fit_spacing(group_fit *g, double w, int qmax, double *centres) {
+  double s_lo = 0.5 * g->tp->half, s_hi = w > s_lo ? w : s_lo + 1;
+  double best = INFINITY, best_s = NAN;
   int best_q = 0;
-  double s_lo = 0.5 * tp->half, s_hi = w > s_lo ? w : s_lo + 1;
-  for (int q = 0; q <= qmax; q += 1 + q / 8) {
-    int n = blur_template(tp, q, tb);
-    for (double sp = s_lo; sp <= s_hi; sp += 1.0) {
-      double e = group_sse(p, m, lv, a, b, tb, n, k, c, sp);
+  for (int q = 0; q <= qmax; q += 1 + q / 8)
+    for (double sp = s_lo; sp <= s_hi; sp += 2.0) {
+      double e = fit_sse(g, q, sp);
       if (e < best) best = e, best_s = sp, best_q = q;
     }
-  }
   if (isnan(best_s)) return -1;
-  /* refine the spacing: parabola through its neighbours at the best blur */
-  int n = blur_template(tp, best_q, tb);
-  double em = group_sse(p, m, lv, a, b, tb, n, k, c, best_s - 0.5),
-         ep = group_sse(p, m, lv, a, b, tb, n, k, c, best_s + 0.5);
-  double den = em - 2 * best + ep, off = den > 0 ? 0.25 * (em - ep) / den : 0;
+  int q0 = best_q, dq = 1 + q0 / 8;
+  double s0 = best_s;
+  for (int q = q0 - dq < 0 ? 0 : q0 - dq; q <= q0 + dq && q <= qmax; q++)
+    for (double sp = s0 - 2; sp <= s0 + 2; sp += 0.5) {
+      double e = fit_sse(g, q, sp);
+      if (e < best) best = e, best_s = sp, best_q = q;
+    }
+  double em = fit_sse(g, best_q, best_s - 0.5), e0 = fit_sse(g, best_q, best_s),
+         ep = fit_sse(g, best_q, best_s + 0.5);
+  double den = em - 2 * e0 + ep, off = den > 0 ? 0.25 * (em - ep) / den : 0;
   if (fabs(off) > 0.5) off = 0;
   double sp = best_s + off;
-  for (int i = 0; i < k; i++) centres[i] = c + (i - 0.5 * (k - 1)) * sp;
+  for (int i = 0; i < g->k; i++) centres[i] = g->c + (i - 0.5 * (g->k - 1)) * sp;
   return 0;
+}
+
+int vid_profile_fit_group(const double *p, size_t m, const vid_levels *lv, const vid_segment *s,
+                          int k, const vid_template *tp, double *centres) {
+  double w = s->trail - s->lead;
+  int qmax = (int)ceil(0.5 * w);
+  if (qmax > 128) qmax = 128;
+  long a = s->i0 - tp->half - qmax / 2, len = s->i1 + tp->half + qmax / 2 - a + 1;
+  if (len > MAX_WINDOW) return -1;
+  group_fit *g = malloc(sizeof *g); /* 70 kB: not on the stack */
+  if (!g) return -1;
+  g->a = a, g->len = len, g->k = k, g->c = s->centroid, g->tp = tp, g->q = -1;
+  for (long t = 0; t < len; t++) g->win[t] = at(p, m, a + t) - lv->bg;
+  int rc = fit_spacing(g, w, qmax, centres);
+  free(g);
+  return rc;
 }
