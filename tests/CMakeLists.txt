@@ -5,6 +5,9 @@ foreach(src ${AUTOBAL_UNIT_TESTS})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE autobal_core PkgConfig::CMOCKA)
+  if(name MATCHES "^test_video")
+    target_link_libraries(${name} PRIVATE autobal_video)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
@@ -22,3 +25,5 @@ endforeach()
 # sanitizers, which the ASan run skips with -LE slow.
 set_tests_properties(test_fit_covariance test_fit test_diagnose_friction
   test_diagnose_geometry test_diagnose_combined test_diagnose_outside PROPERTIES LABELS slow)
+# The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
+set_tests_properties(cli_video_fit PROPERTIES LABELS slow)
