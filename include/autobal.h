@@ -1,7 +1,7 @@
 /* autobal.h -- public API of the autobal simulation core.
  *
  * A rotor with a one-plane automatic ball balancer, run up through its
- * critical speed (../shared/MODEL.md). The API follows SUNDIALS and NLopt:
+ * critical speed (docs/model.md). The API follows SUNDIALS and NLopt:
  * opaque handles created from a caller-owned context, every call returns an
  * int status (AB_OK = 0, failures negative), and the context keeps the last
  * message. The library never prints and never exits. One ab_ctx per thread.
@@ -111,7 +111,7 @@ enum ab_column {
 };
 const char *ab_column_name(int column);
 
-/* Summary of a run, MODEL.md §5. */
+/* Summary of a run, docs/model.md §5. */
 typedef struct ab_metrics {
   double sync_delay_s;          /* Delta t; end - t_nominal when never synchronised */
   int synchronised;             /* 1 if the ball is within 1 % of nominal at the end */
@@ -157,7 +157,7 @@ const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);
 
 
-/* ---- recordings (MODEL.md §7) ----------------------------------------- */
+/* ---- recordings (docs/model.md §7) ----------------------------------------- */
 
 typedef struct ab_recording ab_recording;
 

@@ -7,7 +7,7 @@ A=./build/autobal
 D=designs/lab-centrifuge.yaml
 R=data/recordings
 mkdir -p $R
-# The reference rig as MODEL.md tabulates it: what the main job diagnoses.
+# The reference rig as docs/model.md tabulates it: what the main job diagnoses.
 $A record $D --out $R/lab-centrifuge.csv --truth $R/lab-centrifuge.truth.json --seed 1
 # The same rig, a noisier camera that loses 5 % of its frames.
 $A record $D --out $R/lab-centrifuge-noisy.csv --truth $R/lab-centrifuge-noisy.truth.json \

@@ -17,7 +17,7 @@ static const char *help =
     "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--threads N]\n"
     "                   [--json] [--report DIR]\n"
     "\n"
-    "Identify parameters of DESIGN from a recording REC.csv (MODEL.md §7: rotor and ball angles\n"
+    "Identify parameters of DESIGN from a recording REC.csv (docs/recording-format.md: rotor and ball angles\n"
     "at the frame times). The rotor of the model is driven by the recorded rotor angle, smoothed\n"
     "by a cubic B-spline; residuals are on the unwrapped psi, the ball angle relative to that\n"
     "smoothed rotor angle, at every frame where both angles were detected, weighted by the noise\n"

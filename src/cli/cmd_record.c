@@ -10,7 +10,7 @@ static const char *help =
     "usage: autobal record DESIGN --out rec.csv [--truth truth.json] [--fps 25] [--noise-rad 0.004]\n"
     "                      [--dropout 0] [--seed N] [--speeds] [--set KEY=VALUE ...]\n"
     "\n"
-    "Simulate DESIGN and write what a camera above the rig would give (MODEL.md §7): rotor and\n"
+    "Simulate DESIGN and write what a camera above the rig would give (docs/recording-format.md): rotor and\n"
     "ball angles at the frame times, with Gaussian noise, wrapped to (-pi, pi], frames dropped\n"
     "at random. The ground truth (every design value, the noise, the seed and the run's metrics)\n"
     "goes to --truth as JSON.\n"

@@ -45,7 +45,7 @@ void dsg_json_problem(json_writer *w, const dsg_problem *pb) {
   json_end_object(w);
   json_string(w, "beta_transfer",
               "beta_fl = beta_ref (rho / rho_ref) sqrt(nu / nu_ref): Ekman scaling at the same "
-              "geometry and speed (MODEL.md section 4), a modelling assumption");
+              "geometry and speed (docs/model.md section 4), a modelling assumption");
   json_begin_object(w, "bounds");
   json_number(w, "density_min_kg_m3", pb->rho_min);
   json_number(w, "density_max_kg_m3", pb->rho_max);

@@ -1,7 +1,7 @@
 /* drag_compare.c -- Table 1 of the seed paper on any design.
  *
  * The paper compares its velocity-dependent drag (Jan & Chen's wall curve,
- * here MODEL.md's stand-in) with three constant C_D: 0.74 (the high-Re
+ * here docs/model.md's stand-in) with three constant C_D: 0.74 (the high-Re
  * limit), 3.7 (the mean C_D* after 13.8 s) and 2.0 in between, by the
  * synchronisation delay Delta t and its deviation from the wall law's.
  */

@@ -1,4 +1,4 @@
-/* objectives.c -- evaluate one fluid on a design (MODEL.md §4 transfer, §5
+/* objectives.c -- evaluate one fluid on a design (docs/model.md §4 transfer, §5
  * objectives): copy of the design with the fluid's density, viscosity and
  * transferred beta_fl, one run-up, its metrics, the constraints checked.
  */

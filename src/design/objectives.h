@@ -1,4 +1,4 @@
-/* objectives.h -- one fluid on one design: the objectives of MODEL.md §5.
+/* objectives.h -- one fluid on one design: the objectives of docs/model.md §5.
  *
  * A fluid design problem (dsg_problem) is a design at one run-up
  * acceleration with the search bounds, constraints and the reference fluid
@@ -63,7 +63,7 @@ typedef struct dsg_point {
 int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel_rad_s2, dsg_problem *pb);
 void dsg_problem_free(dsg_problem *pb); /* NULL-safe, idempotent */
 
-/* beta_fl of a fluid by the Ekman transfer of MODEL.md §4. */
+/* beta_fl of a fluid by the Ekman transfer of docs/model.md §4. */
 double dsg_beta_for(const dsg_problem *pb, double rho, double nu);
 
 /* Is the point feasible? */

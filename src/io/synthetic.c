@@ -1,4 +1,4 @@
-/* synthetic.c -- the camera of MODEL.md §7, simulated.
+/* synthetic.c -- the camera of docs/model.md §7, simulated.
  *
  * The run is sampled at the frame times, Gaussian noise of sigma noise_rad
  * is added to both absolute angles, they are wrapped to (-pi, pi] as a video

@@ -1,4 +1,4 @@
-/* synthetic.h -- a synthetic camera recording made by simulation (MODEL.md §7). */
+/* synthetic.h -- a synthetic camera recording made by simulation (docs/model.md §7). */
 #ifndef AB_IO_SYNTHETIC_H
 #define AB_IO_SYNTHETIC_H
 

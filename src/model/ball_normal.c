@@ -1,4 +1,4 @@
-/* ball_normal.c -- the load that friction acts through (MODEL.md §2).
+/* ball_normal.c -- the load that friction acts through (docs/model.md §2).
  *
  * N_r = m_b R omega_b^2 - rho_fl V R omega_fl^2 - (m_b - rho_fl V) a_n is the
  * outer race's push (the fluid's pressure field takes its share); the groove

@@ -1,4 +1,4 @@
-/* bushing.c -- frequency-dependent elastomer bushings (MODEL.md §4).
+/* bushing.c -- frequency-dependent elastomer bushings (docs/model.md §4).
  *
  * A standard linear solid per direction: the static spring k (= k_1) in
  * parallel with a Maxwell branch k_2 -- c_2. The branch's internal

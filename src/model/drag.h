@@ -1,4 +1,4 @@
-/* drag.h -- drag laws C_D(Re) of MODEL.md §3 and the drag force on a ball. */
+/* drag.h -- drag laws C_D(Re) of docs/model.md §3 and the drag force on a ball. */
 #ifndef AB_MODEL_DRAG_H
 #define AB_MODEL_DRAG_H
 

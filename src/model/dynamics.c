@@ -1,10 +1,10 @@
-/* dynamics.c -- assembles and solves MODEL.md §2 at one instant.
+/* dynamics.c -- assembles and solves docs/model.md §2 at one instant.
  *
  * Unknowns a = (u'', v'', phi_b''[k], phi_fl''[j]). With z = x + i y =
  * w e^{i phi_R}, the fixed-frame acceleration of the rotor centre is
  * z'' e^{-i phi_R} = (u'' + i v'') + A, A = 2 i Omega w' + i alpha w - Omega^2 w,
  * and everything the balls see is that (plus the race eccentricity's part)
- * turned by e^{-i psi}. Rows (the equations of MODEL.md §2, rotor frame):
+ * turned by e^{-i psi}. Rows (the equations of docs/model.md §2, rotor frame):
  *   rotor:  M_tot (u''+iv'') + i sum m_e R e^{i psi} phi_b'' = F_u + sum m_e R omega_b^2 e^{i psi}
  *                                                       - support - M_tot A
  *   ball:   (m_b + C_A rho V + I*) R phi_b'' - (1 + C_A) rho V R phi_fl''
@@ -100,7 +100,7 @@ int mdl_rhs(const mdl_params *p, const mdl_drive *drive, double t, const double 
     /* ball row */
     *entry(&s, row, row) = (b->m_b + added + b->i_star) * b->R;
     *entry(&s, row, frow) = -(rho_V + added) * b->R;
-    double m_apparent = b->m_b - rho_V; /* MODEL.md's (m_b - rho_fl V) */
+    double m_apparent = b->m_b - rho_V; /* docs/model.md's (m_b - rho_fl V) */
     *entry(&s, row, 0) = -m_apparent * sn;
     *entry(&s, row, 1) = m_apparent * c;
     vrel[k] = b->R * (omega_fl - speed[k]);

@@ -7,7 +7,7 @@
  *   y[4+2nb+j]         omega_fl,j       fluid ring of race j, rad/s
  *   then, with bushing viscoelasticity, sigma_u, sigma_v (m).
  * Every evaluation solves the (2 + nb + nr)-square mass-matrix system of
- * MODEL.md §2 twice: without friction to get the normal load, then with it.
+ * docs/model.md §2 twice: without friction to get the normal load, then with it.
  */
 #ifndef AB_MODEL_DYNAMICS_H
 #define AB_MODEL_DYNAMICS_H
@@ -33,7 +33,7 @@ typedef struct mdl_aux {
 } mdl_aux;
 
 int mdl_state_size(const mdl_params *p);
-/* MODEL.md §6: rotor centred at rest, fluid at rest, balls at rest at start_psi. */
+/* docs/model.md §6: rotor centred at rest, fluid at rest, balls at rest at start_psi. */
 void mdl_initial_state(const mdl_params *p, double *y);
 /* ydot = f(t, y); aux may be NULL. Returns 0, or 1 if the mass matrix is
  * singular (recoverable for CVODES: it retries with a smaller step). */

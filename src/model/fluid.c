@@ -1,4 +1,4 @@
-/* fluid.c -- the rigid-ring fluid of MODEL.md §2 and the Ekman option of §4. */
+/* fluid.c -- the rigid-ring fluid of docs/model.md §2 and the Ekman option of §4. */
 #include "fluid.h"
 
 double fluid_beta(const mdl_params *p, const mdl_race *r, double omega) {

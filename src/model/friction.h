@@ -1,4 +1,4 @@
-/* friction.h -- friction of the race on a ball (MODEL.md §2 table). */
+/* friction.h -- friction of the race on a ball (docs/model.md §2 table). */
 #ifndef AB_MODEL_FRICTION_H
 #define AB_MODEL_FRICTION_H
 

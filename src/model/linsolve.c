@@ -1,5 +1,5 @@
 /* linsolve.c -- Doolittle LU with partial pivoting, for n <= 18.
- * The mass matrix is not symmetric (MODEL.md's fluid row carries only the
+ * The mass matrix is not symmetric (docs/model.md's fluid row carries only the
  * virtual-mass reaction), so Cholesky does not apply. */
 #include "linsolve.h"
 

@@ -29,7 +29,7 @@ static void build_balls(const double *value, mdl_params *p) {
     b->R = 1e-3 * ball_value(value, k, 2, R_mm);
     b->V = M_PI * b->d * b->d * b->d / 6.0;
     b->area = M_PI * b->d * b->d / 4.0;
-    /* MODEL.md: m_e = (rho_b - rho_fl) V with the design's ball density,
+    /* docs/model.md: m_e = (rho_b - rho_fl) V with the design's ball density,
      * even where the given mass implies a slightly different one. */
     b->m_e = (rho_b - p->rho_fl) * b->V;
     b->i_star = rolls ? 0.4 * b->m_b : 0.0;

@@ -3,7 +3,7 @@
  * The rotor's displacement is carried in the frame that turns with the
  * rotor, w = (x + i y) e^{-i phi_R}: the synchronous response is then
  * constant, and CVODES takes long steps once the ball has settled instead of
- * resolving every revolution. The equations are those of MODEL.md §2,
+ * resolving every revolution. The equations are those of docs/model.md §2,
  * multiplied through by e^{-i phi_R}; nothing is neglected.
  */
 #ifndef AB_MODEL_ROTOR_H

@@ -548,7 +548,7 @@ static void method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
            "balancing capacity follows the density, m_e = (\xcf\x81_b \xe2\x88\x92 \xcf\x81_fl) V. "
            "\xce\xb2_fl of each fluid is carried from the design's fluid (\xcf\x81 = %.0f kg/m\xc2\xb3, "
            "\xce\xbd = %.3g mm\xc2\xb2/s, \xce\xb2_fl = %.3g N m s/rad) by the Ekman scaling "
-           "\xce\xb2 \xe2\x88\x9d \xcf\x81 \xe2\x88\x9a\xce\xbd (MODEL.md \xc2\xa7" "4): a modelling "
+           "\xce\xb2 \xe2\x88\x9d \xcf\x81 \xe2\x88\x9a\xce\xbd (docs/model.md \xc2\xa7" "4): a modelling "
            "assumption, not a measurement. Every run holds nominal speed for %.3g s after the ramp, "
            "whatever the acceleration.",
            pb->rho_min, pb->rho_max, pb->nu_min, pb->nu_max, pb->rho_ref, pb->nu_ref, pb->beta_ref,

@@ -1,7 +1,7 @@
-/* metrics.c -- the summary quantities of MODEL.md §5 from a run's samples. */
+/* metrics.c -- the summary quantities of docs/model.md §5 from a run's samples. */
 #include "sim_impl.h"
 
-#define RESIDUAL_WINDOW_S 2.0 /* MODEL.md §5: peak over the last 2 s */
+#define RESIDUAL_WINDOW_S 2.0 /* docs/model.md §5: peak over the last 2 s */
 
 /* Ideal balancing angle of the balls' resultant is pi (opposite the
  * unbalance); the positioning error is the resultant's angle minus pi. */
@@ -16,7 +16,7 @@ static double positioning_error(const ab_sim *sim, size_t last) {
   return remainder(atan2(sy, sx) - M_PI, 2.0 * M_PI);
 }
 
-#define SYNC_BAND 0.01 /* MODEL.md §5: 1 % of nominal speed */
+#define SYNC_BAND 0.01 /* docs/model.md §5: 1 % of nominal speed */
 
 /* The last time after t_nominal the ball speed is outside the band: the
  * last sample outside, interpolated linearly to the band edge toward the

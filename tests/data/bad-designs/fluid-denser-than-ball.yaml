@@ -2,15 +2,15 @@
 # A copy of designs/lab-centrifuge.yaml with one defect, for the CLI and
 # tests/test_design.c: fluid.density_kg_m3 8000 exceeds the ball's 7850 (AB_ERR_UNPHYSICAL).
 # lab-centrifuge.yaml -- the reference rig: the seed paper's test rig with the
-# gaps filled as ../shared/MODEL.md section 6 fixes them. Every part of the
+# gaps filled as docs/model.md section 6 fixes them. Every part of the
 # project (tests, fits, reports) means this rig when it says "reference".
 # Keys, units and ranges: docs/design-keys.md.
 
-name: lab centrifuge (seed paper's test rig, MODEL.md section 6)
+name: lab centrifuge (seed paper's test rig, docs/model.md section 6)
 
 # Rotor. unbalance and natural frequency: paper (omega_1 = 50 rad/s is the
 # translational mode with balls and fluid aboard; m_u r_u = 512 g mm matches
-# the ball's capacity, eq. 9). Mass and damping ratio: MODEL.md assumptions
+# the ball's capacity, eq. 9). Mass and damping ratio: docs/model.md assumptions
 # (M_r = rotor, shaft and motor stator on the bushings; elastomer bushings
 # damp strongly). k = M_tot omega_1^2 follows from them.
 rotor:
@@ -21,7 +21,7 @@ rotor:
 
 # Ball. One ball of 7.6 g: paper. Density (bearing steel), diameter (from
 # mass and density), track radius (from eq. 9, (rho_b - rho_fl) V R_b =
-# 512 g mm) and start at psi = pi, at rest: MODEL.md.
+# 512 g mm) and start at psi = pi, at rest: docs/model.md.
 ball:
   density_kg_m3: 7850
   mass_g: 7.6
@@ -30,7 +30,7 @@ ball:
   start_psi_rad: 3.14159265358979
 
 # Fluid. Density, viscosity and the spin-up coefficient beta_fl of eq. (5):
-# paper. Volume in the annulus: MODEL.md assumption (annulus partly filled).
+# paper. Volume in the annulus: docs/model.md assumption (annulus partly filled).
 fluid:
   density_kg_m3: 8000
   viscosity_mm2_s: 0.65
@@ -38,7 +38,7 @@ fluid:
   beta_fl: 720e-6
 
 # Drag. The wall-contact stand-in for Jan & Chen's curve, with its constants:
-# MODEL.md section 3 (the paper's fitted formula is not available).
+# docs/model.md section 3 (the paper's fitted formula is not available).
 drag:
   law: wall
   wall_kappa0: 4.9
@@ -46,14 +46,14 @@ drag:
   wall_re_t: 1000
 
 # Friction. Coulomb as in the paper; mu and the tanh regularisation speed:
-# MODEL.md assumptions (small, as the paper found friction had little effect).
+# docs/model.md assumptions (small, as the paper found friction had little effect).
 friction:
   model: coulomb
   mu: 1.5e-4
   v_eps_m_s: 1e-4
 
 # Drive. Linear ramp 0 -> 70 rad/s at 6 rad/s^2 (nominal at 11.667 s), held
-# to 25 s: nominal speed from the paper, ramp shape from its fig. 9 (MODEL.md).
+# to 25 s: nominal speed from the paper, ramp shape from its fig. 9 (docs/model.md).
 drive:
   accel_rad_s2: 6
   nominal_rad_s: 70
