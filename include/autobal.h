@@ -72,6 +72,15 @@ int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double valu
 int ab_design_get_number(ab_ctx *ctx, const ab_design *d, const char *key, double *value);
 /* Check required keys and physical consistency (rho_fl < rho_b, ...). */
 int ab_design_validate(ab_ctx *ctx, const ab_design *d);
+/* Review a design for values that are legal but probably wrong: a value far
+ * outside its key's typical range (the warning names the probable unit
+ * slip) and a balancing capacity sum m_e R_b far from m_u r_u. Replaces the
+ * design's warnings; ab_design_load reviews what it reads, call it again
+ * after ab_design_set. Fails only like ab_design_validate. */
+int ab_design_review(ab_ctx *ctx, ab_design *d);
+/* The warnings of the last review (owned by d); the library never prints. */
+int ab_design_n_warnings(const ab_design *d);
+const char *ab_design_warning(const ab_design *d, int i);
 /* The file the design came from ("" if none); relative paths resolve from it. */
 const char *ab_design_path(const ab_design *d);
 /* Number of schema keys and their names/docs, for documentation. */
@@ -114,7 +123,7 @@ const char *ab_column_name(int column);
 /* Summary of a run, docs/model.md §5. */
 typedef struct ab_metrics {
   double sync_delay_s;          /* Delta t; end - t_nominal when never synchronised */
-  int synchronised;             /* 1 if the ball is within 1 % of nominal at the end */
+  int synchronised;             /* 1 if every ball is within 1 % of nominal at the end */
   double t_nominal_s;           /* time the rotor reaches nominal speed */
   double peak_amplitude_m;      /* max whirl amplitude until nominal speed */
   double residual_amplitude_m;  /* max whirl amplitude over the last 2 s */
@@ -122,7 +131,22 @@ typedef struct ab_metrics {
   long steps, rhs_evals, jac_evals, newton_iters, error_test_fails;
   double wall_time_s;
   double v_eps_m_s;             /* regularisation of sgn() in friction */
+  /* Balancing capacity (docs/model.md section 5): sum m_e R_b over m_u r_u;
+   * below 1 the balls cannot cancel the unbalance (INFINITY: no unbalance). */
+  double capacity_ratio;
+  /* Steady whirl of the Jeffcott rotor without balls at nominal speed,
+   * m_u r_u Omega^2 / sqrt((k - M_tot Omega^2)^2 + (c Omega)^2), m. */
+  double unbalanced_amplitude_m;
+  /* 1 if synchronised and the residual vibration is below
+   * AB_BALANCED_FRACTION times unbalanced_amplitude_m: synchronised balls
+   * that cannot cancel the unbalance (capacity < 1) are not balanced. */
+  int balanced;
 } ab_metrics;
+
+#define AB_BALANCED_FRACTION 0.2 /* "balanced": residual below this x unbalanced response */
+/* Typical capacity ratios: outside [AB_CAPACITY_LOW, AB_CAPACITY_HIGH] a warning. */
+#define AB_CAPACITY_LOW 0.99 /* eq. 9 rigs are "matched" to rounded dimensions */
+#define AB_CAPACITY_HIGH 5.0
 
 int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out);
 void ab_sim_destroy(ab_sim *sim);

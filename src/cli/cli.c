@@ -55,12 +55,18 @@ ab_design *cli_load_design(ab_ctx *ctx, const char *cmd, const char *path, const
       return NULL;
     }
   }
-  if (sets && sets->n > 0 && ab_design_validate(ctx, d) != AB_OK) {
+  if (sets && sets->n > 0 && ab_design_review(ctx, d) != AB_OK) {
     cli_report(ctx, cmd);
     ab_design_destroy(d);
     return NULL;
   }
+  cli_print_warnings(cmd, d);
   return d;
+}
+
+void cli_print_warnings(const char *cmd, const ab_design *d) {
+  for (int i = 0; i < ab_design_n_warnings(d); i++)
+    fprintf(stderr, "autobal %s: warning: %s\n", cmd, ab_design_warning(d, i));
 }
 
 int cli_write(ab_ctx *ctx, const char *cmd, const char *path, const char *text, size_t len) {

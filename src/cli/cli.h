@@ -28,6 +28,8 @@ typedef struct cli_command {
 int cli_add_set(cli_sets *s, const char *assignment, const char *cmd);
 /* Load a design and apply the --set list; on failure prints and returns NULL. */
 ab_design *cli_load_design(ab_ctx *ctx, const char *cmd, const char *path, const cli_sets *sets);
+/* Print the design's review warnings as "autobal CMD: warning: ..." on stderr. */
+void cli_print_warnings(const char *cmd, const ab_design *d);
 /* Print "autobal CMD: error: message" and return CLI_FAILED. */
 int cli_report(const ab_ctx *ctx, const char *cmd);
 /* Print a usage error and return CLI_USAGE. */

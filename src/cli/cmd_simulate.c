@@ -17,8 +17,14 @@ static const char *help =
     "  --out FILE       write the samples as CSV: time, rotor/ball/fluid speed, psi, x, y,\n"
     "                   whirl amplitude, Re, C_D, normal force ('-' = stdout)\n"
     "  --plot FILE      write an SVG of speeds and whirl amplitude over time\n"
-    "  --json           print a JSON summary: sync_delay_s, peak_amplitude_m,\n"
-    "                   residual_amplitude_m, positioning_error_rad, steps, rhs_evals, wall_time_s\n"
+    "  --json           print a JSON summary: sync_delay_s, synchronised, balanced,\n"
+    "                   capacity_ratio, unbalanced_amplitude_m, peak_amplitude_m,\n"
+    "                   residual_amplitude_m, positioning_error_rad, steps, rhs_evals, wall_time_s,\n"
+    "                   warnings\n"
+    "'synchronised': every ball within 1 % of nominal speed at the end; 'balanced': synchronised\n"
+    "and the residual vibration below 0.2 x the rotor's steady response without balls at nominal\n"
+    "speed. A capacity sum m_e R_b below m_u r_u (capacity_ratio < 1) or far above it (> 5) and\n"
+    "values far outside a key's typical range are warned about on stderr.\n"
     "Without --json a short human summary is printed.\n";
 
 int cmd_simulate(int argc, char **argv) {
@@ -74,13 +80,20 @@ int cmd_simulate(int argc, char **argv) {
       json_begin_object(&w, NULL);
       json_string(&w, "design", path);
       io_json_metrics(&w, &m);
+      json_begin_array(&w, "warnings");
+      for (int i = 0; i < ab_design_n_warnings(d); i++) json_string(&w, NULL, ab_design_warning(d, i));
+      json_end_array(&w);
       json_end_object(&w);
       fputs(b.p, stdout);
       ab_buf_free(&b);
     } else {
       printf("%s: rotor at nominal speed at %.3f s; ball %s", path, m.t_nominal_s,
              m.synchronised ? "synchronised" : "NOT synchronised");
-      printf(" after %.3f s\n", m.sync_delay_s);
+      printf(" after %.3f s; %s\n", m.sync_delay_s,
+             m.balanced ? "balanced" : "NOT balanced");
+      printf("  capacity sum m_e R_b / m_u r_u = %.3g; unbalanced response at nominal speed %.4g mm"
+             " (balanced: residual below %.2g of it)\n",
+             m.capacity_ratio, 1e3 * m.unbalanced_amplitude_m, AB_BALANCED_FRACTION);
       printf("  peak whirl until nominal %.4g mm, residual (last 2 s) %.4g mm, positioning error %.4g rad\n",
              1e3 * m.peak_amplitude_m, 1e3 * m.residual_amplitude_m, m.positioning_error_rad);
       printf("  CVODES: %ld steps, %ld RHS evaluations, %ld Jacobians, %.2f ms\n", m.steps,

@@ -12,6 +12,7 @@
 #include "design.h"
 
 #include <ctype.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -314,6 +315,7 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
   for (int i = 0; i < AB_N_KEYS; i++)
     if (src->text[i] && !(d->text[i] = dup_text(src->text[i]))) ok = 0;
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
+  for (int i = 0; i < src->n_warning; i++) des_warn(d, "%s", src->warning[i]);
   if (!ok) {
     ab_design_destroy(d);
     return ab_fail(ctx, AB_ERR_NOMEM, "ab_design_copy: out of memory");
@@ -326,7 +328,35 @@ void ab_design_destroy(ab_design *d) {
   if (!d) return;
   for (int i = 0; i < AB_N_KEYS; i++) free(d->text[i]);
   free(d->path);
+  des_clear_warnings(d);
   free(d);
+}
+
+void des_warn(ab_design *d, const char *fmt, ...) {
+  char msg[AB_ERRMSG_LEN];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  for (int i = 0; i < d->n_warning; i++)
+    if (strcmp(d->warning[i], msg) == 0) return; /* said once is enough */
+  char **w = realloc(d->warning, (size_t)(d->n_warning + 1) * sizeof *w);
+  if (!w) return;
+  d->warning = w;
+  if ((w[d->n_warning] = dup_text(msg))) d->n_warning++;
+}
+
+void des_clear_warnings(ab_design *d) {
+  for (int i = 0; i < d->n_warning; i++) free(d->warning[i]);
+  free(d->warning);
+  d->warning = NULL;
+  d->n_warning = 0;
+}
+
+int ab_design_n_warnings(const ab_design *d) { return d ? d->n_warning : 0; }
+
+const char *ab_design_warning(const ab_design *d, int i) {
+  return d && i >= 0 && i < d->n_warning ? d->warning[i] : NULL;
 }
 
 int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value) {
@@ -421,6 +451,8 @@ static void where_key(const ab_design *d, int id, char *buf, size_t n) {
     at_line(d, d->line[id], buf, n);
   }
 }
+
+void des_where_key(const ab_design *d, int id, char *buf, size_t n) { where_key(d, id, buf, n); }
 
 static int missing(ab_ctx *ctx, const ab_design *d, const int *sect_line, int id,
                    const char *also) {

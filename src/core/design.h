@@ -69,6 +69,8 @@ struct ab_design {
   char *text[AB_N_KEYS]; /* STR keys (malloc'd) or NULL */
   int line[AB_N_KEYS];   /* source line: 0 default, -1 command line */
   char *path;            /* file the design was read from, or NULL */
+  char **warning;        /* ab_design_review's findings (malloc'd), n_warning of them */
+  int n_warning;
 };
 
 /* Key id of a dotted name, or -1. */
@@ -93,5 +95,16 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text,
  * that holds it (0 = section absent); sect_line may be NULL. Missing keys
  * are reported at that line, or at line 1. */
 int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line);
+
+/* Append a warning to d (formatted; dropped silently when out of memory:
+ * a warning must never turn a good run into a failure). */
+void des_warn(ab_design *d, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void des_clear_warnings(ab_design *d);
+/* "FILE:LINE" or "--set KEY=VALUE" where key id got its value. */
+void des_where_key(const ab_design *d, int id, char *buf, size_t n);
 
 #endif

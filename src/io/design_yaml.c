@@ -301,6 +301,7 @@ int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out) {
   if (!rc && !(d->path = dup_text(path)))
     rc = ab_fail(ctx, AB_ERR_NOMEM, "%s: out of memory", path);
   if (!rc) rc = des_validate(ctx, d, r->sect_line);
+  if (!rc) rc = ab_design_review(ctx, d);
   free(r);
   if (rc) {
     ab_design_destroy(d);

@@ -48,4 +48,8 @@ void io_json_metrics(json_writer *w, const ab_metrics *m) {
   json_int(w, "error_test_fails", m->error_test_fails);
   json_number(w, "wall_time_s", m->wall_time_s);
   json_number(w, "friction_v_eps_m_s", m->v_eps_m_s);
+  json_number(w, "capacity_ratio", m->capacity_ratio);
+  json_number(w, "unbalanced_amplitude_m", m->unbalanced_amplitude_m);
+  json_bool(w, "balanced", m->balanced);
+  json_number(w, "balanced_fraction", AB_BALANCED_FRACTION);
 }

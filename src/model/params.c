@@ -140,3 +140,14 @@ int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_param
   p->contact_c = value[AB_KEY_BALL_CONTACT_DAMPING];
   return 0;
 }
+
+double mdl_capacity_ratio(const mdl_params *p) {
+  double capacity = 0;
+  for (int k = 0; k < p->n_balls; k++) capacity += p->ball[k].m_e * p->ball[k].R;
+  return p->unbalance > 0 ? capacity / p->unbalance : INFINITY;
+}
+
+double mdl_unbalanced_amplitude(const mdl_params *p, double omega) {
+  double w2 = omega * omega;
+  return p->unbalance * w2 / hypot(p->k - p->M_tot * w2, p->c * omega);
+}

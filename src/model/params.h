@@ -71,4 +71,11 @@ typedef struct mdl_params {
 int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_params *p,
                      char *err, size_t errlen);
 
+/* Balancing capacity sum m_e R_b over the unbalance m_u r_u (INFINITY
+ * without unbalance): below 1 the balls cannot cancel it. */
+double mdl_capacity_ratio(const mdl_params *p);
+/* Steady whirl amplitude of the Jeffcott rotor without balls at speed
+ * omega (rad/s): m_u r_u omega^2 / |k - M_tot omega^2 + i c omega|, m. */
+double mdl_unbalanced_amplitude(const mdl_params *p, double omega);
+
 #endif

@@ -38,7 +38,6 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal) {
   ab_metrics *m = &sim->metrics;
   size_t n = sim->n_out, last = n - 1;
   const double *t = sim->col[AB_COL_T], *amp = sim->col[AB_COL_AMPLITUDE];
-  const double *speed = sim->col[AB_COL_BALL_SPEED];
   double t_end = t[last], omega_n = sim->params.nominal;
 
   m->t_nominal_s = t_nominal;
@@ -49,14 +48,25 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal) {
     if (t[i] >= t_end - RESIDUAL_WINDOW_S - 1e-12 && amp[i] > m->residual_amplitude_m)
       m->residual_amplitude_m = amp[i];
   }
-  /* Delta t: the last band crossing after nominal speed. Outside the band
-   * at the end means never synchronised: report the whole remaining time. */
-  m->synchronised = fabs(speed[last] - omega_n) <= SYNC_BAND * omega_n;
-  double crossing = last_crossing(t, speed, n, t_nominal, omega_n);
+  /* Delta t: the last band crossing of any ball after nominal speed.
+   * Outside the band at the end means never synchronised: report the
+   * whole remaining time. */
+  m->synchronised = 1;
+  double crossing = NAN;
+  for (int k = 0; k < sim->params.n_balls; k++) {
+    const double *speed = sim->ball_speed + (size_t)k * n;
+    if (!(fabs(speed[last] - omega_n) <= SYNC_BAND * omega_n)) m->synchronised = 0;
+    double c = last_crossing(t, speed, n, t_nominal, omega_n);
+    if (!isnan(c) && (isnan(crossing) || c > crossing)) crossing = c;
+  }
   if (!m->synchronised || t_nominal >= t_end) m->sync_delay_s = t_end - t_nominal;
   else if (isnan(crossing)) m->sync_delay_s = 0;
   else m->sync_delay_s = crossing - t_nominal;
   if (m->sync_delay_s < 0) m->sync_delay_s = 0;
   m->positioning_error_rad = positioning_error(sim, last);
   m->v_eps_m_s = sim->params.v_eps;
+  m->capacity_ratio = mdl_capacity_ratio(&sim->params);
+  m->unbalanced_amplitude_m = mdl_unbalanced_amplitude(&sim->params, omega_n);
+  m->balanced = m->synchronised &&
+                m->residual_amplitude_m < AB_BALANCED_FRACTION * m->unbalanced_amplitude_m;
 }
