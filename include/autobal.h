@@ -165,6 +165,10 @@ int ab_sim_n_balls(const ab_sim *sim);
 /* psi (unwrapped) and speed of ball b. */
 const double *ab_sim_ball_psi(const ab_sim *sim, int ball);
 const double *ab_sim_ball_speed(const ab_sim *sim, int ball);
+/* A ball column of ball b: AB_COL_BALL_ANGLE, AB_COL_BALL_SPEED, AB_COL_PSI,
+ * AB_COL_RE, AB_COL_CD, AB_COL_NORMAL or AB_COL_FLUID_SPEED (its race's
+ * fluid); NULL for other columns or before a run. Owned by the sim. */
+const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column);
 int ab_sim_metrics(const ab_sim *sim, ab_metrics *m);
 
 /* Forward sensitivities (CVODES) of psi and ball speed of ball 0 with

@@ -87,7 +87,8 @@ int cmd_simulate(int argc, char **argv) {
       fputs(b.p, stdout);
       ab_buf_free(&b);
     } else {
-      printf("%s: rotor at nominal speed at %.3f s; ball %s", path, m.t_nominal_s,
+      printf("%s: rotor at nominal speed at %.3f s; %s %s", path, m.t_nominal_s,
+             ab_sim_n_balls(sim) > 1 ? "balls" : "ball",
              m.synchronised ? "synchronised" : "NOT synchronised");
       printf(" after %.3f s; %s\n", m.sync_delay_s,
              m.balanced ? "balanced" : "NOT balanced");

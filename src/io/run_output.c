@@ -4,19 +4,32 @@
 #include "core/atomic_file.h"
 #include "core/ctx.h"
 
+/* Columns of ball i >= 1, named ball<i>_<suffix> (ball 0 has the plain
+ * names), as a recording names ball<i>_angle_rad. */
+static const struct {
+  int column;
+  const char *suffix;
+} ball_cols[] = {{AB_COL_BALL_ANGLE, "angle_rad"}, {AB_COL_BALL_SPEED, "speed_rad_s"},
+                 {AB_COL_PSI, "psi_rad"},         {AB_COL_FLUID_SPEED, "fluid_speed_rad_s"},
+                 {AB_COL_RE, "re"},               {AB_COL_CD, "cd"},
+                 {AB_COL_NORMAL, "normal_force_n"}};
+#define N_BALL_COLS ((int)(sizeof ball_cols / sizeof ball_cols[0]))
+
 int io_run_csv_text(ab_ctx *ctx, const ab_sim *sim, ab_buf *out) {
   size_t n = ab_sim_n_samples(sim);
   if (n == 0) return ab_fail(ctx, AB_ERR_ARG, "nothing simulated to write");
   int nb = ab_sim_n_balls(sim);
   ab_buf b = *out;
   for (int c = 0; c < AB_N_COLUMNS; c++) ab_buf_printf(&b, "%s%s", c ? "," : "", ab_column_name(c));
-  for (int k = 1; k < nb; k++) ab_buf_printf(&b, ",psi%d_rad,ball%d_speed_rad_s", k, k);
+  for (int k = 1; k < nb; k++)
+    for (int q = 0; q < N_BALL_COLS; q++) ab_buf_printf(&b, ",ball%d_%s", k, ball_cols[q].suffix);
   ab_buf_printf(&b, "\n");
   for (size_t i = 0; i < n; i++) {
     for (int c = 0; c < AB_N_COLUMNS; c++)
       ab_buf_printf(&b, c ? ",%.9g" : "%.6f", ab_sim_column(sim, c)[i]);
     for (int k = 1; k < nb; k++)
-      ab_buf_printf(&b, ",%.9g,%.9g", ab_sim_ball_psi(sim, k)[i], ab_sim_ball_speed(sim, k)[i]);
+      for (int q = 0; q < N_BALL_COLS; q++)
+        ab_buf_printf(&b, ",%.9g", ab_sim_ball_column(sim, k, ball_cols[q].column)[i]);
     if (ab_buf_printf(&b, "\n") != AB_OK) {
       *out = b;
       return ab_fail(ctx, AB_ERR_NOMEM, "CSV text of %zu samples", n);

@@ -6,7 +6,8 @@
 #include "core/atomic_file.h"
 #include "io/json.h"
 
-/* All columns of the run (ball 0), then psi and speed of further balls,
+/* All columns of the run (ball 0), then ball<i>_angle_rad, _speed_rad_s,
+ * _psi_rad, _fluid_speed_rad_s, _re, _cd, _normal_force_n of balls i >= 1,
  * as CSV text appended to out. */
 int io_run_csv_text(ab_ctx *ctx, const ab_sim *sim, ab_buf *out);
 /* The same, written atomically to path. */

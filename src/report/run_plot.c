@@ -3,16 +3,39 @@
 #include "run_plot.h"
 
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 
 #include "svg_plot.h"
+
+/* One colour per ball (Okabe-Ito, colour-blind safe), the first the single ball's. */
+static const char *const ball_colors[] = {"#d55e00", "#009e73", "#cc79a7", "#e69f00",
+                                          "#0072b2", "#f0e442", "#56b4e9", "#999999"};
+#define N_BALL_COLORS ((int)(sizeof ball_colors / sizeof ball_colors[0]))
+
+/* psi of every ball (wrapped to a turn around pi, where balance is), for
+ * several balls: where they settle is the point of the picture. */
+static rp_plot *psi_plot(const ab_sim *sim, size_t n, const double *t, double *work) {
+  rp_plot *p = rp_plot_create("Ball positions", "time t [s]", "\u03c8 (ball \u2212 rotor) [rad]");
+  if (!p) return NULL;
+  for (int k = 0; k < ab_sim_n_balls(sim); k++) {
+    const double *psi = ab_sim_ball_psi(sim, k);
+    for (size_t i = 0; i < n; i++) work[(size_t)k * n + i] = M_PI + remainder(psi[i] - M_PI, 2 * M_PI);
+    char name[32];
+    snprintf(name, sizeof name, "ball %d", k);
+    rp_plot_add_line(p, name, n, t, work + (size_t)k * n, ball_colors[k % N_BALL_COLORS], 0);
+  }
+  rp_plot_set_size(p, 900, 260);
+  return p;
+}
 
 char *rp_run_figure_svg(const ab_sim *sim, const char *title) {
   size_t n = ab_sim_n_samples(sim);
   const double *t = ab_sim_column(sim, AB_COL_T);
   ab_metrics m;
   if (n == 0 || ab_sim_metrics(sim, &m) != AB_OK) return NULL;
-  double *amp_mm = malloc(n * sizeof *amp_mm);
+  int nb = ab_sim_n_balls(sim);
+  double *amp_mm = malloc(n * (size_t)(1 + nb) * sizeof *amp_mm);
   if (!amp_mm) return NULL;
   const double *amp = ab_sim_column(sim, AB_COL_AMPLITUDE);
   for (size_t i = 0; i < n; i++) amp_mm[i] = 1e3 * amp[i];
@@ -24,7 +47,12 @@ char *rp_run_figure_svg(const ab_sim *sim, const char *title) {
   if (fig && speeds && whirl) {
     rp_plot_add_line(speeds, "rotor", n, t, ab_sim_column(sim, AB_COL_ROTOR_SPEED), "#000000", 0);
     rp_plot_add_line(speeds, "fluid", n, t, ab_sim_column(sim, AB_COL_FLUID_SPEED), "#56b4e9", 1);
-    rp_plot_add_line(speeds, "ball", n, t, ab_sim_column(sim, AB_COL_BALL_SPEED), "#d55e00", 0);
+    int nb = ab_sim_n_balls(sim);
+    for (int k = 0; k < nb; k++) {
+      char name[32];
+      snprintf(name, sizeof name, nb > 1 ? "ball %d" : "ball", k);
+      rp_plot_add_line(speeds, name, n, t, ab_sim_ball_speed(sim, k), ball_colors[k % N_BALL_COLORS], 0);
+    }
     rp_plot_add_vline(speeds, m.t_nominal_s, "nominal speed");
     char label[64];
     snprintf(label, sizeof label, "synchronised (\u0394t = %.2f s)", m.sync_delay_s);
@@ -36,7 +64,9 @@ char *rp_run_figure_svg(const ab_sim *sim, const char *title) {
     rp_figure_add(fig, speeds);
     rp_figure_add(fig, whirl);
     speeds = whirl = NULL;
-    svg = rp_figure_svg(fig);
+    rp_plot *psi = nb > 1 ? psi_plot(sim, n, t, amp_mm + n) : NULL;
+    if (psi) rp_figure_add(fig, psi);
+    svg = nb > 1 && !psi ? NULL : rp_figure_svg(fig);
   }
   rp_plot_destroy(speeds);
   rp_plot_destroy(whirl);

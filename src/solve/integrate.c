@@ -180,6 +180,10 @@ static int store_sample(run_t *run, size_t i, double t) {
   for (int k = 0; k < p->n_balls; k++) {
     sim->ball_psi[(size_t)k * sim->n_out + i] = y[mdl_psi_index(k)];
     sim->ball_speed[(size_t)k * sim->n_out + i] = y[mdl_ball_speed_index(k)];
+    const double extra[SIM_BALL_EXTRA] = {aux.phi + y[mdl_psi_index(k)], aux.re[k], aux.cd[k],
+                                          aux.normal[k], y[mdl_fluid_index(p, p->ball[k].race)]};
+    for (int q = 0; q < SIM_BALL_EXTRA; q++)
+      sim->ball_extra[sim_bx(sim->n_out, p->n_balls, q, k, i)] = extra[q];
   }
   for (int j = 0; j < sim->n_sens; j++) {
     const double *s = N_VGetArrayPointer(run->yS[j]);

@@ -33,6 +33,7 @@ static void free_results(ab_sim *sim) {
   for (int c = 0; c < AB_N_COLUMNS; c++) free(sim->col[c]), sim->col[c] = NULL;
   free(sim->ball_psi), sim->ball_psi = NULL;
   free(sim->ball_speed), sim->ball_speed = NULL;
+  free(sim->ball_extra), sim->ball_extra = NULL;
   free(sim->sens_psi), sim->sens_psi = NULL;
   free(sim->sens_speed), sim->sens_speed = NULL;
   sim->have_run = 0;
@@ -184,6 +185,18 @@ const double *ab_sim_ball_speed(const ab_sim *sim, int ball) {
   return sim->ball_speed + (size_t)ball * sim->n_out;
 }
 
+const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column) {
+  if (!sim || !sim->have_run || ball < 0 || ball >= sim->params.n_balls) return NULL;
+  static const int extra[AB_N_COLUMNS] = {
+      [AB_COL_BALL_ANGLE] = SIM_BX_ANGLE + 1, [AB_COL_RE] = SIM_BX_RE + 1,
+      [AB_COL_CD] = SIM_BX_CD + 1, [AB_COL_NORMAL] = SIM_BX_NORMAL + 1,
+      [AB_COL_FLUID_SPEED] = SIM_BX_FLUID + 1};
+  if (column == AB_COL_PSI) return ab_sim_ball_psi(sim, ball);
+  if (column == AB_COL_BALL_SPEED) return ab_sim_ball_speed(sim, ball);
+  if (column < 0 || column >= AB_N_COLUMNS || !extra[column]) return NULL;
+  return sim->ball_extra + sim_bx(sim->n_out, sim->params.n_balls, extra[column] - 1, ball, 0);
+}
+
 const double *ab_sim_sens_psi(const ab_sim *sim) {
   return sim && sim->have_run ? sim->sens_psi : NULL;
 }
@@ -208,6 +221,7 @@ int ab_sim_run(ab_sim *sim) {
     if (!(sim->col[c] = calloc(n, sizeof(double)))) goto nomem;
   if (!(sim->ball_psi = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
   if (!(sim->ball_speed = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
+  if (!(sim->ball_extra = calloc(n * (size_t)nb * SIM_BALL_EXTRA, sizeof(double)))) goto nomem;
   if (sim->n_sens > 0) {
     if (!(sim->sens_psi = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
     if (!(sim->sens_speed = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;

@@ -14,6 +14,11 @@
 #include "model/params.h"
 
 #define SIM_MAX_SENS 16
+/* Per-ball outputs beyond psi and speed, in ball_extra, in this order. */
+enum { SIM_BX_ANGLE, SIM_BX_RE, SIM_BX_CD, SIM_BX_NORMAL, SIM_BX_FLUID, SIM_BALL_EXTRA };
+static inline size_t sim_bx(size_t n_out, int n_balls, int q, int k, size_t i) {
+  return ((size_t)q * (size_t)n_balls + (size_t)k) * n_out + i;
+}
 
 struct ab_sim {
   ab_ctx *ctx;
@@ -36,6 +41,7 @@ struct ab_sim {
   /* results: column-major by column, n_out each */
   double *col[AB_N_COLUMNS];
   double *ball_psi, *ball_speed; /* n_balls x n_out */
+  double *ball_extra;         /* SIM_BALL_EXTRA x n_balls x n_out: angle, Re, C_D, N, fluid speed */
   int n_sens;
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
   int sens_key[SIM_MAX_SENS];
