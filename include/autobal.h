@@ -74,9 +74,11 @@ int ab_design_get_number(ab_ctx *ctx, const ab_design *d, const char *key, doubl
 int ab_design_validate(ab_ctx *ctx, const ab_design *d);
 /* Review a design for values that are legal but probably wrong: a value far
  * outside its key's typical range (the warning names the probable unit
- * slip) and a balancing capacity sum m_e R_b far from m_u r_u. Replaces the
+ * slip) and a balancing capacity sum m_e R_b far from m_u r_u; reads the
+ * drive.profile file when it names one not yet read. Replaces the
  * design's warnings; ab_design_load reviews what it reads, call it again
- * after ab_design_set. Fails only like ab_design_validate. */
+ * after ab_design_set. Fails like ab_design_validate, or with the error of
+ * reading drive.profile (file, line, column). */
 int ab_design_review(ab_ctx *ctx, ab_design *d);
 /* The warnings of the last review (owned by d); the library never prints. */
 int ab_design_n_warnings(const ab_design *d);

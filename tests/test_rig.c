@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "autobal.h"
@@ -168,6 +169,98 @@ static void test_unit_slips_are_named(void **state) {
   ab_design_destroy(d);
 }
 
+
+/* ---- measured drive ------------------------------------------------------------ */
+
+/* A profile file in the temporary directory; returns its path (static). */
+static const char *write_profile(const char *name, const char *header, int n, const double *t,
+                                 const double *v) {
+  static char path[256];
+  snprintf(path, sizeof path, "/tmp/autobal-test-rig-%d-%s", (int)getpid(), name);
+  FILE *f = fopen(path, "w");
+  if (!f) fail_msg("cannot write %s", path);
+  fprintf(f, "# test profile\n%s\n", header);
+  for (int i = 0; i < n; i++) fprintf(f, "%.17g,%.17g\n", t[i], v[i]);
+  fclose(f);
+  return path;
+}
+
+static ab_metrics run_with_profile(const char *path, ab_design **out) {
+  ab_design *d = load("designs/lab-centrifuge.yaml");
+  char a[512];
+  snprintf(a, sizeof a, "drive.profile=%s", path);
+  set(d, a);
+  set(d, "drive.accel_rad_s2=1"); /* ignored with a profile: the profile drives */
+  if (ab_design_review(ctx, d) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  ab_metrics m = run(d, NULL);
+  if (out) *out = d;
+  else ab_design_destroy(d);
+  return m;
+}
+
+/* The reference ramp written as a speed profile is the ramp: the same run. */
+static void test_speed_profile_is_the_ramp(void **state) {
+  (void)state;
+  ab_design *d = load("designs/lab-centrifuge.yaml");
+  ab_metrics ramp = run(d, NULL);
+  ab_design_destroy(d);
+  const double t[3] = {0, 70.0 / 6.0, 20}, w[3] = {0, 70, 70}; /* held after 20 s */
+  const char *path = write_profile("ramp.csv", "t_s,rotor_speed_rad_s", 3, t, w);
+  ab_metrics m = run_with_profile(path, NULL);
+  unlink(path);
+  /* a measured drive is at nominal speed once within 0.5 % of it (5 ms scan) */
+  assert_true(fabs(m.t_nominal_s - 0.995 * ramp.t_nominal_s) < 0.006);
+  /* and synchronises at the same time */
+  assert_true(fabs(m.t_nominal_s + m.sync_delay_s - ramp.t_nominal_s - ramp.sync_delay_s) < 0.01);
+  assert_true(fabs(m.peak_amplitude_m - ramp.peak_amplitude_m) < 1e-4 * ramp.peak_amplitude_m);
+  assert_true(fabs(m.positioning_error_rad - ramp.positioning_error_rad) < 1e-3);
+}
+
+/* The ramp's rotor angle at 25 frames/s as an angle profile: smoothed by
+ * the recording's B-spline (with its kink refinement), nearly the ramp. */
+static void test_angle_profile_follows_the_ramp(void **state) {
+  (void)state;
+  ab_design *d = load("designs/lab-centrifuge.yaml");
+  ab_metrics ramp = run(d, NULL);
+  ab_design_destroy(d);
+  enum { N = 626 };
+  double t[N], phi[N], tn = 70.0 / 6.0;
+  for (int i = 0; i < N; i++) {
+    t[i] = i / 25.0;
+    phi[i] = t[i] < tn ? 3 * t[i] * t[i] : 3 * tn * tn + 70 * (t[i] - tn);
+  }
+  const char *path = write_profile("angle.csv", "t_s,rotor_angle_rad", N, t, phi);
+  ab_metrics m = run_with_profile(path, NULL);
+  unlink(path);
+  assert_true(fabs(m.t_nominal_s - 0.995 * ramp.t_nominal_s) < 0.05);
+  assert_true(fabs(m.t_nominal_s + m.sync_delay_s - ramp.t_nominal_s - ramp.sync_delay_s) <
+              0.02 * ramp.sync_delay_s);
+  assert_true(fabs(m.peak_amplitude_m - ramp.peak_amplitude_m) < 0.02 * ramp.peak_amplitude_m);
+}
+
+/* A profile that changes between reviews is read again; removing it
+ * brings the ramp back. */
+static void test_profile_reread_and_removed(void **state) {
+  (void)state;
+  const double t[3] = {0, 10, 20}, w[3] = {0, 70, 70};
+  const char *path = write_profile("slow.csv", "t_s,rotor_speed_rad_s", 3, t, w);
+  ab_design *d = NULL;
+  ab_metrics m = run_with_profile(path, &d);
+  unlink(path);
+  assert_true(fabs(m.t_nominal_s - 9.95) < 0.01); /* 0.995 x 70 rad/s on a 7 rad/s^2 line */
+  ab_design *copy = NULL;
+  assert_int_equal(ab_design_copy(ctx, d, &copy), AB_OK); /* the copy keeps the samples */
+  ab_metrics mc = run(copy, NULL);
+  assert_true(mc.sync_delay_s == m.sync_delay_s);
+  set(d, "drive.accel_rad_s2=6");
+  assert_int_equal(ab_design_set(ctx, d, "drive.profile", ""), AB_OK);
+  assert_int_equal(ab_design_review(ctx, d), AB_OK);
+  m = run(d, NULL);
+  assert_true(fabs(m.t_nominal_s - 70.0 / 6.0) < 1e-9);
+  ab_design_destroy(copy);
+  ab_design_destroy(d);
+}
+
 int main(void) {
   ctx = ab_ctx_create();
   const struct CMUnitTest tests[] = {
@@ -176,6 +269,9 @@ int main(void) {
       cmocka_unit_test(test_synchronised_not_balanced),
       cmocka_unit_test(test_two_balls_settle_at_capacity_angle),
       cmocka_unit_test(test_unit_slips_are_named),
+      cmocka_unit_test(test_speed_profile_is_the_ramp),
+      cmocka_unit_test(test_angle_profile_follows_the_ramp),
+      cmocka_unit_test(test_profile_reread_and_removed),
   };
   int failed = cmocka_run_group_tests(tests, NULL, NULL);
   ab_ctx_destroy(ctx);

@@ -316,6 +316,7 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
     if (src->text[i] && !(d->text[i] = dup_text(src->text[i]))) ok = 0;
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
   for (int i = 0; i < src->n_warning; i++) des_warn(d, "%s", src->warning[i]);
+  if (des_profile_copy(&d->profile, &src->profile) != 0) ok = 0;
   if (!ok) {
     ab_design_destroy(d);
     return ab_fail(ctx, AB_ERR_NOMEM, "ab_design_copy: out of memory");
@@ -329,7 +330,28 @@ void ab_design_destroy(ab_design *d) {
   for (int i = 0; i < AB_N_KEYS; i++) free(d->text[i]);
   free(d->path);
   des_clear_warnings(d);
+  des_profile_free(&d->profile);
   free(d);
+}
+
+void des_profile_free(des_profile *p) {
+  free(p->t), free(p->v), free(p->source);
+  memset(p, 0, sizeof *p);
+}
+
+int des_profile_copy(des_profile *dst, const des_profile *src) {
+  des_profile_free(dst);
+  if (!src->n && !src->source) return 0;
+  size_t bytes = src->n * sizeof(double);
+  dst->t = malloc(bytes ? bytes : 1), dst->v = malloc(bytes ? bytes : 1);
+  dst->source = src->source ? dup_text(src->source) : NULL;
+  if (!dst->t || !dst->v || (src->source && !dst->source)) {
+    des_profile_free(dst);
+    return -1;
+  }
+  memcpy(dst->t, src->t, bytes), memcpy(dst->v, src->v, bytes);
+  dst->n = src->n, dst->kind = src->kind;
+  return 0;
 }
 
 void des_warn(ab_design *d, const char *fmt, ...) {
@@ -510,6 +532,9 @@ int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line) {
   char w[512];
   for (int i = 0; i < AB_N_KEYS; i++)
     if ((ab_keys[i].flags & AB_KF_REQ) && !is_set(d, i)) return missing(ctx, d, sect_line, i, "");
+  /* the ramp needs its acceleration; a measured profile replaces both */
+  if (!is_set(d, AB_KEY_DRIVE_ACCEL) && !is_set(d, AB_KEY_DRIVE_PROFILE))
+    return missing(ctx, d, sect_line, AB_KEY_DRIVE_ACCEL, " (or 'drive.profile')");
   /* k comes from one of the two; neither means no spring at all */
   if (!is_set(d, AB_KEY_ROTOR_NATFREQ) && !is_set(d, AB_KEY_ROTOR_STIFFNESS))
     return missing(ctx, d, sect_line, AB_KEY_ROTOR_NATFREQ, " (or 'rotor.stiffness_n_m')");

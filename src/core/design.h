@@ -64,6 +64,21 @@ typedef struct ab_key_info {
 /* The schema: AB_N_KEYS entries, in key-id order. */
 extern const ab_key_info ab_keys[AB_N_KEYS];
 
+/* A measured drive (drive.profile), read by the design loader (io layer)
+ * so that the solver never opens files. */
+enum { DES_PROFILE_SPEED, DES_PROFILE_ANGLE };
+typedef struct des_profile {
+  size_t n;        /* samples, 0 = none read */
+  double *t;       /* s, t[0] = 0, increasing (malloc'd) */
+  double *v;       /* rad/s (SPEED) or rad, unwrapped (ANGLE) (malloc'd) */
+  int kind;
+  char *source;    /* the drive.profile text it was read for (malloc'd) */
+} des_profile;
+
+/* Replace dst by a copy of src; 0, or -1 when out of memory (dst empty). */
+int des_profile_copy(des_profile *dst, const des_profile *src);
+void des_profile_free(des_profile *p);
+
 struct ab_design {
   double value[AB_N_KEYS];
   char *text[AB_N_KEYS]; /* STR keys (malloc'd) or NULL */
@@ -71,6 +86,7 @@ struct ab_design {
   char *path;            /* file the design was read from, or NULL */
   char **warning;        /* ab_design_review's findings (malloc'd), n_warning of them */
   int n_warning;
+  des_profile profile;   /* drive.profile, once ab_design_review has read it */
 };
 
 /* Key id of a dotted name, or -1. */

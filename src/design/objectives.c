@@ -33,6 +33,19 @@ static int reference_peak(ab_ctx *ctx, const ab_design *d, double rho_min, doubl
   return AB_OK;
 }
 
+/* A measured run-up has no acceleration of its own: its mean to nominal
+ * speed, nominal / t_nominal, from one run of the design itself. */
+static int measured_accel(ab_ctx *ctx, const ab_design *d, double *accel) {
+  ab_sim *sim = NULL;
+  ab_metrics m;
+  int status = ab_sim_create(ctx, d, &sim);
+  if (status == AB_OK) status = ab_sim_run(sim);
+  if (status == AB_OK) status = ab_sim_metrics(sim, &m);
+  ab_sim_destroy(sim);
+  if (status == AB_OK) *accel = d->value[AB_KEY_DRIVE_NOMINAL] / m.t_nominal_s;
+  return status;
+}
+
 int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem *pb) {
   memset(pb, 0, sizeof *pb);
   if (!d) return ab_fail(ctx, AB_ERR_ARG, "fluid design: design is NULL");
@@ -41,6 +54,17 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
   const double *v = d->value;
   const char *path = ab_design_path(d);
   double accel0 = v[AB_KEY_DRIVE_ACCEL], nominal = v[AB_KEY_DRIVE_NOMINAL];
+  const char *profile = d->text[AB_KEY_DRIVE_PROFILE];
+  if (profile && *profile) {
+    if (!isnan(accel))
+      return ab_fail(ctx, AB_ERR_ARG,
+                     "%s: key 'drive.profile': the run-up is measured ('%s'); an acceleration "
+                     "(%g rad/s^2, --accel) cannot change it",
+                     path, profile, accel);
+    status = measured_accel(ctx, d, &accel0);
+    if (status != AB_OK) return status;
+    pb->measured_drive = 1;
+  }
   pb->hold_s = v[AB_KEY_DRIVE_END] - nominal / accel0;
   if (!(pb->hold_s > 0))
     return ab_fail(ctx, AB_ERR_ARG,
@@ -73,8 +97,9 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
   pb->ref_delay_s = pb->hold_s;
 
   status = ab_design_copy(ctx, d, &pb->base);
-  if (status == AB_OK) status = ab_design_set_number(ctx, pb->base, "drive.accel_rad_s2", accel);
-  if (status == AB_OK)
+  if (status == AB_OK && !pb->measured_drive)
+    status = ab_design_set_number(ctx, pb->base, "drive.accel_rad_s2", accel);
+  if (status == AB_OK && !pb->measured_drive)
     status = ab_design_set_number(ctx, pb->base, "drive.end_s", nominal / accel + pb->hold_s);
   if (status != AB_OK) dsg_problem_free(pb);
   return status;

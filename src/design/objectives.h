@@ -31,6 +31,7 @@ typedef struct dsg_problem {
   double max_residual_m, max_pos_err_rad; /* constraints (INFINITY = none) */
   double ref_peak_m;      /* hypervolume reference point: J1, m */
   double ref_delay_s;     /* and J2 (= hold_s, "never synchronised"), s */
+  int measured_drive;     /* drive.profile: accel_rad_s2 is the profile's mean to nominal speed */
 } dsg_problem;
 
 /* Why a point is infeasible (0 = feasible). */
@@ -59,7 +60,10 @@ typedef struct dsg_point {
  * and constraints come from search.*; the reference fluid is the design's
  * fluid (beta_fl as set, e.g. by --set fluid.beta_fl=). Fails (message in
  * ctx) on bounds the validator would reject or a ramp that does not end
- * before drive.end_s. pb owns a design copy: free with dsg_problem_free. */
+ * before drive.end_s. With drive.profile the run-up is the measured one:
+ * accel_rad_s2 must be NAN and becomes the profile's mean acceleration to
+ * nominal speed (measured_drive = 1). pb owns a design copy: free with
+ * dsg_problem_free. */
 int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel_rad_s2, dsg_problem *pb);
 void dsg_problem_free(dsg_problem *pb); /* NULL-safe, idempotent */
 

@@ -13,6 +13,7 @@
 #include "core/ctx.h"
 #include "core/design.h"
 #include "core/plausible.h"
+#include "io/drive_profile.h"
 #include "model/params.h"
 
 static void review_ranges(ab_design *d) {
@@ -59,10 +60,22 @@ static void review_capacity(ab_design *d) {
              where, capacity_g_mm, ratio, value[AB_KEY_ROTOR_UNBALANCE]);
 }
 
+/* Read drive.profile when it names a file other than the one read. */
+static int review_profile(ab_ctx *ctx, ab_design *d) {
+  const char *rel = d->text[AB_KEY_DRIVE_PROFILE];
+  if (!rel || !*rel) {
+    des_profile_free(&d->profile);
+    return AB_OK;
+  }
+  if (d->profile.source && strcmp(d->profile.source, rel) == 0) return AB_OK;
+  return io_drive_profile_load(ctx, d, rel, &d->profile);
+}
+
 int ab_design_review(ab_ctx *ctx, ab_design *d) {
   if (!d) return ab_fail(ctx, AB_ERR_ARG, "ab_design_review: design is NULL");
   des_clear_warnings(d);
   int status = ab_design_validate(ctx, d);
+  if (status == AB_OK) status = review_profile(ctx, d);
   if (status != AB_OK) return status;
   review_ranges(d);
   review_capacity(d);

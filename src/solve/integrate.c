@@ -199,7 +199,7 @@ static int store_sample(run_t *run, size_t i, double t) {
 
 /* When the rotor reaches nominal speed: the ramp's kink, or for a measured
  * drive the first time its speed is within 0.5 % of nominal. */
-static double nominal_time(const ab_sim *sim) {
+double sim_nominal_time(const ab_sim *sim) {
   if (sim->drive.kind == MDL_DRIVE_RAMP) return mdl_drive_t_nominal(&sim->drive);
   double t_end = sim->t_out[sim->n_out - 1];
   for (double t = sim->t_out[0]; t <= t_end; t += 0.005) {
@@ -251,7 +251,7 @@ int sim_integrate(ab_sim *sim) {
   clock_gettime(CLOCK_MONOTONIC, &t0);
   run_t run = {.sim = sim};
   int status = setup(&run);
-  double t_nominal = nominal_time(sim);
+  double t_nominal = sim_nominal_time(sim);
   if (status == AB_OK) {
     if (t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1])
       CVodeSetStopTime(run.cvode, t_nominal);

@@ -75,6 +75,8 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   memcpy(sim->value, d->value, sizeof sim->value);
   status = load_table(sim, d);
   if (status != AB_OK) return status;
+  status = sim_drive_profile(sim, d);
+  if (status != AB_OK) return status;
   char err[256];
   memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
   if (sim_refresh_params(sim, err, sizeof err) != 0)
@@ -111,6 +113,7 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim->table_cd);
   free(sim->table_path);
   free(sim->spline_coef);
+  free(sim->profile_path);
   free(sim->design_path);
   free(sim);
 }
@@ -143,6 +146,7 @@ int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t, const doubl
   drive.nominal = sim->params.nominal;
   drive.accel = sim->params.accel;
   sim->drive = drive;
+  sim->drive_source = SIM_DRIVE_SAMPLES;
   return AB_OK;
 }
 
@@ -215,6 +219,8 @@ int ab_sim_metrics(const ab_sim *sim, ab_metrics *m) {
 int ab_sim_run(ab_sim *sim) {
   if (!sim) return AB_ERR_ARG;
   free_results(sim);
+  int check = sim_check_run_length(sim);
+  if (check != AB_OK) return check;
   size_t n = sim->n_out;
   int nb = sim->params.n_balls;
   for (int c = 0; c < AB_N_COLUMNS; c++)

@@ -33,6 +33,8 @@ struct ab_sim {
   char *table_path;           /* drag.table the table was read from, owned */
 
   double *spline_coef;        /* piecewise-cubic drive, owned, or NULL */
+  int drive_source;           /* SIM_DRIVE_*: what sim->drive was built from */
+  char *profile_path;         /* drive.profile the drive was built from, owned */
 
   size_t n_out;               /* output grid */
   double *t_out;
@@ -52,6 +54,8 @@ struct ab_sim {
   char solver_msg[512];       /* CVODES's own message of the last failure */
 };
 
+enum { SIM_DRIVE_RAMP, SIM_DRIVE_PROFILE, SIM_DRIVE_SAMPLES };
+
 /* Rebuild params (and a ramp drive) if any design number changed since the
  * last build; returns 0 or -1 (message in err). Called in the RHS, where
  * CVODES's difference quotients perturb sim->value. */
@@ -63,5 +67,14 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal);
 /* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef);
+
+/* Build the drive from the design's drive.profile (drive_profile.c), or go
+ * back to the ramp without one; a drive from samples is kept. */
+int sim_drive_profile(ab_sim *sim, const ab_design *d);
+/* AB_OK, or an error naming the keys when the run has one sample or ends
+ * before the rotor reaches nominal speed (not checked for a sample drive). */
+int sim_check_run_length(const ab_sim *sim);
+/* When the rotor reaches nominal speed (integrate.c). */
+double sim_nominal_time(const ab_sim *sim);
 
 #endif

@@ -27,4 +27,34 @@ grep -q "warning: --set fluid.viscosity_mm2_s=1e-05: key 'fluid.viscosity_mm2_s'
   || fail "viscosity slip not named: $(cat "$TMP/slip.err")"
 "$AUTOBAL" simulate "$D" > /dev/null 2> "$TMP/ref.err" || fail "reference simulate failed"
 [[ -s $TMP/ref.err ]] && fail "reference rig warned: $(cat "$TMP/ref.err")"
+
+# Measured drive: a bundled motor run-up for simulate, record and sweep.
+P=../data/drives/lab-motor-runup.csv
+"$AUTOBAL" simulate "$D" --set drive.profile=$P --json > "$TMP/motor.json" || fail "simulate with drive.profile failed"
+awk '/"t_nominal_s"/ { v = $2 + 0; exit !(v > 15.8 && v < 16.0) }' "$TMP/motor.json" || fail "profile t_nominal: $(grep t_nominal "$TMP/motor.json")"
+"$AUTOBAL" record "$D" --set drive.profile=$P --out "$TMP/motor-rec.csv" || fail "record with drive.profile failed"
+"$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set drive.profile=$P > /dev/null || fail "sweep with drive.profile failed"
+expect_error profile-with-accel "drive.profile" "--accel" -- "$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set drive.profile=$P --accel 3
+
+# Runs too short for their metrics name the keys (issue 12 item 4).
+expect_error end-before-ramp "key 'drive.end_s'" "drive.accel_rad_s2" "11.6667 s" -- "$AUTOBAL" simulate "$D" --set drive.end_s=5
+expect_error end-tiny "key 'drive.end_s'" "ends at 1e-09 s" -- "$AUTOBAL" simulate "$D" --set drive.end_s=1e-9
+expect_error output-dt "key 'solver.output_dt_s'" "drive.end_s = 25" -- "$AUTOBAL" simulate "$D" --set solver.output_dt_s=100
+expect_error record-end "key 'drive.end_s'" -- "$AUTOBAL" record "$D" --set drive.end_s=5 --out "$TMP/short.csv"
+[[ -e $TMP/short.csv ]] && fail "a refused record left its output"
+
+# Bad profiles: file, line, column.
+B=../tests/data/bad-profiles
+bad() { local name=$1; shift; expect_error "profile-$name" "bad-profiles/$name.csv:" "$@" -- "$AUTOBAL" simulate "$D" --set drive.profile=$B/$name.csv; }
+bad time-not-increasing ":4:" "column 1 't_s'" "does not increase"
+bad negative-speed ":4:" "column 2 'rotor_speed_rad_s'" "negative"
+bad unknown-column ":1:" "unknown column 2 'rotor_rpm'"
+bad no-value-column ":1:" "lacks rotor_speed_rad_s or rotor_angle_rad"
+bad not-from-zero ":2:" "must start at t_s = 0"
+bad text-in-number ":3:" "column 2" "'3O' is not a finite number"
+bad semicolons ":1:" "delimiter is a comma"
+bad wrong-field-count ":3:" "3 fields, the header (line 1) has 2"
+bad angle-backwards ":5:" "column 2 'rotor_angle_rad'" "unwrapped"
+expect_error profile-never-nominal "key 'drive.profile'" "does not reach drive.nominal_rad_s = 70" -- "$AUTOBAL" simulate "$D" --set drive.profile=$B/never-nominal.csv
+expect_error profile-missing "no-such.csv" "cannot open" -- "$AUTOBAL" simulate "$D" --set drive.profile=no-such.csv
 finish
