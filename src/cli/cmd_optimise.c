@@ -123,6 +123,8 @@ int cmd_optimise(int argc, char **argv) {
   int rc = d ? CLI_OK : CLI_FAILED;
   dsg_catalogue cat = {0};
   if (rc == CLI_OK && fluids && dsg_catalogue_load(ctx, fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
+  for (size_t i = 0; rc == CLI_OK && i < cat.n_warning; i++)
+    fprintf(stderr, "autobal %s: warning: %s\n", cmd, cat.warning[i]);
   if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
   dsg_study study = {0};
   if (rc == CLI_OK) {

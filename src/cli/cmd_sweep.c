@@ -58,6 +58,7 @@ static void print_table(const dsg_sweep *s, const dsg_catalogue *cat) {
     printf("  %-28s %9.1f %10.4g %10.4g %9.3f  %s%s\n", cat->fluid[j].name, p->density_kg_m3,
            p->viscosity_mm2_s, 1e3 * p->peak_amplitude_m, p->sync_delay_s,
            on_front ? "non-dominated" : "", dsg_feasible(p) ? "" : dsg_infeasible_text(p->infeasible, why, sizeof why));
+    if (s->why && s->why[j]) printf("  %-28s   %s\n", "", s->why[j]);
   }
 }
 
@@ -104,6 +105,8 @@ int cmd_sweep(int argc, char **argv) {
   int rc = d ? CLI_OK : CLI_FAILED;
   dsg_catalogue cat = {0};
   if (rc == CLI_OK && dsg_catalogue_load(ctx, fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
+  for (size_t i = 0; rc == CLI_OK && i < cat.n_warning; i++)
+    fprintf(stderr, "autobal %s: warning: %s\n", cmd, cat.warning[i]);
   if (rc == CLI_OK && report) rc = cli_make_dir(cmd, report);
   dsg_problem pb[DSG_MAX_ACCELS] = {0};
   dsg_sweep sw[DSG_MAX_ACCELS] = {0};

@@ -566,6 +566,16 @@ int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line) {
     }
   }
 
+  if (is_set(d, AB_KEY_FLUID_T_MIN) != is_set(d, AB_KEY_FLUID_T_MAX)) {
+    int given = is_set(d, AB_KEY_FLUID_T_MIN) ? AB_KEY_FLUID_T_MIN : AB_KEY_FLUID_T_MAX;
+    where_key(d, given, w, sizeof w);
+    return ab_fail(ctx, AB_ERR_SCHEMA, "%s: key '%s': a temperature range needs both "
+                   "fluid.temperature_min_c and fluid.temperature_max_c", w, ab_keys[given].name);
+  }
+  if (is_set(d, AB_KEY_FLUID_T_MIN)) {
+    rc = check_bounds(ctx, d, AB_KEY_FLUID_T_MIN, AB_KEY_FLUID_T_MAX, "temperature");
+    if (rc) return rc;
+  }
   rc = check_bounds(ctx, d, AB_KEY_SEARCH_RHO_MIN, AB_KEY_SEARCH_RHO_MAX, "density");
   if (!rc) rc = check_bounds(ctx, d, AB_KEY_SEARCH_NU_MIN, AB_KEY_SEARCH_NU_MAX, "viscosity");
   if (rc) return rc;

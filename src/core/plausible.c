@@ -44,8 +44,8 @@ int des_plausibility(const char *key, double value, char *msg, size_t n) {
   const plausible *p = key ? lookup(key) : NULL;
   if (!p || !isfinite(value) || (value >= p->lo && value <= p->hi)) return 0;
   const char *sp = *p->unit ? " " : "";
-  int w = snprintf(msg, n, "key '%s': %g%s%s is far outside the typical range %g .. %g%s%s", key,
-                   value, sp, p->unit, p->lo, p->hi, sp, p->unit);
+  int w = snprintf(msg, n, "%g%s%s is far outside the typical range %g .. %g%s%s", value, sp,
+                   p->unit, p->lo, p->hi, sp, p->unit);
   for (int k = 0; k < 2 && w >= 0 && (size_t)w < n; k++) {
     double v = value * p->factor[k];
     if (p->factor[k] == 0 || !(v >= p->lo && v <= p->hi)) continue;

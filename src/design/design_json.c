@@ -12,9 +12,11 @@ const char *dsg_infeasible_text(int flags, char *buf, size_t n) {
   } reasons[] = {{DSG_NOT_SYNCHRONISED, "not synchronised at the end"},
                  {DSG_RESIDUAL, "residual vibration above search.max_residual_m"},
                  {DSG_POSITIONING, "positioning error above search.max_positioning_error_rad"},
-                 {DSG_FAILED, "not a valid fluid for this design, or the simulation failed"}};
+                 {DSG_INVALID, "not a valid fluid for this design"},
+                 {DSG_FAILED, "the simulation failed"}};
   size_t len = 0;
   buf[0] = '\0';
+  if (flags & DSG_INVALID) flags &= ~DSG_FAILED; /* it never ran: one reason */
   for (size_t i = 0; i < sizeof reasons / sizeof reasons[0]; i++)
     if ((flags & reasons[i].bit) && len < n)
       len += (size_t)snprintf(buf + len, n - len, "%s%s", len ? "; " : "", reasons[i].text);
@@ -58,6 +60,40 @@ void dsg_json_problem(json_writer *w, const dsg_problem *pb) {
   json_string(w, "unsynchronised_runs", "infeasible (never on a front)");
   json_end_object(w);
   json_number(w, "hold_at_nominal_s", pb->hold_s);
+  json_bool(w, "measured_drive", pb->measured_drive);
+  if (pb->has_temps) {
+    json_begin_object(w, "temperature_range");
+    json_number(w, "min_c", pb->t_min_c);
+    json_number(w, "max_c", pb->t_max_c);
+    json_int(w, "points", pb->n_temps);
+    json_string(w, "rule", "each catalogue fluid is judged by its worst case over the range: the "
+                           "largest peak and delay, infeasible if any temperature is");
+    json_end_object(w);
+  }
+}
+
+void dsg_json_at_bound(json_writer *w, const dsg_problem *pb, const dsg_point *p) {
+  const char *keys[4];
+  int n = dsg_at_bound(pb, p->density_kg_m3, p->viscosity_mm2_s, keys, 4);
+  json_begin_array(w, "at_bound");
+  for (int i = 0; i < n; i++) json_string(w, NULL, keys[i]);
+  json_end_array(w);
+}
+
+/* A fluid's J1 and J2 at each temperature of the sweep. */
+static void json_over_temperature(json_writer *w, const dsg_sweep *s, size_t j) {
+  json_begin_array(w, "over_temperature");
+  for (size_t k = 0; k < s->n_temps; k++) {
+    const dsg_point *p = &s->temp_points[j * s->n_temps + k];
+    json_begin_object(w, NULL);
+    json_number(w, "temperature_c", s->temps_c[k]);
+    json_number(w, "viscosity_mm2_s", p->viscosity_mm2_s);
+    json_number(w, "peak_amplitude_m", p->peak_amplitude_m);
+    json_number(w, "sync_delay_s", p->sync_delay_s);
+    json_bool(w, "feasible", dsg_feasible(p));
+    json_end_object(w);
+  }
+  json_end_array(w);
 }
 
 static void reference_point(json_writer *w, double j1, double j2) {
@@ -122,6 +158,22 @@ void dsg_json_study(json_writer *w, const dsg_study *s, const dsg_catalogue *cat
     json_number(w, "accel_rad_s2", r->accel_rad_s2);
     if (r->knee >= 0) {
       dsg_json_point_members(w, &r->archive[r->front[r->knee]], 0);
+      dsg_json_at_bound(w, &s->front[i].problem, &r->archive[r->front[r->knee]]);
+      if (s->front[i].n_knee_temps) {
+        json_begin_array(w, "over_temperature");
+        for (int k = 0; k < s->front[i].n_knee_temps; k++) {
+          const dsg_point *p = &s->front[i].knee_temps[k];
+          json_begin_object(w, NULL);
+          json_number(w, "temperature_c", dsg_problem_temp(&s->front[i].problem, k));
+          json_number(w, "viscosity_mm2_s", p->viscosity_mm2_s);
+          json_number(w, "peak_amplitude_m", p->peak_amplitude_m);
+          json_number(w, "sync_delay_s", p->sync_delay_s);
+          json_bool(w, "feasible", dsg_feasible(p));
+          json_end_object(w);
+        }
+        json_end_array(w);
+        json_string(w, "over_temperature_as", "a silicone oil of the knee's viscosity (vtc 0.59)");
+      }
       json_string(w, "rule", r->knee_rule);
       json_number(w, "distance_below_line", r->knee_distance);
       json_number(w, "peak_amplitude_at_0_9_viscosity_m", s->front[i].knee_lo.peak_amplitude_m);
@@ -160,6 +212,10 @@ void dsg_json_sweeps(json_writer *w, int n, const dsg_problem *pb, const dsg_swe
       json_bool(w, "in_search_bounds", s->in_bounds[j]);
       json_bool(w, "non_dominated", on_front);
       json_string(w, "source", cat->fluid[j].source);
+      if (s->why && s->why[j]) json_string(w, "why", s->why[j]);
+      json_string(w, "viscosity_law", dsg_law_name(cat->fluid[j].law.kind));
+      json_string(w, "law_source", cat->fluid[j].law_source);
+      if (pb[i].has_temps && s->temp_points) json_over_temperature(w, s, j);
       json_end_object(w);
     }
     json_end_array(w);

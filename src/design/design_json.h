@@ -21,6 +21,9 @@ void dsg_json_point_members(json_writer *w, const dsg_point *p, int feasibility)
 void dsg_json_problem(json_writer *w, const dsg_problem *pb);
 
 /* fronts, hypervolume, knee, catalogue (if swept), evaluations, wall_time_s. */
+/* "at_bound": the search.* bound keys the fluid p sits on ([] if none). */
+void dsg_json_at_bound(json_writer *w, const dsg_problem *pb, const dsg_point *p);
+
 void dsg_json_study(json_writer *w, const dsg_study *s, const dsg_catalogue *cat);
 
 /* "sweeps": one entry per problem with every fluid of the catalogue, the

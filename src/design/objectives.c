@@ -5,11 +5,13 @@
 #include "objectives.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/ctx.h"
 #include "core/design.h"
+#include "fluid_law.h"
 #include "model/fluid.h"
 #include "model/params.h"
 
@@ -95,6 +97,10 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
   status = reference_peak(ctx, d, pb->rho_min, &pb->ref_peak_m);
   if (status != AB_OK) return status;
   pb->ref_delay_s = pb->hold_s;
+  pb->has_temps = !isnan(v[AB_KEY_FLUID_T_MIN]);
+  pb->t_min_c = pb->has_temps ? v[AB_KEY_FLUID_T_MIN] : DSG_CATALOGUE_T_C;
+  pb->t_max_c = pb->has_temps ? v[AB_KEY_FLUID_T_MAX] : DSG_CATALOGUE_T_C;
+  pb->n_temps = pb->has_temps && pb->t_max_c > pb->t_min_c ? (int)v[AB_KEY_SEARCH_T_POINTS] : 1;
 
   status = ab_design_copy(ctx, d, &pb->base);
   if (status == AB_OK && !pb->measured_drive)
@@ -103,6 +109,26 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
     status = ab_design_set_number(ctx, pb->base, "drive.end_s", nominal / accel + pb->hold_s);
   if (status != AB_OK) dsg_problem_free(pb);
   return status;
+}
+
+double dsg_problem_temp(const dsg_problem *pb, int k) {
+  if (pb->n_temps <= 1) return pb->t_min_c;
+  if (k == pb->n_temps - 1) return pb->t_max_c; /* exact ends */
+  return pb->t_min_c + (pb->t_max_c - pb->t_min_c) * k / (pb->n_temps - 1);
+}
+
+int dsg_at_bound(const dsg_problem *pb, double rho, double nu, const char **keys, int max) {
+  const double tol = 1e-6;
+  double dr = pb->rho_max - pb->rho_min, dl = log10(pb->nu_max) - log10(pb->nu_min);
+  const struct { int on; const char *key; } side[4] = {
+      {fabs(rho - pb->rho_min) <= tol * fmax(dr, 1), "search.density_min_kg_m3"},
+      {fabs(rho - pb->rho_max) <= tol * fmax(dr, 1), "search.density_max_kg_m3"},
+      {fabs(log10(nu / pb->nu_min)) <= tol * fmax(dl, 1), "search.viscosity_min_mm2_s"},
+      {fabs(log10(nu / pb->nu_max)) <= tol * fmax(dl, 1), "search.viscosity_max_mm2_s"}};
+  int n = 0;
+  for (int i = 0; i < 4; i++)
+    if (side[i].on && n < max) keys[n++] = side[i].key;
+  return n;
 }
 
 void dsg_problem_free(dsg_problem *pb) {
@@ -173,10 +199,13 @@ int dsg_evaluate(dsg_evaluator *ev, double rho, double nu, dsg_point *out) {
   ab_metrics m;
   int status = set_fluid(ev->ctx, ev->pb, ev->d, rho, nu);
   if (status == AB_OK) status = ab_sim_update(ev->sim, ev->d);
+  int invalid = status != AB_OK; /* the design refused the fluid: nothing ran */
   if (status == AB_OK) status = ab_sim_run(ev->sim);
   if (status == AB_OK) status = ab_sim_metrics(ev->sim, &m);
   if (status == AB_OK) classify(ev->pb, &m, out);
   else failed_point(out);
+  if (invalid) out->infeasible |= DSG_INVALID;
+  snprintf(ev->why, sizeof ev->why, "%s", status == AB_OK ? "" : ab_ctx_errmsg(ev->ctx));
   ab_ctx_clear(ev->ctx);
   return AB_OK;
 }

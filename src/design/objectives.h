@@ -32,7 +32,17 @@ typedef struct dsg_problem {
   double ref_peak_m;      /* hypervolume reference point: J1, m */
   double ref_delay_s;     /* and J2 (= hold_s, "never synchronised"), s */
   int measured_drive;     /* drive.profile: accel_rad_s2 is the profile's mean to nominal speed */
+  int has_temps;          /* fluid.temperature_min_c .. _max_c given */
+  double t_min_c, t_max_c;/* the range (both DSG_CATALOGUE_T_C without one), degC */
+  int n_temps;            /* temperatures across it (search.temperature_points; 1 without) */
 } dsg_problem;
+
+/* Temperature k of n_temps across the problem's range, degC. */
+double dsg_problem_temp(const dsg_problem *pb, int k);
+/* Which search bounds the fluid (rho, nu) sits on (within 1e-6 of the
+ * range, log scale for nu): names the keys into buf ("" if none); returns
+ * the count. */
+int dsg_at_bound(const dsg_problem *pb, double rho, double nu, const char **keys, int max);
 
 /* Why a point is infeasible (0 = feasible). */
 enum dsg_infeasible {
@@ -40,7 +50,8 @@ enum dsg_infeasible {
   DSG_NOT_SYNCHRONISED = 1,
   DSG_RESIDUAL = 2,    /* residual vibration above search.max_residual_m */
   DSG_POSITIONING = 4, /* |positioning error| above search.max_positioning_error_rad */
-  DSG_FAILED = 8,      /* the fluid is not valid on this design or the solver failed */
+  DSG_FAILED = 8,      /* no result: the simulation failed (or, with DSG_INVALID, never ran) */
+  DSG_INVALID = 16,    /* the design refuses the fluid (e.g. denser than the ball); with DSG_FAILED */
 };
 
 typedef struct dsg_point {
@@ -79,6 +90,7 @@ typedef struct dsg_evaluator {
   ab_sim *sim;           /* owned; reused run to run */
   const dsg_problem *pb; /* borrowed */
   long n_evals;          /* simulations run */
+  char why[512];         /* message of the last failed evaluation ("" after a good one) */
 } dsg_evaluator;
 
 /* One evaluator per thread. Returns AB_OK or AB_ERR_NOMEM/the failure of

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "core/ctx.h"
+#include "fluid_law.h"
 
 static double now_s(void) {
   struct timespec t;
@@ -60,6 +61,48 @@ void dsg_knee_explain(const dsg_search *s, char *buf, size_t n) {
              1e3 * (k->peak_amplitude_m - hi->peak_amplitude_m), hi->sync_delay_s - k->sync_delay_s);
 }
 
+/* Append to why when the knee sits on a search bound: the best fluid may
+ * lie beyond it. */
+static void explain_bound(const dsg_problem *pb, const dsg_point *k, char *why, size_t n) {
+  const char *keys[4];
+  int nb = dsg_at_bound(pb, k->density_kg_m3, k->viscosity_mm2_s, keys, 4);
+  for (int i = 0; i < nb; i++) {
+    size_t len = strlen(why);
+    snprintf(why + len, n - len,
+             "%sThe knee sits on the search bound %s: the best fluid may lie beyond it; widen "
+             "that bound and search again.",
+             len ? " " : "", keys[i]);
+  }
+}
+
+/* The knee at every temperature of the problem's range, as a silicone oil. */
+static int knee_over_temperature(ab_ctx *ctx, dsg_study_front *f, int n_threads) {
+  const dsg_point *k = &f->search.archive[f->search.front[f->search.knee]];
+  dsg_visc_law law = {.kind = DSG_LAW_VTC, .vtc = DSG_KNEE_VTC};
+  int m = f->problem.n_temps;
+  double rho[33], nu[33];
+  for (int j = 0; j < m; j++) {
+    rho[j] = k->density_kg_m3;
+    nu[j] = dsg_law_viscosity(&law, k->viscosity_mm2_s, dsg_problem_temp(&f->problem, j));
+  }
+  int status = dsg_evaluate_batch(ctx, &f->problem, n_threads, (size_t)m, rho, nu, f->knee_temps);
+  if (status != AB_OK) return status;
+  f->n_knee_temps = m;
+  double j1 = 0, j2 = 0;
+  int feasible = 1;
+  for (int j = 0; j < m; j++) {
+    j1 = fmax(j1, f->knee_temps[j].peak_amplitude_m), j2 = fmax(j2, f->knee_temps[j].sync_delay_s);
+    feasible &= dsg_feasible(&f->knee_temps[j]);
+  }
+  size_t len = strlen(f->knee_why);
+  snprintf(f->knee_why + len, sizeof f->knee_why - len,
+           " Taken as a silicone oil of its viscosity (coefficient %.2f), between %g and %g degC "
+           "the knee's worst peak is %.3g mm and its worst delay %.3g s%s.",
+           DSG_KNEE_VTC, f->problem.t_min_c, f->problem.t_max_c, 1e3 * j1, j2,
+           feasible ? "" : "; at some temperature it is infeasible");
+  return AB_OK;
+}
+
 int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
                   const dsg_catalogue *cat, const dsg_search_options *opts, dsg_study *out) {
   memset(out, 0, sizeof *out);
@@ -92,6 +135,7 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
     dsg_knee_explain(&f->search, f->knee_why, sizeof f->knee_why);
     if (f->search.knee >= 0) {
       const dsg_point *k = &f->search.archive[f->search.front[f->search.knee]];
+      explain_bound(&f->problem, k, f->knee_why, sizeof f->knee_why);
       double r2[2] = {k->density_kg_m3, k->density_kg_m3};
       double n2[2] = {0.9 * k->viscosity_mm2_s, 1.1 * k->viscosity_mm2_s};
       dsg_point p2[2];
@@ -108,11 +152,15 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
                    ? ": the knee sits on a narrow minimum, check the fluid's temperature range"
                    : "");
     }
-    if (cat && cat->n) {
+    if (status == AB_OK && f->search.knee >= 0 && f->problem.has_temps) {
+      status = knee_over_temperature(ctx, f, o.n_threads);
+      out->evaluations += f->n_knee_temps;
+    }
+    if (status == AB_OK && cat && cat->n) {
       status = dsg_sweep_run(ctx, &f->problem, cat, o.n_threads, &f->sweep);
       if (status != AB_OK) break;
       f->have_sweep = 1;
-      out->evaluations += (long)cat->n;
+      out->evaluations += (long)(cat->n * f->sweep.n_temps);
     }
   }
   free(rho), free(nu);

@@ -20,7 +20,16 @@ typedef struct dsg_study_front {
   dsg_sweep sweep;      /* the catalogue at this acceleration (have_sweep) */
   char knee_why[1024];  /* a few sentences: why the knee, what it trades, how robust */
   dsg_point knee_lo, knee_hi; /* the knee's density at 0.9 and 1.1 times its viscosity */
+  /* with a temperature range: the knee as a silicone oil of its viscosity
+   * (DSG_KNEE_VTC) at each of problem.n_temps temperatures */
+  int n_knee_temps;
+  dsg_point knee_temps[33];
 } dsg_study_front;
+
+/* The knee is a fluid no catalogue holds; over temperature it is taken as
+ * a silicone oil of its viscosity, whose datasheet coefficient above 20 cSt
+ * is about this (fluid_law.h, vtc). */
+#define DSG_KNEE_VTC 0.59
 
 typedef struct dsg_study {
   int n;                /* accelerations */

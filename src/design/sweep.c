@@ -17,15 +17,17 @@
 
 #include "core/atomic_file.h"
 #include "core/ctx.h"
+#include "core/plausible.h"
 #include "front.h"
 #include "io/csv_line.h"
 #include "search.h"
 
 /* ---- reading ------------------------------------------------------------ */
 
-enum { COL_NAME, COL_DENSITY, COL_VISCOSITY, COL_SOURCE, N_REQUIRED, COL_IGNORED = -1 };
-static const char *const required[N_REQUIRED] = {"name", "density_kg_m3", "viscosity_mm2_s",
-                                                 "source"};
+enum { COL_NAME, COL_DENSITY, COL_VISCOSITY, COL_SOURCE, N_REQUIRED, COL_LAW = N_REQUIRED,
+       COL_LAW_SOURCE, N_COLUMNS, COL_IGNORED = -1 };
+static const char *const column[N_COLUMNS] = {"name", "density_kg_m3", "viscosity_mm2_s",
+                                              "source", "viscosity_law", "law_source"};
 
 
 
@@ -68,7 +70,7 @@ static int split(reader *R, size_t line, const char *s, size_t len) {
 }
 
 static int header(reader *R, size_t line) {
-  int seen[N_REQUIRED] = {0};
+  int seen[N_COLUMNS] = {0};
   R->ncol = R->rw.n;
   for (size_t j = 0; j < R->rw.n; j++) {
     char buf[256];
@@ -76,21 +78,40 @@ static int header(reader *R, size_t line) {
     const char *name = trim(buf);
     R->col[j] = COL_IGNORED;
     int known = strncmp(name, "note_", 5) == 0;
-    for (int k = 0; k < N_REQUIRED; k++)
-      if (strcmp(name, required[k]) == 0) {
+    for (int k = 0; k < N_COLUMNS; k++)
+      if (strcmp(name, column[k]) == 0) {
         if (seen[k]) return rfail(R, line, "column '%s' appears twice", name);
         seen[k] = 1, R->col[j] = k, known = 1;
       }
     if (!known)
       return rfail(R, line,
                    "unknown column '%s' (a fluid catalogue has name,density_kg_m3,"
-                   "viscosity_mm2_s,source; extra columns must start with note_)",
-                   name);
+                   "viscosity_mm2_s,source and optionally viscosity_law,law_source; extra columns "
+                   "must start with note_)%s",
+                   name, strpbrk(name, ";\t") ? "; the delimiter is a comma" : "");
   }
   for (int k = 0; k < N_REQUIRED; k++)
     if (!seen[k])
       return rfail(R, line, "header lacks column '%s' (expected name,density_kg_m3,viscosity_mm2_s,source)",
-                   required[k]);
+                   column[k]);
+  return AB_OK;
+}
+
+/* A value far outside the typical range of its design key: a warning. */
+static void check_typical(reader *R, size_t line, const char *col, const char *key, double v) {
+  char msg[512], full[768];
+  if (!des_plausibility(key, v, msg, sizeof msg)) return;
+  snprintf(full, sizeof full, "%s:%zu: column '%s': %s", R->path, line, col, msg);
+  char **w = realloc(R->cat->warning, (R->cat->n_warning + 1) * sizeof *w);
+  if (!w) return; /* a warning never fails a read */
+  R->cat->warning = w;
+  if ((w[R->cat->n_warning] = strdup(full))) R->cat->n_warning++;
+}
+
+static int law(reader *R, size_t line, const char *text, dsg_visc_law *out) {
+  char why[256];
+  if (dsg_law_parse(text, out, why, sizeof why) != 0)
+    return rfail(R, line, "column 'viscosity_law': %s", why);
   return AB_OK;
 }
 
@@ -134,18 +155,26 @@ static int fluid_row(reader *R, size_t line) {
     case COL_SOURCE: status = (fl.source = dup_trimmed(text)) ? AB_OK : AB_ERR_NOMEM; break;
     case COL_DENSITY: status = number(R, line, "density_kg_m3", text, &fl.density_kg_m3); break;
     case COL_VISCOSITY: status = number(R, line, "viscosity_mm2_s", text, &fl.viscosity_mm2_s); break;
+    case COL_LAW: status = law(R, line, text, &fl.law); break;
+    case COL_LAW_SOURCE: status = (fl.law_source = dup_trimmed(text)) ? AB_OK : AB_ERR_NOMEM; break;
     default: break;
     }
     if (status == AB_ERR_NOMEM) status = ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
     if (status != AB_OK) {
-      free(fl.name), free(fl.source);
+      free(fl.name), free(fl.source), free(fl.law_source);
       return status;
     }
   }
-  if (!fl.name[0]) {
+  if (!fl.law_source && !(fl.law_source = strdup(""))) {
     free(fl.name), free(fl.source);
+    return ab_fail(R->ctx, AB_ERR_NOMEM, "%s: out of memory", R->path);
+  }
+  if (!fl.name[0]) {
+    free(fl.name), free(fl.source), free(fl.law_source);
     return rfail(R, line, "column 'name' is empty");
   }
+  check_typical(R, line, "density_kg_m3", "fluid.density_kg_m3", fl.density_kg_m3);
+  check_typical(R, line, "viscosity_mm2_s", "fluid.viscosity_mm2_s", fl.viscosity_mm2_s);
   R->cat->fluid[R->cat->n++] = fl;
   return AB_OK;
 }
@@ -192,9 +221,12 @@ int dsg_catalogue_load(ab_ctx *ctx, const char *path, dsg_catalogue *out) {
 
 void dsg_catalogue_free(dsg_catalogue *c) {
   if (!c) return;
-  for (size_t i = 0; i < c->n; i++) free(c->fluid[i].name), free(c->fluid[i].source);
+  for (size_t i = 0; i < c->n; i++)
+    free(c->fluid[i].name), free(c->fluid[i].source), free(c->fluid[i].law_source);
   free(c->fluid);
   free(c->path);
+  for (size_t i = 0; i < c->n_warning; i++) free(c->warning[i]);
+  free(c->warning);
   memset(c, 0, sizeof *c);
 }
 
@@ -248,19 +280,88 @@ int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogu
   return status;
 }
 
+/* Fluid i's viscosity at temperature k of the problem: its catalogue value
+ * without a range, else its law's (NAN outside a table). */
+static double viscosity_at(const dsg_problem *pb, const dsg_fluid *f, int k) {
+  if (!pb->has_temps) return f->viscosity_mm2_s;
+  return dsg_law_viscosity(&f->law, f->viscosity_mm2_s, dsg_problem_temp(pb, k));
+}
+
+/* The worst of a fluid's points over temperature: the largest J1, J2 and
+ * residual, the largest |positioning error|; infeasible if any is. */
+static dsg_point worst_case(const dsg_fluid *f, const dsg_point *p, int m) {
+  dsg_point w = p[0];
+  for (int k = 1; k < m; k++) {
+    w.infeasible |= p[k].infeasible;
+    w.synchronised &= p[k].synchronised;
+    w.peak_amplitude_m = fmax(w.peak_amplitude_m, p[k].peak_amplitude_m);
+    w.sync_delay_s = fmax(w.sync_delay_s, p[k].sync_delay_s);
+    w.residual_amplitude_m = fmax(w.residual_amplitude_m, p[k].residual_amplitude_m);
+    if (fabs(p[k].positioning_error_rad) > fabs(w.positioning_error_rad))
+      w.positioning_error_rad = p[k].positioning_error_rad;
+  }
+  if (w.infeasible & DSG_FAILED) /* one temperature without numbers: none for the fluid */
+    w.peak_amplitude_m = w.sync_delay_s = w.residual_amplitude_m = w.positioning_error_rad = NAN;
+  w.density_kg_m3 = f->density_kg_m3, w.viscosity_mm2_s = f->viscosity_mm2_s;
+  return w;
+}
+
+/* Why each failed fluid failed: its first failing temperature run again on
+ * its own (failures are rare; the batch keeps no messages). */
+static int explain_failures(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
+                            const double *nu, dsg_sweep *s) {
+  size_t n = c->n, m = s->n_temps;
+  if (!(s->why = calloc(n, sizeof *s->why))) return ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  dsg_evaluator ev = {0};
+  int have_ev = 0, status = AB_OK;
+  for (size_t i = 0; i < n && status == AB_OK; i++) {
+    if (!(s->points[i].infeasible & DSG_FAILED)) continue;
+    size_t k = 0;
+    while (k < m - 1 && !(s->temp_points[i * m + k].infeasible & DSG_FAILED)) k++;
+    char buf[768], at[64] = "";
+    if (s->n_temps > 1 || pb->has_temps) snprintf(at, sizeof at, " at %g degC", s->temps_c[k]);
+    if (isnan(nu[i * m + k])) {
+      snprintf(buf, sizeof buf, "not a valid fluid for this design%s: no viscosity there (outside "
+               "the table of its viscosity_law, %g .. %g degC)", at, c->fluid[i].law.t_c[0],
+               c->fluid[i].law.t_c[c->fluid[i].law.n - 1]);
+    } else {
+      if (!have_ev && (status = dsg_evaluator_init(ctx, &ev, pb)) != AB_OK) break;
+      have_ev = 1;
+      dsg_point p;
+      dsg_evaluate(&ev, c->fluid[i].density_kg_m3, nu[i * m + k], &p);
+      snprintf(buf, sizeof buf, "%s%s: %s",
+               p.infeasible & DSG_INVALID ? "not a valid fluid for this design" : "simulation failed",
+               at, ev.why[0] ? ev.why : "(failed in the batch only)");
+    }
+    if (!(s->why[i] = strdup(buf))) status = ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  }
+  if (have_ev) dsg_evaluator_free(&ev);
+  return status;
+}
+
 int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, int n_threads,
                   dsg_sweep *out) {
   memset(out, 0, sizeof *out);
   double t0 = now_s();
-  size_t n = c->n;
-  double *rho = malloc(n * sizeof *rho), *nu = malloc(n * sizeof *nu);
-  dsg_point *pts = malloc(n * sizeof *pts);
-  int status = rho && nu && pts ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  size_t n = c->n, m = (size_t)(pb->n_temps > 0 ? pb->n_temps : 1), nm = n * m;
+  double *rho = malloc(nm * sizeof *rho), *nu = malloc(nm * sizeof *nu);
+  dsg_point *pts = malloc(nm * sizeof *pts), *worst = malloc(n * sizeof *worst);
+  double *temps = malloc(m * sizeof *temps);
+  int status = rho && nu && pts && worst && temps ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  for (size_t k = 0; status == AB_OK && k < m; k++) temps[k] = dsg_problem_temp(pb, (int)k);
   for (size_t i = 0; status == AB_OK && i < n; i++)
-    rho[i] = c->fluid[i].density_kg_m3, nu[i] = c->fluid[i].viscosity_mm2_s;
-  if (status == AB_OK) status = dsg_evaluate_batch(ctx, pb, n_threads, n, rho, nu, pts);
-  if (status == AB_OK) status = dsg_sweep_from_points(ctx, pb, c, pts, out);
-  free(rho), free(nu), free(pts);
+    for (size_t k = 0; k < m; k++)
+      rho[i * m + k] = c->fluid[i].density_kg_m3, nu[i * m + k] = viscosity_at(pb, &c->fluid[i], (int)k);
+  if (status == AB_OK) status = dsg_evaluate_batch(ctx, pb, n_threads, nm, rho, nu, pts);
+  for (size_t i = 0; status == AB_OK && i < n; i++) worst[i] = worst_case(&c->fluid[i], pts + i * m, (int)m);
+  if (status == AB_OK) status = dsg_sweep_from_points(ctx, pb, c, worst, out);
+  if (status == AB_OK) {
+    out->n_temps = m, out->temps_c = temps, out->temp_points = pts;
+    temps = NULL, pts = NULL;
+    status = explain_failures(ctx, pb, c, nu, out);
+    if (status != AB_OK) dsg_sweep_free(out);
+  }
+  free(rho), free(nu), free(pts), free(worst), free(temps);
   out->wall_time_s = now_s() - t0;
   return status;
 }
@@ -268,5 +369,7 @@ int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, in
 void dsg_sweep_free(dsg_sweep *s) {
   if (!s) return;
   free(s->points), free(s->in_bounds), free(s->front), free(s->front_in_bounds);
+  for (size_t i = 0; s->why && i < s->n; i++) free(s->why[i]);
+  free(s->why), free(s->temps_c), free(s->temp_points);
   memset(s, 0, sizeof *s);
 }

@@ -2,28 +2,39 @@
  * a design (one dsg_problem, i.e. one run-up acceleration).
  *
  * A catalogue is a CSV file: '#' comment lines, then the header
- * name,density_kg_m3,viscosity_mm2_s,source (any order; columns named
- * note_* are ignored), one fluid per row. Errors name the file and line.
+ * name,density_kg_m3,viscosity_mm2_s,source (any order; optional columns
+ * viscosity_law and law_source, fluid_law.h; columns named note_* are
+ * ignored), one fluid per row. Errors name the file, line and column.
+ *
+ * With a temperature range in the design (fluid.temperature_min_c ..
+ * _max_c), every fluid is evaluated at search.temperature_points
+ * temperatures across it and judged by its worst case: the largest J1 and
+ * J2, infeasible if any temperature is.
  */
 #ifndef AB_DESIGN_SWEEP_H
 #define AB_DESIGN_SWEEP_H
 
 #include <stddef.h>
 
+#include "fluid_law.h"
 #include "objectives.h"
 
 typedef struct dsg_fluid {
   char *name;             /* malloc'd */
   double density_kg_m3;
-  double viscosity_mm2_s; /* kinematic */
+  double viscosity_mm2_s; /* kinematic, at DSG_CATALOGUE_T_C */
   char *source;           /* malloc'd, may be "" */
   int line;               /* line in the file */
+  dsg_visc_law law;       /* viscosity over temperature (column viscosity_law) */
+  char *law_source;       /* malloc'd, may be "" (column law_source) */
 } dsg_fluid;
 
 typedef struct dsg_catalogue {
   dsg_fluid *fluid;
   size_t n;
   char *path;             /* malloc'd */
+  char **warning;         /* values far outside their typical range ("FILE:LINE: ..."), malloc'd */
+  size_t n_warning;
 } dsg_catalogue;
 
 /* Read a catalogue. Fails with AB_ERR_IO, AB_ERR_PARSE ("FILE:LINE: ...":
@@ -47,6 +58,12 @@ typedef struct dsg_sweep {
   double hypervolume_normalised;    /* all, over the reference box area */
   double ref_peak_m, ref_delay_s;
   double wall_time_s;
+  /* over temperature: n_temps temperatures (1 = the catalogue's only) and
+   * each fluid's point at each, fluid-major (n x n_temps) */
+  size_t n_temps;
+  double *temps_c;
+  dsg_point *temp_points;
+  char **why;             /* per fluid: why it failed (malloc'd), or NULL */
 } dsg_sweep;
 
 /* Evaluate every fluid (a parallel batch, n_threads 0: OpenMP's default).

@@ -22,7 +22,7 @@ static void review_ranges(ab_design *d) {
     char msg[512], where[512];
     if (!des_plausibility(ab_keys[id].name, d->value[id], msg, sizeof msg)) continue;
     des_where_key(d, id, where, sizeof where);
-    des_warn(d, "%s: %s", where, msg);
+    des_warn(d, "%s: key '%s': %s", where, ab_keys[id].name, msg);
   }
 }
 

@@ -531,13 +531,49 @@ static void catalogue_table(page *pg, const dsg_sweep *sw, const dsg_catalogue *
     cell(&t, "%.3f", q->sync_delay_s);
     cell(&t, "%.2f", 1e6 * q->residual_amplitude_m);
     cell(&t, "%s%s", on ? "non-dominated" : dsg_feasible(q) ? "dominated" : "infeasible: ",
-         dsg_feasible(q) ? "" : dsg_infeasible_text(q->infeasible, why, sizeof why));
+         dsg_feasible(q) ? "" : sw->why && sw->why[i] ? sw->why[i]
+                              : dsg_infeasible_text(q->infeasible, why, sizeof why));
     cell(&t, "%s", cat->fluid[i].source);
   }
   char caption[128];
   snprintf(caption, sizeof caption, "a = %g rad/s\xc2\xb2: %s", sw->accel_rad_s2,
            only_front ? "the catalogue's non-dominated fluids" : "every catalogue fluid");
   table_emit(pg, &t, caption, header);
+}
+
+/* J1 and J2 against temperature: the knee (as a silicone oil; may be NULL)
+ * and the catalogue's non-dominated fluids (sw may be NULL). */
+static void temperature_table(page *pg, const dsg_problem *pb, const dsg_point *knee, int n_knee,
+                              const dsg_sweep *sw, const dsg_catalogue *cat) {
+  static const char *const header[] = {"fluid", "T [Â°" "C]", "Î½ [mmÂ²/s]",
+                                       "J1 peak [mm]", "J2 Ît [s]", "status"};
+  table t = {.ncols = 6};
+  char why[256];
+  for (int k = 0; knee && k < n_knee; k++) {
+    cell(&t, "%s", k ? "" : "knee (as a silicone oil)");
+    cell(&t, "%g", dsg_problem_temp(pb, k));
+    cell(&t, "%.4g", knee[k].viscosity_mm2_s);
+    cell(&t, "%.3f", 1e3 * knee[k].peak_amplitude_m);
+    cell(&t, "%.3f", knee[k].sync_delay_s);
+    cell(&t, "%s", dsg_feasible(&knee[k]) ? "" : dsg_infeasible_text(knee[k].infeasible, why, sizeof why));
+  }
+  for (size_t j = 0; sw && sw->temp_points && j < sw->n_front; j++) {
+    size_t i = sw->front[j];
+    for (size_t k = 0; k < sw->n_temps; k++) {
+      const dsg_point *q = &sw->temp_points[i * sw->n_temps + k];
+      cell(&t, "%s", k ? "" : cat->fluid[i].name);
+      cell(&t, "%g", sw->temps_c[k]);
+      cell(&t, "%.4g", q->viscosity_mm2_s);
+      cell(&t, "%.3f", 1e3 * q->peak_amplitude_m);
+      cell(&t, "%.3f", q->sync_delay_s);
+      cell(&t, "%s", dsg_feasible(q) ? "" : dsg_infeasible_text(q->infeasible, why, sizeof why));
+    }
+  }
+  char caption[256];
+  snprintf(caption, sizeof caption,
+           "Over the design's temperature range %g .. %g Â°" "C: each fluid is judged by its "
+           "worst case (viscosity from each fluid's viscosity_law)", pb->t_min_c, pb->t_max_c);
+  if (t.n) table_emit(pg, &t, caption, header);
 }
 
 static void method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
@@ -760,6 +796,9 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
     status = sensitivity(ctx, &f->search, &f->problem, n_threads, &sn);
     if (status == AB_OK) front_table(&pg, &f->search, &sn);
     if (status == AB_OK && f->have_sweep && f->sweep.n_front) catalogue_table(&pg, &f->sweep, cat, 1);
+    if (status == AB_OK && f->problem.has_temps)
+      temperature_table(&pg, &f->problem, f->knee_temps, f->n_knee_temps,
+                        f->have_sweep ? &f->sweep : NULL, cat);
   }
 
   chk(&pg, rp_html_heading(pg.h, 2, "Method and assumptions"));
@@ -852,6 +891,7 @@ int rp_pareto_sweep_html(ab_ctx *ctx, const char *design_path, const char *comma
              "its ends and the design's own fluid.");
     traces_free(&t);
     catalogue_table(&pg, s, cat, 0);
+    if (pb[i].has_temps) temperature_table(&pg, &pb[i], NULL, 0, s, cat);
   }
   snprintf(buf, sizeof buf, "Made by: %s", command ? command : "autobal sweep");
   chk(&pg, rp_html_paragraph(pg.h, buf));
