@@ -14,6 +14,9 @@
 #include <cmocka.h>
 
 #include "autobal.h"
+#include "design/fluid_law.h"
+#include "design/objectives.h"
+#include "design/sweep.h"
 
 static ab_ctx *ctx;
 
@@ -261,6 +264,175 @@ static void test_profile_reread_and_removed(void **state) {
   ab_design_destroy(d);
 }
 
+/* ---- fluids over temperature ------------------------------------------------------ */
+
+static dsg_visc_law law_of(const char *text) {
+  dsg_visc_law law;
+  char why[256];
+  if (dsg_law_parse(text, &law, why, sizeof why) != 0) fail_msg("%s: %s", text, why);
+  return law;
+}
+
+/* Each law, anchored at its 25 degC value, keeps the facts it is built on. */
+static void test_viscosity_laws(void **state) {
+  (void)state;
+  /* ASTM D341 through the datasheet points: an ISO VG 10 oil of 17 mm^2/s
+   * at 25 degC (the catalogue's D341 estimate) has 10 at 40 and 2.6 at 100 */
+  dsg_visc_law w = law_of("walther 40:10 100:2.6");
+  assert_true(fabs(dsg_law_viscosity(&w, 17.0, 40) - 10) < 0.02 * 10);
+  assert_true(fabs(dsg_law_viscosity(&w, 17.0, 100) - 2.6) < 0.02 * 2.6);
+  /* the silicone coefficient: nu(98.9 degC) / nu(37.8 degC) = 1 - C */
+  dsg_visc_law v = law_of("vtc 0.60");
+  double r = dsg_law_viscosity(&v, 10, 98.9) / dsg_law_viscosity(&v, 10, 37.8);
+  assert_true(fabs(r - 0.40) < 1e-12);
+  assert_true(fabs(dsg_law_viscosity(&v, 10, 25) - 10) < 1e-12);
+  /* a table: its own points (scaled to the 25 degC value), nothing outside */
+  dsg_visc_law t = law_of("table 0:1.792 25:0.893 50:0.553 90:0.326");
+  assert_true(fabs(dsg_law_viscosity(&t, 0.893, 50) - 0.553) < 1e-12);
+  assert_true(isnan(dsg_law_viscosity(&t, 0.893, -5)));
+  assert_true(isnan(dsg_law_viscosity(&t, 0.893, 95)));
+  double mid = dsg_law_viscosity(&t, 0.893, 10); /* between 1.792 and 0.893, monotone */
+  assert_true(mid < 1.792 && mid > 0.893);
+  dsg_visc_law none = law_of("");
+  assert_true(dsg_law_viscosity(&none, 3.0, 80) == 3.0);
+  dsg_visc_law bad;
+  char why[256];
+  assert_int_equal(dsg_law_parse("walther 40:10", &bad, why, sizeof why), -1);
+  assert_int_equal(dsg_law_parse("vtc 1.5", &bad, why, sizeof why), -1);
+  assert_int_equal(dsg_law_parse("table 30:1 40:0.8", &bad, why, sizeof why), -1); /* no 25 degC */
+  assert_int_equal(dsg_law_parse("arrhenius 1", &bad, why, sizeof why), -1);
+}
+
+/* Every fluid of the bundled catalogue has a law with its source. */
+static void test_catalogue_has_laws(void **state) {
+  (void)state;
+  char path[1024];
+  source_path(path, sizeof path, "data/fluids.csv");
+  dsg_catalogue c;
+  if (dsg_catalogue_load(ctx, path, &c) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  assert_true(c.n >= 27);
+  assert_int_equal((int)c.n_warning, 0);
+  for (size_t i = 0; i < c.n; i++) {
+    assert_true(c.fluid[i].law.kind != DSG_LAW_NONE);
+    assert_true(strlen(c.fluid[i].law_source) > 10);
+    int expect = strncmp(c.fluid[i].name, "silicone", 8) == 0 ? DSG_LAW_VTC
+                 : strncmp(c.fluid[i].name, "mineral", 7) == 0 ? DSG_LAW_WALTHER : DSG_LAW_TABLE;
+    assert_int_equal(c.fluid[i].law.kind, expect);
+    /* viscosity falls with temperature */
+    double cold = dsg_law_viscosity(&c.fluid[i].law, c.fluid[i].viscosity_mm2_s, 10);
+    double warm = dsg_law_viscosity(&c.fluid[i].law, c.fluid[i].viscosity_mm2_s, 40);
+    assert_true(cold > c.fluid[i].viscosity_mm2_s && warm < c.fluid[i].viscosity_mm2_s);
+  }
+  dsg_catalogue_free(&c);
+}
+
+static const char *write_text(const char *name, const char *text) {
+  static char path[256];
+  snprintf(path, sizeof path, "/tmp/autobal-test-rig-%d-%s", (int)getpid(), name);
+  FILE *f = fopen(path, "w");
+  if (!f) fail_msg("cannot write %s", path);
+  fputs(text, f);
+  fclose(f);
+  return path;
+}
+
+static void expect_catalogue_error(const char *text, const char *what) {
+  const char *path = write_text("bad.csv", text);
+  dsg_catalogue c;
+  assert_int_equal(dsg_catalogue_load(ctx, path, &c), AB_ERR_PARSE);
+  if (!strstr(ab_ctx_errmsg(ctx), what)) fail_msg("'%s' lacks '%s'", ab_ctx_errmsg(ctx), what);
+  unlink(path);
+}
+
+static void test_catalogue_bad_laws(void **state) {
+  (void)state;
+  const char *h = "name,density_kg_m3,viscosity_mm2_s,source,viscosity_law,law_source\n";
+  char buf[512];
+  snprintf(buf, sizeof buf, "%soil,900,10,x,vtc 0.6,y\nbad,900,10,x,walther 40:10,y\n", h);
+  expect_catalogue_error(buf, ":3: column 'viscosity_law': needs at least 2 points");
+  snprintf(buf, sizeof buf, "%soil,900,10,x,table 30:1 20:2,y\n", h);
+  expect_catalogue_error(buf, ":2: column 'viscosity_law': temperatures must increase");
+  snprintf(buf, sizeof buf, "%soil,900,10,x,spline 3,y\n", h);
+  expect_catalogue_error(buf, ":2: column 'viscosity_law': 'spline' is not a law");
+  expect_catalogue_error("name;density_kg_m3;viscosity_mm2_s;source\n", "the delimiter is a comma");
+  /* a unit slip is a warning, not an error */
+  const char *path = write_text("slip.csv", "name,density_kg_m3,viscosity_mm2_s,source\noil,0.935,10,x\n");
+  dsg_catalogue c;
+  assert_int_equal(dsg_catalogue_load(ctx, path, &c), AB_OK);
+  assert_int_equal((int)c.n_warning, 1);
+  assert_non_null(strstr(c.warning[0], ":2: column 'density_kg_m3': 0.935 kg/m^3"));
+  assert_non_null(strstr(c.warning[0], "g/cm^3"));
+  dsg_catalogue_free(&c);
+  unlink(path);
+}
+
+/* A fluid is judged by its worst case over the design's temperature range;
+ * failures say why. */
+static void test_sweep_over_temperature(void **state) {
+  (void)state;
+  const char *path = write_text("cat.csv",
+      "name,density_kg_m3,viscosity_mm2_s,source,viscosity_law,law_source\n"
+      "silicone 20,950,20,s,vtc 0.59,s\n"
+      "warm-only,950,20,s,table 20:25 25:20 40:12,s\n"
+      "lead,11000,20,s,vtc 0.59,s\n");
+  dsg_catalogue c;
+  if (dsg_catalogue_load(ctx, path, &c) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  unlink(path);
+  ab_design *d = load("designs/lab-centrifuge.yaml");
+  set(d, "fluid.temperature_min_c=10");
+  set(d, "fluid.temperature_max_c=40");
+  set(d, "search.temperature_points=3");
+  dsg_problem pb;
+  if (dsg_problem_init(ctx, d, NAN, &pb) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  dsg_sweep sw;
+  if (dsg_sweep_run(ctx, &pb, &c, 1, &sw) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  assert_int_equal((int)sw.n_temps, 3);
+  assert_true(sw.temps_c[0] == 10 && sw.temps_c[1] == 25 && sw.temps_c[2] == 40);
+  const dsg_point *p = &sw.temp_points[0];
+  assert_true(p[0].viscosity_mm2_s > 20 && p[2].viscosity_mm2_s < 20 && p[1].viscosity_mm2_s == 20);
+  double j1 = fmax(fmax(p[0].peak_amplitude_m, p[1].peak_amplitude_m), p[2].peak_amplitude_m);
+  double j2 = fmax(fmax(p[0].sync_delay_s, p[1].sync_delay_s), p[2].sync_delay_s);
+  assert_true(sw.points[0].peak_amplitude_m == j1 && sw.points[0].sync_delay_s == j2);
+  assert_true(sw.points[0].viscosity_mm2_s == 20); /* listed at its catalogue value */
+  /* 10 degC is below the warm-only fluid's table: not valid, and why */
+  assert_true(sw.points[1].infeasible & DSG_INVALID);
+  assert_non_null(strstr(sw.why[1], "not a valid fluid for this design at 10 degC"));
+  assert_non_null(strstr(sw.why[1], "outside the table"));
+  /* denser than the ball: refused by the design, the design's reason given */
+  assert_true(sw.points[2].infeasible & DSG_INVALID);
+  assert_non_null(strstr(sw.why[2], "not a valid fluid for this design"));
+  assert_non_null(strstr(sw.why[2], "not below"));
+  assert_null(sw.why[0]);
+  dsg_sweep_free(&sw);
+  dsg_problem_free(&pb);
+  /* a simulation that fails says so, with the solver's reason */
+  set(d, "solver.max_steps=30");
+  if (dsg_problem_init(ctx, d, NAN, &pb) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  if (dsg_sweep_run(ctx, &pb, &c, 1, &sw) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  assert_true((sw.points[0].infeasible & DSG_FAILED) && !(sw.points[0].infeasible & DSG_INVALID));
+  assert_non_null(strstr(sw.why[0], "simulation failed at 10 degC"));
+  assert_non_null(strstr(sw.why[0], "solver.max_steps"));
+  dsg_sweep_free(&sw);
+  dsg_problem_free(&pb);
+  dsg_catalogue_free(&c);
+  ab_design_destroy(d);
+}
+
+static void test_at_bound(void **state) {
+  (void)state;
+  ab_design *d = load("designs/lab-centrifuge.yaml");
+  dsg_problem pb;
+  if (dsg_problem_init(ctx, d, NAN, &pb) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  const char *keys[4];
+  assert_int_equal(dsg_at_bound(&pb, 1000, 10, keys, 4), 0);
+  assert_int_equal(dsg_at_bound(&pb, 1000, pb.nu_min, keys, 4), 1);
+  assert_string_equal(keys[0], "search.viscosity_min_mm2_s");
+  assert_int_equal(dsg_at_bound(&pb, pb.rho_max, pb.nu_max, keys, 4), 2);
+  assert_string_equal(keys[0], "search.density_max_kg_m3");
+  dsg_problem_free(&pb);
+  ab_design_destroy(d);
+}
+
 int main(void) {
   ctx = ab_ctx_create();
   const struct CMUnitTest tests[] = {
@@ -272,6 +444,11 @@ int main(void) {
       cmocka_unit_test(test_speed_profile_is_the_ramp),
       cmocka_unit_test(test_angle_profile_follows_the_ramp),
       cmocka_unit_test(test_profile_reread_and_removed),
+      cmocka_unit_test(test_viscosity_laws),
+      cmocka_unit_test(test_catalogue_has_laws),
+      cmocka_unit_test(test_catalogue_bad_laws),
+      cmocka_unit_test(test_sweep_over_temperature),
+      cmocka_unit_test(test_at_bound),
   };
   int failed = cmocka_run_group_tests(tests, NULL, NULL);
   ab_ctx_destroy(ctx);

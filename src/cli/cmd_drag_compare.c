@@ -1,5 +1,6 @@
 /* cmd_drag_compare.c -- `autobal drag-compare DESIGN`: the paper's Table 1. */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,14 +16,21 @@ static const char *help =
     "Run DESIGN with the four drag models of the seed paper's Table 1 (constant C_D = 0.74, 2.0,\n"
     "3.7 and the wall-contact law) and print the synchronisation delay of each and its deviation\n"
     "from the wall law, beside the paper's numbers. --plot draws the ball speeds (the paper's\n"
-    "fig. 11); --markdown prints the table for a README.\n";
+    "fig. 11); --markdown prints the table for a README. The paper's numbers are shown only\n"
+    "for the paper's own rig (docs/model.md section 6), and a deviation only when the wall law's\n"
+    "delay is not zero.\n";
 
+/* The paper's columns only on the paper's rig; a deviation only where the
+ * wall law's delay is not zero. */
 static void print_table(const dsg_drag_compare *r, int markdown) {
+  int paper = r->paper_rig;
   if (markdown) {
-    printf("| drag model | \u0394t [s] (autobal) | deviation from wall law | \u0394t [s] (paper) | deviation (paper) |\n");
-    printf("|---|---|---|---|---|\n");
+    printf("| drag model | \u0394t [s] (autobal) | deviation from wall law |%s\n",
+           paper ? " \u0394t [s] (paper) | deviation (paper) |" : "");
+    printf("|---|---|---|%s\n", paper ? "---|---|" : "");
   } else {
-    printf("%-16s %12s %12s %12s %12s\n", "drag model", "dt [s]", "deviation", "paper dt", "paper dev");
+    printf("%-16s %12s %12s", "drag model", "dt [s]", "deviation");
+    printf(paper ? " %12s %12s\n" : "\n", "paper dt", "paper dev");
   }
   const double paper_wall = r->cases[DSG_DRAG_CASES - 1].paper_sync_delay_s;
   for (int i = 0; i < DSG_DRAG_CASES; i++) {
@@ -30,15 +38,25 @@ static void print_table(const dsg_drag_compare *r, int markdown) {
     double paper_dev = c->paper_sync_delay_s / paper_wall - 1.0;
     int is_wall = i == DSG_DRAG_CASES - 1;
     char dev[32], pdev[32];
-    snprintf(dev, sizeof dev, is_wall ? "—" : "%+.0f %%", 100 * c->deviation);
-    snprintf(pdev, sizeof pdev, is_wall ? "—" : "%+.0f %%", 100 * paper_dev);
-    if (markdown)
-      printf("| %s | %.2f%s | %s | %.2f | %s |\n", c->label, c->metrics.sync_delay_s,
-             c->metrics.synchronised ? "" : " (not synchronised)", dev, c->paper_sync_delay_s, pdev);
-    else
-      printf("%-16s %12.2f %12s %12.2f %12s\n", c->label, c->metrics.sync_delay_s, dev,
-             c->paper_sync_delay_s, pdev);
+    snprintf(dev, sizeof dev, is_wall || !isfinite(c->deviation) ? "\u2014" : "%+.0f %%", 100 * c->deviation);
+    snprintf(pdev, sizeof pdev, is_wall ? "\u2014" : "%+.0f %%", 100 * paper_dev);
+    if (markdown) {
+      printf("| %s | %.2f%s | %s |", c->label, c->metrics.sync_delay_s,
+             c->metrics.synchronised ? "" : " (not synchronised)", dev);
+      if (paper) printf(" %.2f | %s |", c->paper_sync_delay_s, pdev);
+      printf("\n");
+    } else {
+      printf("%-16s %12.2f %12s", c->label, c->metrics.sync_delay_s, dev);
+      if (paper) printf(" %12.2f %12s", c->paper_sync_delay_s, pdev);
+      printf("\n");
+    }
   }
+  if (!paper)
+    printf("%sThe paper's Table 1 numbers are for its own rig (docs/model.md section 6) and are not "
+           "shown for this design.\n", markdown ? "\n" : "");
+  if (!isfinite(r->cases[0].deviation))
+    printf("%sThe wall law synchronises by the time the rotor reaches nominal speed (\u0394t = 0): "
+           "no relative deviation.\n", markdown ? "\n" : "");
 }
 
 int cmd_drag_compare(int argc, char **argv) {
@@ -83,10 +101,11 @@ int cmd_drag_compare(int argc, char **argv) {
         json_number(&w, "sync_delay_s", r.cases[i].metrics.sync_delay_s);
         json_bool(&w, "synchronised", r.cases[i].metrics.synchronised);
         json_number(&w, "deviation", r.cases[i].deviation);
-        json_number(&w, "paper_sync_delay_s", r.cases[i].paper_sync_delay_s);
+        if (r.paper_rig) json_number(&w, "paper_sync_delay_s", r.cases[i].paper_sync_delay_s);
         json_end_object(&w);
       }
       json_end_array(&w);
+      json_bool(&w, "paper_rig", r.paper_rig);
       json_end_object(&w);
       fputs(b.p, stdout);
       ab_buf_free(&b);

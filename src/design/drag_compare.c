@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "core/ctx.h"
+#include "core/design.h"
 
 static const struct {
   const char *label;
@@ -23,6 +24,27 @@ static const struct {
     {"constant 3.7", 3.7, 2.22},
     {"wall law", NAN, 3.78},
 };
+
+/* What makes a design the paper's rig (docs/model.md section 6): the
+ * values the paper states. Only there are its Table 1 numbers comparable. */
+static const struct {
+  int key;
+  double value;
+} paper_rig[] = {
+    {AB_KEY_DRIVE_NOMINAL, 70},       {AB_KEY_DRIVE_ACCEL, 6},
+    {AB_KEY_ROTOR_UNBALANCE, 512},    {AB_KEY_ROTOR_NATFREQ, 50},
+    {AB_KEY_BALL_MASS, 7.6},          {AB_KEY_BALL_COUNT, 1},
+    {AB_KEY_FLUID_DENSITY, 760},      {AB_KEY_FLUID_VISCOSITY, 0.65},
+    {AB_KEY_FLUID_BETA, 720e-6},
+};
+
+static int is_paper_rig(const ab_design *d) {
+  for (size_t i = 0; i < sizeof paper_rig / sizeof paper_rig[0]; i++)
+    if (!(fabs(d->value[paper_rig[i].key] - paper_rig[i].value) <= 1e-3 * paper_rig[i].value))
+      return 0;
+  const char *profile = d->text[AB_KEY_DRIVE_PROFILE];
+  return !(profile && *profile);
+}
 
 static int run_case(ab_ctx *ctx, const ab_design *base, dsg_drag_case *c) {
   ab_design *d = NULL;
@@ -64,6 +86,7 @@ int dsg_drag_compare_run(ab_ctx *ctx, const ab_design *d, dsg_drag_compare *out)
       return status;
     }
   }
+  out->paper_rig = is_paper_rig(d);
   double wall = out->cases[DSG_DRAG_CASES - 1].metrics.sync_delay_s;
   for (int i = 0; i < DSG_DRAG_CASES; i++)
     out->cases[i].deviation = wall > 0 ? out->cases[i].metrics.sync_delay_s / wall - 1.0 : NAN;

@@ -18,6 +18,7 @@ typedef struct dsg_drag_case {
 
 typedef struct dsg_drag_compare {
   dsg_drag_case cases[DSG_DRAG_CASES]; /* 0.74, 2.0, 3.7, wall law */
+  int paper_rig; /* the design is the paper's rig: its Table 1 numbers apply */
 } dsg_drag_compare;
 
 /* Run the design with drag.law = constant (0.74, 2.0, 3.7) and wall. */

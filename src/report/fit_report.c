@@ -477,6 +477,7 @@ int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const char *design_path,
   resid_stats st = residual_stats(fit, s.sigma_psi_rad);
   int rc = cards(h, fit, &s);
   rc |= intro(h, fit, &s, &st, design_path, recording_path);
+  rc |= rp_html_design_warnings(h, ab_fit_design(fit));
 
   rc |= rp_html_heading(h, 2, "Speeds");
   rc |= add_svg(h, speeds_svg(fit),

@@ -233,3 +233,11 @@ int rp_html_write(const rp_html *h, const char *path, char *err, size_t errlen) 
   free(s);
   return rc;
 }
+
+int rp_html_design_warnings(rp_html *h, const ab_design *d) {
+  int n = ab_design_n_warnings(d), rc = 0;
+  if (n == 0) return 0;
+  rc |= rp_html_heading(h, 2, "Warnings");
+  for (int i = 0; i < n; i++) rc |= rp_html_paragraph(h, ab_design_warning(d, i));
+  return rc;
+}

@@ -15,6 +15,8 @@
 
 #include <stddef.h>
 
+#include "autobal.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -41,6 +43,9 @@ int rp_html_table(rp_html *h, const char *caption, int ncols, const char *const 
                   const char *const *cells);
 /* Summary card "key: value" shown at the top of the page. */
 int rp_html_keyvalue(rp_html *h, const char *key, const char *value);
+/* The design review's warnings (ab_design_review) under a "Warnings"
+ * heading; nothing when there are none. */
+int rp_html_design_warnings(rp_html *h, const ab_design *d);
 
 /* The whole page; malloc'd, caller frees.  NULL on out-of-memory. */
 char *rp_html_string(const rp_html *h);

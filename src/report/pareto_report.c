@@ -631,6 +631,7 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
 
   /* summary cards */
   chk(&pg, rp_html_keyvalue(pg.h, "design", design_path));
+  if (s->n > 0) chk(&pg, rp_html_design_warnings(pg.h, s->front[0].problem.base));
   size_t len = 0;
   for (int i = 0; i < s->n && len < sizeof v; i++)
     len += (size_t)snprintf(v + len, sizeof v - len, "%s%g", i ? ", " : "", s->front[i].search.accel_rad_s2);
@@ -837,6 +838,7 @@ int rp_pareto_sweep_html(ab_ctx *ctx, const char *design_path, const char *comma
   page pg = {rp_html_create(title), 0};
   if (!pg.h) return ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep report");
   chk(&pg, rp_html_keyvalue(pg.h, "design", design_path));
+  if (n > 0) chk(&pg, rp_html_design_warnings(pg.h, pb[0].base));
   chk(&pg, rp_html_keyvalue(pg.h, "catalogue", cat->path));
   snprintf(buf, sizeof buf, "%zu", cat->n);
   chk(&pg, rp_html_keyvalue(pg.h, "fluids", buf));

@@ -88,8 +88,10 @@ char *rp_drag_compare_svg(const dsg_drag_compare *c, const char *title) {
     rp_plot_add_line(p, label, k->n, k->t, k->ball_speed, colors[i], 0);
   }
   rp_plot_add_vline(p, wall->metrics.t_nominal_s, "nominal speed");
-  rp_plot_set_xrange(p, 8, 25);
-  rp_plot_set_yrange(p, 40, 80);
+  if (c->paper_rig) { /* the paper's fig. 11 window */
+    rp_plot_set_xrange(p, 8, 25);
+    rp_plot_set_yrange(p, 40, 80);
+  }
   rp_plot_set_size(p, 900, 420);
   char *svg = rp_plot_svg(p);
   rp_plot_destroy(p);

@@ -57,4 +57,29 @@ bad wrong-field-count ":3:" "3 fields, the header (line 1) has 2"
 bad angle-backwards ":5:" "column 2 'rotor_angle_rad'" "unwrapped"
 expect_error profile-never-nominal "key 'drive.profile'" "does not reach drive.nominal_rad_s = 70" -- "$AUTOBAL" simulate "$D" --set drive.profile=$B/never-nominal.csv
 expect_error profile-missing "no-such.csv" "cannot open" -- "$AUTOBAL" simulate "$D" --set drive.profile=no-such.csv
+
+# Fluids over temperature: worst case, over_temperature in JSON, failures say why.
+"$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set fluid.temperature_min_c=5 --set fluid.temperature_max_c=70 \
+  --json --report "$TMP/swt" > "$TMP/swt.json" || fail "sweep over temperature failed"
+grep -q '"over_temperature"' "$TMP/swt.json" || fail "sweep JSON lacks over_temperature"
+grep -q '"temperature_range"' "$TMP/swt.json" || fail "sweep JSON lacks temperature_range"
+grep -q 'not a valid fluid for this design at 70 degC: no viscosity there' "$TMP/swt.json" || fail "no reason for a fluid outside its table"
+grep -q 'Over the design' "$TMP/swt/index.html" || fail "sweep report lacks the temperature table"
+"$AUTOBAL" optimise "$D" --budget 40 --accel 2 --fluids "$SRC/data/fluids.csv" --set fluid.temperature_min_c=15 \
+  --set fluid.temperature_max_c=45 --set search.temperature_points=3 --json --report "$TMP/opt" > "$TMP/opt.json" || fail "optimise over temperature failed"
+grep -q '"at_bound": \[' "$TMP/opt.json" || fail "optimise JSON lacks at_bound"
+grep -q 'knee (as a silicone oil)' "$TMP/opt/index.html" || fail "optimise report lacks the knee over temperature"
+expect_error temperature-half "fluid.temperature_min_c" "needs both" -- "$AUTOBAL" simulate "$D" --set fluid.temperature_min_c=10
+expect_error temperature-order "temperature lower bound" -- "$AUTOBAL" simulate "$D" --set fluid.temperature_min_c=50 --set fluid.temperature_max_c=10
+
+# A catalogue with a density in g/cm^3: warned with file, line and column.
+printf 'name,density_kg_m3,viscosity_mm2_s,source\nsilicone 10,0.935,10,x\n' > "$TMP/slip.csv"
+"$AUTOBAL" sweep "$D" --fluids "$TMP/slip.csv" > /dev/null 2> "$TMP/slipc.err"
+grep -q "warning: .*slip.csv:2: column 'density_kg_m3': 0.935 kg/m^3 .*g/cm^3" "$TMP/slipc.err" || fail "catalogue slip not warned: $(cat "$TMP/slipc.err")"
+
+# drag-compare on another rig: no paper columns, no nan.
+"$AUTOBAL" drag-compare "$T" > "$TMP/dc.txt" || fail "drag-compare on the two-ball rig failed"
+grep -qi nan "$TMP/dc.txt" && fail "drag-compare printed nan: $(cat "$TMP/dc.txt")"
+grep -q "paper dt" "$TMP/dc.txt" && fail "drag-compare shows the paper's numbers for another rig"
+"$AUTOBAL" drag-compare "$D" | grep -q "paper dt" || fail "drag-compare lost the paper's numbers on the paper's rig"
 finish
