@@ -34,6 +34,8 @@ P=../data/drives/lab-motor-runup.csv
 awk '/"t_nominal_s"/ { v = $2 + 0; exit !(v > 15.8 && v < 16.0) }' "$TMP/motor.json" || fail "profile t_nominal: $(grep t_nominal "$TMP/motor.json")"
 "$AUTOBAL" record "$D" --set drive.profile=$P --out "$TMP/motor-rec.csv" || fail "record with drive.profile failed"
 "$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set drive.profile=$P > /dev/null || fail "sweep with drive.profile failed"
+"$AUTOBAL" optimise "$D" --budget 40 --set drive.profile=$P --json > "$TMP/optp.json" || fail "optimise with drive.profile failed"
+grep -q '"measured_drive": true' "$TMP/optp.json" || fail "optimise JSON does not say the drive is measured"
 expect_error profile-with-accel "drive.profile" "--accel" -- "$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set drive.profile=$P --accel 3
 
 # Runs too short for their metrics name the keys (issue 12 item 4).
