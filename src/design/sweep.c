@@ -280,9 +280,7 @@ int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogu
   return status;
 }
 
-/* Fluid i's viscosity at temperature k of the problem: its catalogue value
- * without a range, else its law's (NAN outside a table). */
-static double viscosity_at(const dsg_problem *pb, const dsg_fluid *f, int k) {
+double dsg_fluid_viscosity_at(const dsg_problem *pb, const dsg_fluid *f, int k) {
   if (!pb->has_temps) return f->viscosity_mm2_s;
   return dsg_law_viscosity(&f->law, f->viscosity_mm2_s, dsg_problem_temp(pb, k));
 }
@@ -307,9 +305,9 @@ static dsg_point worst_case(const dsg_fluid *f, const dsg_point *p, int m) {
 }
 
 /* Why each failed fluid failed: its first failing temperature run again on
- * its own (failures are rare; the batch keeps no messages). */
+ * its own (failures are rare; a batch keeps no messages). */
 static int explain_failures(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
-                            const double *nu, dsg_sweep *s) {
+                            dsg_sweep *s) {
   size_t n = c->n, m = s->n_temps;
   if (!(s->why = calloc(n, sizeof *s->why))) return ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
   dsg_evaluator ev = {0};
@@ -318,17 +316,19 @@ static int explain_failures(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalo
     if (!(s->points[i].infeasible & DSG_FAILED)) continue;
     size_t k = 0;
     while (k < m - 1 && !(s->temp_points[i * m + k].infeasible & DSG_FAILED)) k++;
+    const dsg_fluid *f = &c->fluid[i];
+    double nu = dsg_fluid_viscosity_at(pb, f, (int)k);
     char buf[768], at[64] = "";
-    if (s->n_temps > 1 || pb->has_temps) snprintf(at, sizeof at, " at %g degC", s->temps_c[k]);
-    if (isnan(nu[i * m + k])) {
+    if (pb->has_temps) snprintf(at, sizeof at, " at %g degC", s->temps_c[k]);
+    if (isnan(nu)) {
       snprintf(buf, sizeof buf, "not a valid fluid for this design%s: no viscosity there (outside "
-               "the table of its viscosity_law, %g .. %g degC)", at, c->fluid[i].law.t_c[0],
-               c->fluid[i].law.t_c[c->fluid[i].law.n - 1]);
+               "the table of its viscosity_law, %g .. %g degC)", at, f->law.t_c[0],
+               f->law.t_c[f->law.n - 1]);
     } else {
       if (!have_ev && (status = dsg_evaluator_init(ctx, &ev, pb)) != AB_OK) break;
       have_ev = 1;
       dsg_point p;
-      dsg_evaluate(&ev, c->fluid[i].density_kg_m3, nu[i * m + k], &p);
+      dsg_evaluate(&ev, f->density_kg_m3, nu, &p);
       snprintf(buf, sizeof buf, "%s%s: %s",
                p.infeasible & DSG_INVALID ? "not a valid fluid for this design" : "simulation failed",
                at, ev.why[0] ? ev.why : "(failed in the batch only)");
@@ -339,29 +339,42 @@ static int explain_failures(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalo
   return status;
 }
 
+int dsg_sweep_from_temp_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
+                               const dsg_point *tp, dsg_sweep *out) {
+  memset(out, 0, sizeof *out);
+  size_t n = c->n, m = (size_t)(pb->n_temps > 0 ? pb->n_temps : 1);
+  dsg_point *worst = malloc((n ? n : 1) * sizeof *worst), *copy = malloc(n * m * sizeof *copy + 1);
+  double *temps = malloc(m * sizeof *temps);
+  int status = worst && copy && temps ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
+  for (size_t i = 0; status == AB_OK && i < n; i++) worst[i] = worst_case(&c->fluid[i], tp + i * m, (int)m);
+  if (status == AB_OK) status = dsg_sweep_from_points(ctx, pb, c, worst, out);
+  if (status == AB_OK) {
+    for (size_t k = 0; k < m; k++) temps[k] = dsg_problem_temp(pb, (int)k);
+    memcpy(copy, tp, n * m * sizeof *copy);
+    out->n_temps = m, out->temps_c = temps, out->temp_points = copy;
+    temps = NULL, copy = NULL;
+    status = explain_failures(ctx, pb, c, out);
+    if (status != AB_OK) dsg_sweep_free(out);
+  }
+  free(worst), free(copy), free(temps);
+  return status;
+}
+
 int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, int n_threads,
                   dsg_sweep *out) {
   memset(out, 0, sizeof *out);
   double t0 = now_s();
   size_t n = c->n, m = (size_t)(pb->n_temps > 0 ? pb->n_temps : 1), nm = n * m;
   double *rho = malloc(nm * sizeof *rho), *nu = malloc(nm * sizeof *nu);
-  dsg_point *pts = malloc(nm * sizeof *pts), *worst = malloc(n * sizeof *worst);
-  double *temps = malloc(m * sizeof *temps);
-  int status = rho && nu && pts && worst && temps ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
-  for (size_t k = 0; status == AB_OK && k < m; k++) temps[k] = dsg_problem_temp(pb, (int)k);
+  dsg_point *pts = malloc(nm * sizeof *pts);
+  int status = rho && nu && pts ? AB_OK : ab_fail(ctx, AB_ERR_NOMEM, "fluid sweep");
   for (size_t i = 0; status == AB_OK && i < n; i++)
     for (size_t k = 0; k < m; k++)
-      rho[i * m + k] = c->fluid[i].density_kg_m3, nu[i * m + k] = viscosity_at(pb, &c->fluid[i], (int)k);
+      rho[i * m + k] = c->fluid[i].density_kg_m3,
+      nu[i * m + k] = dsg_fluid_viscosity_at(pb, &c->fluid[i], (int)k);
   if (status == AB_OK) status = dsg_evaluate_batch(ctx, pb, n_threads, nm, rho, nu, pts);
-  for (size_t i = 0; status == AB_OK && i < n; i++) worst[i] = worst_case(&c->fluid[i], pts + i * m, (int)m);
-  if (status == AB_OK) status = dsg_sweep_from_points(ctx, pb, c, worst, out);
-  if (status == AB_OK) {
-    out->n_temps = m, out->temps_c = temps, out->temp_points = pts;
-    temps = NULL, pts = NULL;
-    status = explain_failures(ctx, pb, c, nu, out);
-    if (status != AB_OK) dsg_sweep_free(out);
-  }
-  free(rho), free(nu), free(pts), free(worst), free(temps);
+  if (status == AB_OK) status = dsg_sweep_from_temp_points(ctx, pb, c, pts, out);
+  free(rho), free(nu), free(pts);
   out->wall_time_s = now_s() - t0;
   return status;
 }

@@ -75,6 +75,15 @@ int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, in
  * takes a copy of points[0..c->n) and computes bounds, fronts, hypervolumes. */
 int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
                           const dsg_point *points, dsg_sweep *out);
+/* The same from every fluid's points at each of pb->n_temps temperatures
+ * (fluid-major, n x n_temps, evaluated at dsg_fluid_viscosity_at): each
+ * fluid judged by its worst case, failures explained (a failed fluid is run
+ * once more here to get its message). */
+int dsg_sweep_from_temp_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
+                               const dsg_point *temp_points, dsg_sweep *out);
+/* Viscosity of fluid f at temperature k of pb: the catalogue's without a
+ * temperature range, else its law's (NAN outside a table), mm^2/s. */
+double dsg_fluid_viscosity_at(const dsg_problem *pb, const dsg_fluid *f, int k);
 void dsg_sweep_free(dsg_sweep *s); /* NULL-safe, idempotent */
 
 #endif

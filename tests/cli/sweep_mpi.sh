@@ -53,6 +53,18 @@ done
 diff <(numbers "$TMP/grid1.json") <(numbers "$TMP/grid2.json") > /dev/null || fail "grid differs on 2 processes"
 echo "ok: grid sweep, same on 1 and 2 processes"
 
+# Over a temperature range: fluids x temperatures are the tasks; the same worst cases.
+TR=(--set fluid.temperature_min_c=10 --set fluid.temperature_max_c=40 --set search.temperature_points=3)
+for np in 1 2; do
+  run_mpi $np "$D" --fluids "$F" "${TR[@]}" --json > "$TMP/temp$np.json" || fail "mpirun -np $np (temperature) failed"
+done
+"$AUTOBAL" sweep "$D" --fluids "$F" "${TR[@]}" --json > "$TMP/temps.json" || fail "autobal sweep (temperature) failed"
+grep -q '"over_temperature"' "$TMP/temp2.json" || fail "MPI sweep lacks over_temperature"
+diff <(numbers "$TMP/temp1.json") <(numbers "$TMP/temp2.json") > /dev/null || fail "temperature sweep differs on 2 processes"
+diff <(numbers "$TMP/temps.json" | grep -E "$fields") <(numbers "$TMP/temp2.json" | grep -E "$fields") \
+  > "$TMP/temp.diff" || fail "MPI and autobal sweep differ over temperature: $(head -6 "$TMP/temp.diff")"
+echo "ok: temperature sweep, same on 1 and 2 processes and as autobal sweep"
+
 expect_error mpi-bad-design "no-such.yaml" -- run_mpi 2 "$TMP/no-such.yaml" --fluids "$F"
 expect_error mpi-usage "--fluids" -- run_mpi 1 "$D"
 finish

@@ -158,7 +158,9 @@ int main(int argc, char **argv) {
     J->path = argv[optind + i];
     status = ab_design_load(ctx, J->path, &J->d);
     for (int k = 0; status == AB_OK && k < n_sets; k++) status = ab_design_set_assignment(ctx, J->d, sets[k]);
-    if (status == AB_OK && n_sets) status = ab_design_validate(ctx, J->d);
+    if (status == AB_OK && n_sets) status = ab_design_review(ctx, J->d); /* reads drive.profile */
+    for (int k = 0; status == AB_OK && rank == 0 && k < ab_design_n_warnings(J->d); k++)
+      fprintf(stderr, "autobal-mpi-sweep: warning: %s\n", ab_design_warning(J->d, k));
     for (int a = 0; status == AB_OK && a < n_accel; a++, J->n_accel = a)
       status = dsg_problem_init(ctx, J->d, accel[a], &J->pb[a]);
     if (status == AB_OK && grid_r) status = grid_catalogue(ctx, &J->pb[0], grid_r, grid_n, &J->grid);
@@ -174,27 +176,34 @@ int main(int argc, char **argv) {
     return 1;
   }
 
-  /* the task list: design-major, then acceleration, then fluid */
+  /* the task list: design-major, then acceleration, then fluid, then
+   * temperature (one without a range) */
   long n_tasks = 0;
   for (int i = 0; i < n_designs; i++)
-    n_tasks += (long)jobs[i].n_accel * (long)(grid_r ? jobs[i].grid.n : cat.n);
+    for (int a = 0; a < jobs[i].n_accel; a++)
+      n_tasks += (long)jobs[i].pb[a].n_temps * (long)(grid_r ? jobs[i].grid.n : cat.n);
   long lo = n_tasks * rank / size, hi = n_tasks * (rank + 1) / size;
   double *mine = malloc((size_t)(hi - lo + 1) * POINT_DOUBLES * sizeof *mine);
   status = mine ? AB_OK : AB_ERR_NOMEM;
   long t = 0;
   for (int i = 0; status == AB_OK && i < n_designs; i++) {
     const dsg_catalogue *C = grid_r ? &jobs[i].grid : &cat;
-    for (int a = 0; status == AB_OK && a < jobs[i].n_accel; a++, t += (long)C->n) {
+    for (int a = 0; status == AB_OK && a < jobs[i].n_accel; a++) {
+      const dsg_problem *pb = &jobs[i].pb[a];
+      long nt = pb->n_temps, block = (long)C->n * nt;
       /* this rank's part of this (design, acceleration) block of tasks */
-      long b0 = lo > t ? lo : t, b1 = hi < t + (long)C->n ? hi : t + (long)C->n;
+      long b0 = lo > t ? lo : t, b1 = hi < t + block ? hi : t + block;
+      long t_block = t;
+      t += block;
       if (b1 <= b0) continue;
       size_t m = (size_t)(b1 - b0);
       double *rho = malloc(m * sizeof *rho), *nu = malloc(m * sizeof *nu);
       dsg_point *pts = malloc(m * sizeof *pts);
       if (!rho || !nu || !pts) status = AB_ERR_NOMEM;
       for (size_t k = 0; status == AB_OK && k < m; k++) {
-        const dsg_fluid *f = &C->fluid[b0 - t + (long)k];
-        rho[k] = f->density_kg_m3, nu[k] = f->viscosity_mm2_s;
+        long task = b0 - t_block + (long)k;
+        const dsg_fluid *f = &C->fluid[task / nt];
+        rho[k] = f->density_kg_m3, nu[k] = dsg_fluid_viscosity_at(pb, f, (int)(task % nt));
       }
       if (status == AB_OK) status = dsg_evaluate_batch(ctx, &jobs[i].pb[a], n_threads, m, rho, nu, pts);
       for (size_t k = 0; status == AB_OK && k < m; k++)
@@ -234,11 +243,16 @@ int main(int argc, char **argv) {
     for (int i = 0; i < n_designs && rc == 0; i++) {
       const dsg_catalogue *C = grid_r ? &jobs[i].grid : &cat;
       dsg_sweep sw[DSG_MAX_ACCELS] = {0};
-      dsg_point *pts = malloc((C->n ? C->n : 1) * sizeof *pts);
+      size_t most = 1;
+      for (int a = 0; a < jobs[i].n_accel; a++)
+        if (C->n * (size_t)jobs[i].pb[a].n_temps > most) most = C->n * (size_t)jobs[i].pb[a].n_temps;
+      dsg_point *pts = malloc(most * sizeof *pts);
       if (!pts) rc = 1;
-      for (int a = 0; rc == 0 && a < jobs[i].n_accel; a++, t += (long)C->n) {
-        for (size_t k = 0; k < C->n; k++) unpack(all + (size_t)(t + (long)k) * POINT_DOUBLES, &pts[k]);
-        if (dsg_sweep_from_points(ctx, &jobs[i].pb[a], C, pts, &sw[a]) != AB_OK) rc = 1;
+      for (int a = 0; rc == 0 && a < jobs[i].n_accel; a++) {
+        size_t block = C->n * (size_t)jobs[i].pb[a].n_temps;
+        for (size_t k = 0; k < block; k++) unpack(all + (size_t)(t + (long)k) * POINT_DOUBLES, &pts[k]);
+        t += (long)block;
+        if (dsg_sweep_from_temp_points(ctx, &jobs[i].pb[a], C, pts, &sw[a]) != AB_OK) rc = 1;
       }
       if (rc == 0) {
         json_begin_object(&w, NULL);
