@@ -12,7 +12,6 @@
 #include "design.h"
 
 #include <ctype.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -352,33 +351,6 @@ int des_profile_copy(des_profile *dst, const des_profile *src) {
   memcpy(dst->t, src->t, bytes), memcpy(dst->v, src->v, bytes);
   dst->n = src->n, dst->kind = src->kind;
   return 0;
-}
-
-void des_warn(ab_design *d, const char *fmt, ...) {
-  char msg[AB_ERRMSG_LEN];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  for (int i = 0; i < d->n_warning; i++)
-    if (strcmp(d->warning[i], msg) == 0) return; /* said once is enough */
-  char **w = realloc(d->warning, (size_t)(d->n_warning + 1) * sizeof *w);
-  if (!w) return;
-  d->warning = w;
-  if ((w[d->n_warning] = dup_text(msg))) d->n_warning++;
-}
-
-void des_clear_warnings(ab_design *d) {
-  for (int i = 0; i < d->n_warning; i++) free(d->warning[i]);
-  free(d->warning);
-  d->warning = NULL;
-  d->n_warning = 0;
-}
-
-int ab_design_n_warnings(const ab_design *d) { return d ? d->n_warning : 0; }
-
-const char *ab_design_warning(const ab_design *d, int i) {
-  return d && i >= 0 && i < d->n_warning ? d->warning[i] : NULL;
 }
 
 int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value) {
