@@ -415,7 +415,7 @@ static void test_enum_round_trip(void **state) {
     assert_non_null(des_enum_text(i, (int)ab_keys[i].def));
     assert_int_equal(des_enum_code(i, "no-such-value"), -1);
   }
-  assert_int_equal(n_enum_keys, 2);
+  assert_int_equal(n_enum_keys, 3); /* drag.law, friction.model, correction.family */
   assert_int_equal(des_enum_code(AB_KEY_FRICTION_MODEL, "static_rolling"),
                    AB_FRICTION_STATIC_ROLLING);
   assert_string_equal(des_enum_text(AB_KEY_DRAG_LAW, AB_DRAG_TABLE), "table");

@@ -5,7 +5,7 @@
  * type, the range check, and the cross-key checks of ab_design_validate.
  *
  * Invariant: every value held by a design is NAN (not set) or of its key's
- * type and inside [lo, hi]; both setters go through check_number(), so the
+ * type and inside [lo, hi]; both setters go through des_check_number(), so the
  * model never sees a value the schema forbids. STR keys keep NAN in value[]
  * and their text in text[] (NULL = not set).
  */
@@ -184,6 +184,9 @@ static int parse_real(const char *text, double *v) {
     *v = neg ? -INFINITY : INFINITY;
     return 1;
   }
+  /* Decimal only: strtod would also take hex floats (0x1.8p1) and words
+   * (infinity, nan), which in a design file are typos, not numbers. */
+  if (strpbrk(s, "xXiInN")) return 0;
   char *end;
   double x = strtod(text, &end);
   if (end == text) return 0;
@@ -210,7 +213,7 @@ static int parse_bool(const char *text, double *v) {
 }
 
 /* Is v allowed for key id? NAN only for OPT keys (back to "derive it"). */
-static int check_number(ab_ctx *ctx, int id, double v, const char *where) {
+int des_check_number(ab_ctx *ctx, int id, double v, const char *where) {
   const ab_key_info *k = &ab_keys[id];
   if (isnan(v)) {
     if (k->flags & AB_KF_OPT) return AB_OK;
@@ -256,6 +259,8 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
     case AB_T_STR: {
       char *s = dup_text(text);
       if (!s) return ab_fail(ctx, AB_ERR_NOMEM, "%s: key '%s': out of memory", where, k->name);
+      int rc = id == AB_KEY_DRAG_TABLE ? des_drag_table_read(ctx, d, s, where) : AB_OK;
+      if (rc) return free(s), rc;
       free(d->text[id]);
       d->text[id] = s;
       d->line[id] = line;
@@ -285,7 +290,7 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
       break;
     }
   }
-  int rc = check_number(ctx, id, v, where);
+  int rc = des_check_number(ctx, id, v, where);
   if (rc) return rc;
   d->value[id] = v;
   d->line[id] = line;
@@ -318,6 +323,7 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
   for (int i = 0; i < src->n_warning; i++) des_warn(d, "%s", src->warning[i]);
   if (des_profile_copy(&d->profile, &src->profile) != 0) ok = 0;
+  if (des_drag_table_copy(src, d) != AB_OK) ok = 0;
   if (!ok) {
     ab_design_destroy(d);
     return ab_fail(ctx, AB_ERR_NOMEM, "ab_design_copy: out of memory");
@@ -332,27 +338,22 @@ void ab_design_destroy(ab_design *d) {
   free(d->path);
   des_clear_warnings(d);
   des_profile_free(&d->profile);
+  des_drag_table_free(d);
   free(d);
 }
 
-void des_profile_free(des_profile *p) {
-  free(p->t), free(p->v), free(p->source);
-  memset(p, 0, sizeof *p);
-}
-
-int des_profile_copy(des_profile *dst, const des_profile *src) {
-  des_profile_free(dst);
-  if (!src->n && !src->source) return 0;
-  size_t bytes = src->n * sizeof(double);
-  dst->t = malloc(bytes ? bytes : 1), dst->v = malloc(bytes ? bytes : 1);
-  dst->source = src->source ? dup_text(src->source) : NULL;
-  if (!dst->t || !dst->v || (src->source && !dst->source)) {
-    des_profile_free(dst);
-    return -1;
-  }
-  memcpy(dst->t, src->t, bytes), memcpy(dst->v, src->v, bytes);
-  dst->n = src->n, dst->kind = src->kind;
-  return 0;
+char *des_resolve_path(const ab_design *d, const char *rel) {
+  if (!rel) return NULL;
+  const char *path = d ? d->path : NULL;
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (rel[0] == '/' || !slash) return dup_text(rel);
+  size_t dir = (size_t)(slash - path) + 1; /* keeps the '/' */
+  size_t n = strlen(rel) + 1;
+  char *p = malloc(dir + n);
+  if (!p) return NULL;
+  memcpy(p, path, dir);
+  memcpy(p + dir, rel, n);
+  return p;
 }
 
 int ab_design_set(ab_ctx *ctx, ab_design *d, const char *key, const char *value) {
@@ -400,7 +401,7 @@ int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double valu
   snprintf(where, sizeof where, "--set %s=%.17g", key, value);
   int id = des_key_id(key);
   if (id < 0) return des_fail_unknown(ctx, where, key);
-  int rc = check_number(ctx, id, value, where);
+  int rc = des_check_number(ctx, id, value, where);
   if (rc) return rc;
   d->value[id] = value;
   d->line[id] = -1;

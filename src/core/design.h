@@ -15,6 +15,19 @@
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
+/* rel as seen from the directory of the design's file (d->path): absolute
+ * paths and designs without a file give rel unchanged. Returns a malloc'd
+ * string the caller frees, or NULL when out of memory (or rel is NULL). */
+char *des_resolve_path(const ab_design *d, const char *rel);
+
+/* Read the drag table file rel (resolved by des_resolve_path) into d,
+ * replacing the one held; on failure d is unchanged and the message starts
+ * with where and names the table file and line. drag_table.c. */
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
+void des_drag_table_free(ab_design *d);
+/* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
+int des_drag_table_copy(const ab_design *src, ab_design *dst);
+
 #endif
 
 enum ab_key_type { AB_T_NUM, AB_T_INT, AB_T_BOOL, AB_T_ENUM, AB_T_STR };
@@ -104,6 +117,10 @@ struct ab_design {
   char **warning;        /* ab_design_review's findings (malloc'd), n_warning of them */
   int n_warning;
   des_profile profile;   /* drive.profile, once ab_design_review has read it */
+  /* The table drag.table names (ln Re, ln C_D; drag_n rows, malloc'd), read
+   * whenever drag.table is set: it always matches text[AB_KEY_DRAG_TABLE]. */
+  int drag_n;
+  double *drag_log_re, *drag_log_cd;
 };
 
 /* Key id of a dotted name, or -1. */
@@ -119,6 +136,9 @@ int des_suggest(const char *name);
 /* Fail with AB_ERR_SCHEMA: "WHERE: key 'NAME': not a design key (did you
  * mean ...?)". where is "FILE:LINE" or "--set KEY=VALUE". Returns the code. */
 int des_fail_unknown(ab_ctx *ctx, const char *where, const char *name);
+/* Is v allowed for key id (type, enum code, range; NAN only for OPT keys)?
+ * AB_OK or a failure whose message starts with where. */
+int des_check_number(ab_ctx *ctx, int id, double v, const char *where);
 /* Parse text by the type of key id, range-check it and store it with its
  * source line (> 0 file line, -1 command line). Messages start with where.
  * On failure d is unchanged. */
@@ -139,5 +159,17 @@ void des_warn(ab_design *d, const char *fmt, ...)
 void des_clear_warnings(ab_design *d);
 /* "FILE:LINE" or "--set KEY=VALUE" where key id got its value. */
 void des_where_key(const ab_design *d, int id, char *buf, size_t n);
+/* rel as seen from the directory of the design's file (d->path): absolute
+ * paths and designs without a file give rel unchanged. Returns a malloc'd
+ * string the caller frees, or NULL when out of memory (or rel is NULL). */
+char *des_resolve_path(const ab_design *d, const char *rel);
+
+/* Read the drag table file rel (resolved by des_resolve_path) into d,
+ * replacing the one held; on failure d is unchanged and the message starts
+ * with where and names the table file and line. drag_table.c. */
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
+void des_drag_table_free(ab_design *d);
+/* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
+int des_drag_table_copy(const ab_design *src, ab_design *dst);
 
 #endif

@@ -42,3 +42,23 @@ int ab_design_n_warnings(const ab_design *d) { return d ? d->n_warning : 0; }
 const char *ab_design_warning(const ab_design *d, int i) {
   return d && i >= 0 && i < d->n_warning ? d->warning[i] : NULL;
 }
+
+void des_profile_free(des_profile *p) {
+  free(p->t), free(p->v), free(p->source);
+  memset(p, 0, sizeof *p);
+}
+
+int des_profile_copy(des_profile *dst, const des_profile *src) {
+  des_profile_free(dst);
+  if (!src->n && !src->source) return 0;
+  size_t bytes = src->n * sizeof(double);
+  dst->t = malloc(bytes ? bytes : 1), dst->v = malloc(bytes ? bytes : 1);
+  dst->source = src->source ? dup_text(src->source) : NULL;
+  if (!dst->t || !dst->v || (src->source && !dst->source)) {
+    des_profile_free(dst);
+    return -1;
+  }
+  memcpy(dst->t, src->t, bytes), memcpy(dst->v, src->v, bytes);
+  dst->n = src->n, dst->kind = src->kind;
+  return 0;
+}

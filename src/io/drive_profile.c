@@ -18,8 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "core/ctx.h"
-#include "csv_line.h"
-#include "design_yaml.h"
+#include "core/csv_line.h"
 
 #define MAX_BACK_RAD 0.5
 #define MIN_SPEED_ROWS 2
@@ -65,10 +64,6 @@ static int header(reader *R, size_t line) {
       continue;
     }
     if (strncmp(name, "note_", 5) == 0) continue;
-    if (strpbrk(name, ";\t"))
-      return rfail(R, AB_ERR_PARSE, line,
-                   "column %zu '%.60s': the delimiter is a comma (this header looks ';' or tab "
-                   "separated)", j + 1, name);
     return rfail(R, AB_ERR_PARSE, line,
                  "unknown column %zu '%.60s' (expected t_s and rotor_speed_rad_s or "
                  "rotor_angle_rad; other columns must start with note_)", j + 1, name);
@@ -82,14 +77,8 @@ static int header(reader *R, size_t line) {
 }
 
 static int number(reader *R, size_t line, size_t col, double *v) {
-  const char *text = csv_line_field(&R->rw, col);
   const char *name = col == R->col_t ? "t_s" : value_col[R->out->kind == DES_PROFILE_ANGLE];
-  char *end;
-  errno = 0;
-  while (isspace((unsigned char)*text)) text++;
-  *v = strtod(text, &end);
-  while (isspace((unsigned char)*end)) end++;
-  if (end == text || *end || !isfinite(*v) || (errno == ERANGE && fabs(*v) > 1))
+  if (csv_number(csv_line_field(&R->rw, col), 0, v) != 0)
     return rfail(R, AB_ERR_PARSE, line, "column %zu '%s': '%.40s' is not a finite number",
                  col + 1, name, csv_line_field(&R->rw, col));
   return AB_OK;
@@ -129,17 +118,11 @@ static int row(reader *R, size_t line) {
   return AB_OK;
 }
 
-static int is_blank(const char *s, size_t n) {
-  for (size_t i = 0; i < n; i++)
-    if (!isspace((unsigned char)s[i])) return 0;
-  return 1;
-}
-
-/* One line (without its end); state 0 before the header, 1 after. */
-static int line_of(reader *R, char *s, size_t n, size_t ln, int *state) {
-  if (ln == 1 && n >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3; /* UTF-8 BOM */
-  if (memchr(s, '\0', n)) return rfail(R, AB_ERR_PARSE, ln, "NUL byte (not a text file)");
-  if (is_blank(s, n) || s[strspn(s, " \t")] == '#') return AB_OK;
+/* One line (without its end); state 0 before the header, 1 after. The
+ * header's delimiter (',' or, without a comma, ';' or tab) holds for the file. */
+static int line_of(reader *R, const char *s, size_t n, size_t ln, int *state) {
+  if (csv_is_blank(s, n) || s[strspn(s, " \t")] == '#') return AB_OK;
+  if (*state == 0) csv_set_delim(&R->csv, csv_detect_delim(s, n));
   int split = csv_line_split(&R->csv, &R->rw, s, n);
   if (split == 1)
     return rfail(R, AB_ERR_PARSE, ln, "malformed CSV (%s)", csv_strerror(csv_error(&R->csv)));
@@ -149,21 +132,17 @@ static int line_of(reader *R, char *s, size_t n, size_t ln, int *state) {
   return row(R, ln);
 }
 
-static int read_all(reader *R, FILE *f) {
-  char *line = NULL;
-  size_t cap = 0, ln = 0;
-  ssize_t len;
+static int read_all(reader *R, const ab_buf *text) {
+  csv_lines L;
+  csv_lines_init(&L, text->p ? text->p : "", text->len);
+  const char *s;
+  size_t n;
   int state = 0, rc = AB_OK;
-  while (rc == AB_OK && (len = getline(&line, &cap, f)) >= 0) {
-    ln++;
-    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = '\0';
-    rc = line_of(R, line, (size_t)len, ln, &state);
-  }
-  free(line);
+  while (rc == AB_OK && csv_lines_next(&L, &s, &n)) rc = line_of(R, s, n, L.line, &state);
   if (rc) return rc;
-  if (ferror(f)) return ab_fail_io(R->ctx, R->path, errno ? errno : EIO);
+  size_t ln = L.line ? L.line : 1;
   if (state == 0)
-    return rfail(R, AB_ERR_PARSE, ln ? ln : 1, "no header (expected t_s,rotor_speed_rad_s or t_s,rotor_angle_rad)");
+    return rfail(R, AB_ERR_PARSE, ln, "no header (expected t_s,rotor_speed_rad_s or t_s,rotor_angle_rad)");
   size_t need = R->out->kind == DES_PROFILE_ANGLE ? MIN_ANGLE_ROWS : MIN_SPEED_ROWS;
   if (R->out->n < need)
     return rfail(R, AB_ERR_PARSE, ln, "%zu rows; a %s profile needs at least %zu", R->out->n,
@@ -175,18 +154,21 @@ int io_drive_profile_load(ab_ctx *ctx, const ab_design *d, const char *rel, des_
   des_profile_free(out);
   char *path = des_resolve_path(d, rel);
   if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drive.profile: out of memory");
-  FILE *f = fopen(path, "rb");
-  int rc;
-  if (!f) {
-    rc = ab_fail(ctx, AB_ERR_IO, "%s: drive.profile: cannot open: %s", path, strerror(errno));
-  } else {
+  ab_buf text = {0};
+  int rc = csv_text_load(ctx, path, 1, AB_ERR_PARSE, &text);
+  if (rc == AB_ERR_IO) { /* say which key named the file */
+    char why[AB_ERRMSG_LEN];
+    snprintf(why, sizeof why, "%s", ab_ctx_errmsg(ctx));
+    rc = ab_fail(ctx, AB_ERR_IO, "drive.profile: %s", why);
+  }
+  if (!rc) {
     reader R = {.ctx = ctx, .path = path, .out = out};
     csv_init(&R.csv, CSV_STRICT | CSV_STRICT_FINI);
-    rc = read_all(&R, f);
-    fclose(f);
+    rc = read_all(&R, &text);
     csv_free(&R.csv);
     ab_buf_free(&R.rw.text);
   }
+  ab_buf_free(&text);
   if (!rc && !(out->source = strdup(rel))) rc = ab_fail(ctx, AB_ERR_NOMEM, "drive.profile: out of memory");
   if (rc) des_profile_free(out);
   free(path);

@@ -54,11 +54,11 @@ bad unknown-column ":1:" "unknown column 2 'rotor_rpm'"
 bad no-value-column ":1:" "lacks rotor_speed_rad_s or rotor_angle_rad"
 bad not-from-zero ":2:" "must start at t_s = 0"
 bad text-in-number ":3:" "column 2" "'3O' is not a finite number"
-bad semicolons ":1:" "delimiter is a comma"
+"$AUTOBAL" simulate "$D" --set drive.profile=$B/ok-semicolons.csv > /dev/null || fail "a ';'-separated profile was refused"
 bad wrong-field-count ":3:" "3 fields, the header (line 1) has 2"
 bad angle-backwards ":5:" "column 2 'rotor_angle_rad'" "unwrapped"
 expect_error profile-never-nominal "key 'drive.profile'" "does not reach drive.nominal_rad_s = 70" -- "$AUTOBAL" simulate "$D" --set drive.profile=$B/never-nominal.csv
-expect_error profile-missing "no-such.csv" "cannot open" -- "$AUTOBAL" simulate "$D" --set drive.profile=no-such.csv
+expect_error profile-missing "drive.profile" "no-such.csv" -- "$AUTOBAL" simulate "$D" --set drive.profile=no-such.csv
 
 # Fluids over temperature: worst case, over_temperature in JSON, failures say why.
 "$AUTOBAL" sweep "$D" --fluids "$SRC/data/fluids.csv" --set fluid.temperature_min_c=5 --set fluid.temperature_max_c=70 \
