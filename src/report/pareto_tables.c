@@ -189,7 +189,7 @@ void rpp_method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
 
 void rpp_temperature_table(page *pg, const dsg_problem *pb, const dsg_point *knee, int n_knee,
                            const dsg_sweep *sw, const dsg_catalogue *cat) {
-  static const char *const header[] = {"fluid", "T [\xc2\xb0" "C]", "\xce\xbd [mm\xc2\xb2/s]",
+  static const char *const header[] = {"fluid", "T [\302\260C]", "\xce\xbd [mm\xc2\xb2/s]",
                                        "J1 peak [mm]", "J2 \xce\x94t [s]", "status"};
   table t = {.ncols = 6};
   char why[256];
