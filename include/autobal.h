@@ -1,7 +1,7 @@
 /* autobal.h -- public API of the autobal simulation core.
  *
  * A rotor with a one-plane automatic ball balancer, run up through its
- * critical speed (../shared/MODEL.md). The API follows SUNDIALS and NLopt:
+ * critical speed (docs/model.md). The API follows SUNDIALS and NLopt:
  * opaque handles created from a caller-owned context, every call returns an
  * int status (AB_OK = 0, failures negative), and the context keeps the last
  * message. The library never prints and never exits. One ab_ctx per thread.
@@ -72,6 +72,17 @@ int ab_design_set_number(ab_ctx *ctx, ab_design *d, const char *key, double valu
 int ab_design_get_number(ab_ctx *ctx, const ab_design *d, const char *key, double *value);
 /* Check required keys and physical consistency (rho_fl < rho_b, ...). */
 int ab_design_validate(ab_ctx *ctx, const ab_design *d);
+/* Review a design for values that are legal but probably wrong: a value far
+ * outside its key's typical range (the warning names the probable unit
+ * slip) and a balancing capacity sum m_e R_b far from m_u r_u; reads the
+ * drive.profile file when it names one not yet read. Replaces the
+ * design's warnings; ab_design_load reviews what it reads, call it again
+ * after ab_design_set. Fails like ab_design_validate, or with the error of
+ * reading drive.profile (file, line, column). */
+int ab_design_review(ab_ctx *ctx, ab_design *d);
+/* The warnings of the last review (owned by d); the library never prints. */
+int ab_design_n_warnings(const ab_design *d);
+const char *ab_design_warning(const ab_design *d, int i);
 /* The file the design came from ("" if none); relative paths resolve from it. */
 const char *ab_design_path(const ab_design *d);
 /* Number of schema keys and their names/docs, for documentation. */
@@ -111,10 +122,10 @@ enum ab_column {
 };
 const char *ab_column_name(int column);
 
-/* Summary of a run, MODEL.md §5. */
+/* Summary of a run, docs/model.md §5. */
 typedef struct ab_metrics {
   double sync_delay_s;          /* Delta t; end - t_nominal when never synchronised */
-  int synchronised;             /* 1 if the ball is within 1 % of nominal at the end */
+  int synchronised;             /* 1 if every ball is within 1 % of nominal at the end */
   double t_nominal_s;           /* time the rotor reaches nominal speed */
   double peak_amplitude_m;      /* max whirl amplitude until nominal speed */
   double residual_amplitude_m;  /* max whirl amplitude over the last 2 s */
@@ -122,7 +133,22 @@ typedef struct ab_metrics {
   long steps, rhs_evals, jac_evals, newton_iters, error_test_fails;
   double wall_time_s;
   double v_eps_m_s;             /* regularisation of sgn() in friction */
+  /* Balancing capacity (docs/model.md section 5): sum m_e R_b over m_u r_u;
+   * below 1 the balls cannot cancel the unbalance (INFINITY: no unbalance). */
+  double capacity_ratio;
+  /* Steady whirl of the Jeffcott rotor without balls at nominal speed,
+   * m_u r_u Omega^2 / sqrt((k - M_tot Omega^2)^2 + (c Omega)^2), m. */
+  double unbalanced_amplitude_m;
+  /* 1 if synchronised and the residual vibration is below
+   * AB_BALANCED_FRACTION times unbalanced_amplitude_m: synchronised balls
+   * that cannot cancel the unbalance (capacity < 1) are not balanced. */
+  int balanced;
 } ab_metrics;
+
+#define AB_BALANCED_FRACTION 0.2 /* "balanced": residual below this x unbalanced response */
+/* Typical capacity ratios: outside [AB_CAPACITY_LOW, AB_CAPACITY_HIGH] a warning. */
+#define AB_CAPACITY_LOW 0.99 /* eq. 9 rigs are "matched" to rounded dimensions */
+#define AB_CAPACITY_HIGH 5.0
 
 int ab_sim_create(ab_ctx *ctx, const ab_design *d, ab_sim **out);
 void ab_sim_destroy(ab_sim *sim);
@@ -162,6 +188,10 @@ int ab_sim_n_balls(const ab_sim *sim);
 /* psi (unwrapped) and speed of ball b. */
 const double *ab_sim_ball_psi(const ab_sim *sim, int ball);
 const double *ab_sim_ball_speed(const ab_sim *sim, int ball);
+/* A ball column of ball b: AB_COL_BALL_ANGLE, AB_COL_BALL_SPEED, AB_COL_PSI,
+ * AB_COL_RE, AB_COL_CD, AB_COL_NORMAL or AB_COL_FLUID_SPEED (its race's
+ * fluid); NULL for other columns or before a run. Owned by the sim. */
+const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column);
 int ab_sim_metrics(const ab_sim *sim, ab_metrics *m);
 
 /* Forward sensitivities (CVODES) of psi and ball speed of ball 0 with
@@ -178,7 +208,7 @@ const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);
 
 
-/* ---- recordings (MODEL.md §7) ----------------------------------------- */
+/* ---- recordings (docs/model.md §7) ----------------------------------------- */
 
 typedef struct ab_recording ab_recording;
 

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# fuzz.sh -- libFuzzer on the four readers (tests/fuzz/): design YAML,
-# recording, fluid catalogue, drag table. Builds build-fuzz/ with clang
+# fuzz.sh -- libFuzzer on the readers (tests/fuzz/): design YAML,
+# recording, fluid catalogue, drag table, drive profile. Builds build-fuzz/ with clang
 # (-DAUTOBAL_FUZZ=ON: ASan + UBSan + libFuzzer coverage), seeds each harness
 # from the bundled files and the regression files of tests/data/bad*, and
 # runs each for SECONDS (default 30). The corpus grows in
 # build-fuzz/fuzz-corpus/NAME and is kept between runs; a crash is saved in
 # build-fuzz/fuzz-artifacts/ and makes the script exit 1.
 #
-#   scripts/fuzz.sh [SECONDS] [NAME...]          NAME: recording design catalogue drag_table
+#   scripts/fuzz.sh [SECONDS] [NAME...]          NAME: recording design catalogue drag_table drive_profile
 #   scripts/fuzz.sh --run-only BUILD SECONDS NAME  (CTest, label fuzz: no build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +19,7 @@ seeds_of() { # the seed files of harness $1
     design) ls designs/*.yaml tests/data/bad-designs/* tests/data/bad/*.yaml ;;
     catalogue) ls data/fluids.csv tests/data/bad/*fluids* ;;
     drag_table) ls data/drag/*.csv tests/data/bad/*drag* ;;
+    drive_profile) ls data/drives/*.csv tests/data/bad-profiles/* ;;
     *) echo "fuzz.sh: unknown harness '$1'" >&2; exit 2 ;;
   esac
 }
@@ -49,7 +50,7 @@ fi
 secs=${1:-30}
 shift || true
 names=("$@")
-((${#names[@]})) || names=(recording design catalogue drag_table)
+((${#names[@]})) || names=(recording design catalogue drag_table drive_profile)
 build=$SRC/build-fuzz
 if [[ ! -f $build/CMakeCache.txt ]]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAUTOBAL_FUZZ=ON >/dev/null

@@ -80,6 +80,8 @@ double cli_now_s(void);
 
 /* Load a design and apply the --set list; on failure prints and returns NULL. */
 ab_design *cli_load_design(ab_ctx *ctx, const char *cmd, const char *path, const cli_sets *sets);
+/* Print the design's review warnings as "autobal CMD: warning: ..." on stderr. */
+void cli_print_warnings(const char *cmd, const ab_design *d);
 /* Print "autobal CMD: error: message" and return CLI_FAILED. */
 int cli_report(const ab_ctx *ctx, const char *cmd);
 /* Print a usage error and return CLI_USAGE. */

@@ -321,6 +321,8 @@ int ab_design_copy(ab_ctx *ctx, const ab_design *src, ab_design **out) {
   for (int i = 0; i < AB_N_KEYS; i++)
     if (src->text[i] && !(d->text[i] = dup_text(src->text[i]))) ok = 0;
   if (src->path && !(d->path = dup_text(src->path))) ok = 0;
+  for (int i = 0; i < src->n_warning; i++) des_warn(d, "%s", src->warning[i]);
+  if (des_profile_copy(&d->profile, &src->profile) != 0) ok = 0;
   if (des_drag_table_copy(src, d) != AB_OK) ok = 0;
   if (!ok) {
     ab_design_destroy(d);
@@ -334,6 +336,8 @@ void ab_design_destroy(ab_design *d) {
   if (!d) return;
   for (int i = 0; i < AB_N_KEYS; i++) free(d->text[i]);
   free(d->path);
+  des_clear_warnings(d);
+  des_profile_free(&d->profile);
   des_drag_table_free(d);
   free(d);
 }
@@ -445,6 +449,8 @@ static void where_key(const ab_design *d, int id, char *buf, size_t n) {
   }
 }
 
+void des_where_key(const ab_design *d, int id, char *buf, size_t n) { where_key(d, id, buf, n); }
+
 static int missing(ab_ctx *ctx, const ab_design *d, const int *sect_line, int id,
                    const char *also) {
   char at[512];
@@ -501,6 +507,9 @@ int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line) {
   char w[512];
   for (int i = 0; i < AB_N_KEYS; i++)
     if ((ab_keys[i].flags & AB_KF_REQ) && !is_set(d, i)) return missing(ctx, d, sect_line, i, "");
+  /* the ramp needs its acceleration; a measured profile replaces both */
+  if (!is_set(d, AB_KEY_DRIVE_ACCEL) && !is_set(d, AB_KEY_DRIVE_PROFILE))
+    return missing(ctx, d, sect_line, AB_KEY_DRIVE_ACCEL, " (or 'drive.profile')");
   /* k comes from one of the two; neither means no spring at all */
   if (!is_set(d, AB_KEY_ROTOR_NATFREQ) && !is_set(d, AB_KEY_ROTOR_STIFFNESS))
     return missing(ctx, d, sect_line, AB_KEY_ROTOR_NATFREQ, " (or 'rotor.stiffness_n_m')");
@@ -532,6 +541,16 @@ int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line) {
     }
   }
 
+  if (is_set(d, AB_KEY_FLUID_T_MIN) != is_set(d, AB_KEY_FLUID_T_MAX)) {
+    int given = is_set(d, AB_KEY_FLUID_T_MIN) ? AB_KEY_FLUID_T_MIN : AB_KEY_FLUID_T_MAX;
+    where_key(d, given, w, sizeof w);
+    return ab_fail(ctx, AB_ERR_SCHEMA, "%s: key '%s': a temperature range needs both "
+                   "fluid.temperature_min_c and fluid.temperature_max_c", w, ab_keys[given].name);
+  }
+  if (is_set(d, AB_KEY_FLUID_T_MIN)) {
+    rc = check_bounds(ctx, d, AB_KEY_FLUID_T_MIN, AB_KEY_FLUID_T_MAX, "temperature");
+    if (rc) return rc;
+  }
   rc = check_bounds(ctx, d, AB_KEY_SEARCH_RHO_MIN, AB_KEY_SEARCH_RHO_MAX, "density");
   if (!rc) rc = check_bounds(ctx, d, AB_KEY_SEARCH_NU_MIN, AB_KEY_SEARCH_NU_MAX, "viscosity");
   if (rc) return rc;

@@ -325,6 +325,7 @@ int ab_design_load(ab_ctx *ctx, const char *path, ab_design **out) {
   }
   fclose(f);
   if (!rc) rc = des_validate(ctx, d, r->sect_line);
+  if (!rc) rc = ab_design_review(ctx, d);
   free(r);
   if (rc) {
     ab_design_destroy(d);

@@ -70,6 +70,10 @@ void rpp_glance_table(page *pg, const dsg_study *s, const dsg_catalogue *cat);
 void rpp_front_table(page *pg, const dsg_search *r, const dsg_front_rows *rows);
 /* The catalogue's fluids (only_front: the non-dominated ones). */
 void rpp_catalogue_table(page *pg, const dsg_sweep *sw, const dsg_catalogue *cat, int only_front);
+/* J1 and J2 against temperature: the knee as a silicone oil (knee may be
+ * NULL) and the catalogue's non-dominated fluids (sw may be NULL). */
+void rpp_temperature_table(page *pg, const dsg_problem *pb, const dsg_point *knee, int n_knee,
+                           const dsg_sweep *sw, const dsg_catalogue *cat);
 /* Decision variables, search, constraints, hypervolume and knee in words. */
 void rpp_method_text(page *pg, const dsg_problem *pb, const dsg_search *r);
 

@@ -54,5 +54,6 @@ int ab_sim_use_drive(ab_sim *sim, const ab_drive *d) {
   sim->drive = d->drive;
   sim->drive.nominal = sim->params.nominal;
   sim->drive.accel = sim->params.accel;
+  sim->drive_source = SIM_DRIVE_SAMPLES; /* a measured drive: the design's ramp or profile no more */
   return AB_OK;
 }

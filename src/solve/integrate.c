@@ -241,6 +241,10 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
   for (int k = 0; k < p->n_balls; k++) {
     sim->ball_psi[(size_t)k * sim->n_out + i] = y[mdl_psi_index(k)];
     sim->ball_speed[(size_t)k * sim->n_out + i] = y[mdl_ball_speed_index(k)];
+    const double extra[SIM_BALL_EXTRA] = {aux.phi + y[mdl_psi_index(k)], aux.re[k], aux.cd[k],
+                                          aux.normal[k], y[mdl_fluid_index(p, p->ball[k].race)]};
+    for (int q = 0; q < SIM_BALL_EXTRA; q++)
+      sim->ball_extra[sim_bx(sim->n_out, p->n_balls, q, k, i)] = extra[q];
   }
   for (int j = 0; j < sim->n_sens; j++) {
     const double *s = N_VGetArrayPointer(sv->ySout[j]);
@@ -256,7 +260,7 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
 
 /* When the rotor reaches nominal speed: the ramp's kink, or for a measured
  * drive the first time its speed is within 0.5 % of nominal. */
-static double nominal_time(const ab_sim *sim) {
+double sim_nominal_time(const ab_sim *sim) {
   if (sim->drive.kind == MDL_DRIVE_RAMP) return mdl_drive_t_nominal(&sim->drive);
   double t_end = sim->t_out[sim->n_out - 1];
   for (double t = sim->t_out[0]; t <= t_end; t += 0.005) {
@@ -310,7 +314,7 @@ static void collect_stats(void *cvode, ab_metrics *m) {
 int sim_integrate(ab_sim *sim) {
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  double t_nominal = nominal_time(sim), t_end = sim->t_out[sim->n_out - 1];
+  double t_nominal = sim_nominal_time(sim), t_end = sim->t_out[sim->n_out - 1];
   int status = setup(sim, t_nominal);
   if (status == AB_OK) {
     N_VScale(1.0, sim->solver.y, sim->solver.yout);

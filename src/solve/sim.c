@@ -20,6 +20,7 @@ static void free_results(ab_sim *sim) {
   for (int c = 0; c < AB_N_COLUMNS; c++) free(sim->col[c]), sim->col[c] = NULL;
   free(sim->ball_psi), sim->ball_psi = NULL;
   free(sim->ball_speed), sim->ball_speed = NULL;
+  free(sim->ball_extra), sim->ball_extra = NULL;
   free(sim->sens_psi), sim->sens_psi = NULL;
   free(sim->sens_speed), sim->sens_speed = NULL;
   sim->have_run = 0;
@@ -77,6 +78,8 @@ int ab_sim_update(ab_sim *sim, const ab_design *d) {
   memcpy(sim->value, d->value, sizeof sim->value);
   status = take_table(sim, d);
   if (status != AB_OK) return status;
+  status = sim_drive_profile(sim, d);
+  if (status != AB_OK) return status;
   char err[256];
   memset(sim->built, 0xff, sizeof sim->built); /* force a rebuild */
   if (sim_refresh_params(sim, err, sizeof err) != 0)
@@ -110,6 +113,7 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim->table_re);
   free(sim->table_cd);
   free(sim->spline_coef);
+  free(sim->profile_path);
   free(sim->design_path);
   free(sim);
 }
@@ -149,6 +153,7 @@ int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t, const doubl
   drive.nominal = sim->params.nominal;
   drive.accel = sim->params.accel;
   sim->drive = drive;
+  sim->drive_source = SIM_DRIVE_SAMPLES;
   return AB_OK;
 }
 
@@ -191,6 +196,18 @@ const double *ab_sim_ball_speed(const ab_sim *sim, int ball) {
   return sim->ball_speed + (size_t)ball * sim->n_out;
 }
 
+const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column) {
+  if (!sim || !sim->have_run || ball < 0 || ball >= sim->params.n_balls) return NULL;
+  static const int extra[AB_N_COLUMNS] = {
+      [AB_COL_BALL_ANGLE] = SIM_BX_ANGLE + 1, [AB_COL_RE] = SIM_BX_RE + 1,
+      [AB_COL_CD] = SIM_BX_CD + 1, [AB_COL_NORMAL] = SIM_BX_NORMAL + 1,
+      [AB_COL_FLUID_SPEED] = SIM_BX_FLUID + 1};
+  if (column == AB_COL_PSI) return ab_sim_ball_psi(sim, ball);
+  if (column == AB_COL_BALL_SPEED) return ab_sim_ball_speed(sim, ball);
+  if (column < 0 || column >= AB_N_COLUMNS || !extra[column]) return NULL;
+  return sim->ball_extra + sim_bx(sim->n_out, sim->params.n_balls, extra[column] - 1, ball, 0);
+}
+
 const double *ab_sim_sens_psi(const ab_sim *sim) {
   return sim && sim->have_run ? sim->sens_psi : NULL;
 }
@@ -214,12 +231,15 @@ int ab_sim_run(ab_sim *sim) {
     return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: %s", sim->design_path, err);
   int status = refresh_grid(sim);
   if (status != AB_OK) return status;
+  int check = sim_check_run_length(sim);
+  if (check != AB_OK) return check;
   size_t n = sim->n_out;
   int nb = sim->params.n_balls;
   for (int c = 0; c < AB_N_COLUMNS; c++)
     if (!(sim->col[c] = calloc(n, sizeof(double)))) goto nomem;
   if (!(sim->ball_psi = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
   if (!(sim->ball_speed = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
+  if (!(sim->ball_extra = calloc(n * (size_t)nb * SIM_BALL_EXTRA, sizeof(double)))) goto nomem;
   if (sim->n_sens > 0) {
     if (!(sim->sens_psi = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
     if (!(sim->sens_speed = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;

@@ -21,6 +21,11 @@
 #include "model/params.h"
 
 #define SIM_MAX_SENS 16
+/* Per-ball outputs beyond psi and speed, in ball_extra, in this order. */
+enum { SIM_BX_ANGLE, SIM_BX_RE, SIM_BX_CD, SIM_BX_NORMAL, SIM_BX_FLUID, SIM_BALL_EXTRA };
+static inline size_t sim_bx(size_t n_out, int n_balls, int q, int k, size_t i) {
+  return ((size_t)q * (size_t)n_balls + (size_t)k) * n_out + i;
+}
 
 /* Solver memory kept between runs (integrate.c owns its contents). */
 typedef struct sim_solver {
@@ -50,6 +55,8 @@ struct ab_sim {
   int table_n;
 
   double *spline_coef;        /* piecewise-cubic drive, owned, or NULL */
+  int drive_source;           /* SIM_DRIVE_*: what sim->drive was built from */
+  char *profile_path;         /* drive.profile the drive was built from, owned */
 
   size_t n_out;               /* output grid */
   double *t_out;
@@ -59,6 +66,7 @@ struct ab_sim {
   /* results: column-major by column, n_out each */
   double *col[AB_N_COLUMNS];
   double *ball_psi, *ball_speed; /* n_balls x n_out */
+  double *ball_extra;         /* SIM_BALL_EXTRA x n_balls x n_out: angle, Re, C_D, N, fluid speed */
   int n_sens;
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
   int sens_key[SIM_MAX_SENS];
@@ -70,6 +78,8 @@ struct ab_sim {
   mdl_extra_force extra;      /* test-only force (fn NULL: none) */
   sim_solver solver;
 };
+
+enum { SIM_DRIVE_RAMP, SIM_DRIVE_PROFILE, SIM_DRIVE_SAMPLES };
 
 /* Tests only: a force the model does not know (params.h), copied. */
 int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra);
@@ -90,5 +100,14 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal);
 /* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef);
+
+/* Build the drive from the design's drive.profile (drive_profile.c), or go
+ * back to the ramp without one; a drive from samples is kept. */
+int sim_drive_profile(ab_sim *sim, const ab_design *d);
+/* AB_OK, or an error naming the keys when the run has one sample or ends
+ * before the rotor reaches nominal speed (not checked for a sample drive). */
+int sim_check_run_length(const ab_sim *sim);
+/* When the rotor reaches nominal speed (integrate.c). */
+double sim_nominal_time(const ab_sim *sim);
 
 #endif
