@@ -68,6 +68,7 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
           FIT_STARTS_MAX);
   REQUIRE(o->n_threads >= 0, "n_threads %d is negative", o->n_threads);
   REQUIRE(o->abandon_cost >= 0, "abandon_cost %g is negative", o->abandon_cost);
+  REQUIRE(o->n_no_spread >= 0 && o->n_no_spread <= 4, "n_no_spread %d is not 0 to 4", o->n_no_spread);
 #undef REQUIRE
   return AB_OK;
 }
@@ -261,11 +262,16 @@ static int job_first_stage(fit_job *job) {
   stage_result starts[FIT_STARTS_MAX];
   memset(starts, 0, sizeof starts);
   progress(job->o, "stage 1: %d starts on t <= %.1f s", job->n_starts, job->horizon);
+  int spread[AB_FIT_MAX_PARAMS];
+  for (int j = 0; j < job->np; j++) {
+    spread[j] = 1;
+    for (int k = 0; k < job->o->n_no_spread; k++) spread[j] &= strcmp(job->o->params[j], job->o->no_spread[k]) != 0;
+  }
 #pragma omp parallel for num_threads(job->n_threads) schedule(dynamic, 1)
   for (int s = 0; s < job->n_starts; s++) {
     for (int j = 0; j < job->np; j++)
-      starts[s].x[j] = fmin(fmax(start_value(s, j, job->key[j], job->start[j] / job->scale[j]), job->lower[j]),
-                            job->upper[j]);
+      starts[s].x[j] = fmin(fmax(start_value(spread[j] ? s : 0, j, job->key[j], job->start[j] / job->scale[j]),
+                                 job->lower[j]), job->upper[j]);
     solve_stage(job, &job->evals[omp_get_thread_num()], job->horizon, &starts[s]);
   }
   for (int s = 0; s < job->n_starts; s++) job->f->summary.iterations += starts[s].outcome.iterations;

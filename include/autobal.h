@@ -311,6 +311,8 @@ typedef struct ab_fit_options {
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */
   int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */
+  int n_no_spread;        /* parameters that start at their design value in every start */
+  const char *no_spread[4];
   ab_progress_fn progress;
   void *progress_user;
 } ab_fit_options;

@@ -37,7 +37,10 @@ static const char *help =
     "--json prints base, mismatch, added, removed, generic, final, remaining, verdict_class\n"
     "(adequate, explained, partly_explained, unexplained) and verdict; --report DIR writes\n"
     "DIR/index.html (a folder that cannot be written is reported before the work starts);\n"
-    "--no-generic skips step 6; --threads N runs the candidates on N threads; --columns maps a\n"
+    "--no-generic skips step 6; --no-nuisance fits the base parameters alone (by default\n"
+    "rotor.unbalance_g_mm and ball.mass_g are fitted alongside in every model: a real rig's\n"
+    "geometry is never the design's, and the capacity ratio decides where the ball settles);\n"
+    "--threads N runs the candidates on N threads; --columns maps a\n"
     "camera tool's column names as in `autobal fit`. See docs/diagnosis.md.\n";
 
 int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const char *design, const char *recording);
@@ -102,6 +105,7 @@ static int on_option(void *user, int val, const char *arg) {
                            &a->o.fit.n_params);
   case 'b': return cli_number(a->cmd, "--bic-threshold", arg, &a->o.bic_threshold);
   case 'g': a->o.generic = 0; return CLI_OK;
+  case 'n': a->o.n_nuisance = 0; return CLI_OK;
   default: a->columns = arg; return CLI_OK;
   }
 }
@@ -147,6 +151,7 @@ int cmd_diagnose(int argc, char **argv) {
                                       {"bic-threshold", required_argument, 0, 'b'},
                                       {"columns", required_argument, 0, 'c'},
                                       {"no-generic", no_argument, 0, 'g'},
+                                      {"no-nuisance", no_argument, 0, 'n'},
                                       {0, 0, 0, 0}};
   cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
                    on_option, &a, 2, "DESIGN and REC.csv"};

@@ -157,11 +157,13 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
    * removal is a question, not a competitor: it always runs. */
   fo.abandon_cost = ch->remove >= 0 || ch->remove_generic ? 0 : 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
   if (ch->screen) {
-    /* Ranking only: a few Levenberg-Marquardt steps on the whole recording
-     * from the current model (the correction starts at 0, where the model
-     * is the current one), no bootstrap. */
-    fo.first_horizon_s = 0;
-    fo.max_iterations = 4;
+    /* Ranking only: a few Levenberg-Marquardt steps per window on windows
+     * doubling to the whole recording, from the current model (the
+     * correction starts at 0, where the model is the current one), no
+     * bootstrap. */
+    fo.first_horizon_s = 8;
+    fo.horizon_growth = 2;
+    fo.max_iterations = 6;
     fo.drive_bootstrap = 0;
     fo.abandon_cost = 0;
   }
@@ -247,6 +249,8 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   if (ch->remove >= 0) s = switch_off(env, ctx, d, &dx_effects[ch->remove], p);
   if (s == AB_OK && ch->remove_generic) s = generic_off(ctx, d, p);
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch->add, p);
+  for (int j = 0; s == AB_OK && ch->start && j < ab_fit_n_params(ch->start); j++)
+    s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
     const dx_effect *e = &dx_effects[ch->add];
     s = switch_on(ctx, d, e, p);

@@ -160,6 +160,12 @@ typedef struct dx_options {
   double magnitude_sigmas;/* and its size more than this many standard errors (5) */
   double adequate_excess; /* a model is adequate with chi^2 within this factor of the floor (1.5) */
   int generic;            /* try the generic correction (default 1) */
+  /* fitted alongside the base parameters in every model, starting at the
+   * design's values: a real rig's geometry is never the design's, and the
+   * capacity ratio these carry decides where the ball settles (default
+   * rotor.unbalance_g_mm, ball.mass_g; n_nuisance = 0: none) */
+  int n_nuisance;
+  const char *nuisance[4];
   int n_threads;
 } dx_options;
 
@@ -235,7 +241,8 @@ typedef struct dx_change {
   int add;    /* effect or family to add, -1 none */
   int remove; /* named effect to drop, -1 none */
   int remove_generic; /* drop the correction */
-  int screen; /* a short fit on the whole recording, to rank candidates */
+  int screen; /* a short fit, to rank candidates */
+  const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
 } dx_change;
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);

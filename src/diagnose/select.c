@@ -34,6 +34,22 @@ void dx_options_default(dx_options *o) {
   o->magnitude_sigmas = 5;
   o->adequate_excess = 1.5;
   o->generic = 1;
+  o->n_nuisance = 2;
+  o->nuisance[0] = "rotor.unbalance_g_mm";
+  o->nuisance[1] = "ball.mass_g";
+}
+
+/* The options every fit of the diagnosis starts from: the base parameters
+ * and the nuisance ones, which start where the design has them. */
+static ab_fit_options with_nuisance(const dx_options *o) {
+  ab_fit_options fo = o->fit;
+  for (int k = 0; k < o->n_nuisance && k < 4; k++) {
+    int have = 0;
+    for (int j = 0; j < fo.n_params; j++) have |= strcmp(fo.params[j], o->nuisance[k]) == 0;
+    if (!have && fo.n_params < AB_FIT_MAX_PARAMS) fo.params[fo.n_params++] = o->nuisance[k];
+    fo.no_spread[fo.n_no_spread++] = o->nuisance[k];
+  }
+  return fo;
 }
 
 #define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
@@ -280,7 +296,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
     const dx_candidate *c = &round->candidate[order[i]];
     if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
-    full[top] = ch[order[i]], full[top].screen = 0;
+    full[top] = ch[order[i]], full[top].screen = 0, full[top].start = fits[order[i]];
     best[top] = *c;
     memset(&best[top].stats, 0, sizeof best[top].stats);
     best[top].fitted = 0;
@@ -373,7 +389,9 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
     status = ab_measurement_prepare(ctx, rec, o->fit.knot_dt_s, o->fit.drive_bootstrap, &m);
   }
   if (status != AB_OK) return status;
-  dx_state st = {.ctx = ctx, .env = {.design = d, .m = m, .o = o}, .r = r,
+  dx_options eff = *o; /* the fits see the nuisance parameters as base ones */
+  eff.fit = with_nuisance(o);
+  dx_state st = {.ctx = ctx, .env = {.design = d, .m = m, .o = &eff}, .r = r,
                  .n_threads = o->n_threads > 0 ? o->n_threads : omp_get_max_threads()};
   status = base_fit(&st, d);
   if (status == AB_OK) status = search(&st);
