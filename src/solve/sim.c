@@ -114,6 +114,13 @@ void ab_sim_destroy(ab_sim *sim) {
   free(sim);
 }
 
+int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra) {
+  if (!sim) return AB_ERR_ARG;
+  sim->extra = extra ? *extra : (mdl_extra_force){0};
+  sim->params.extra = sim->extra.fn ? &sim->extra : NULL;
+  return AB_OK;
+}
+
 int ab_sim_set_output_times(ab_sim *sim, size_t n, const double *t) {
   if (!sim || n < 2 || !t) return ab_fail(sim ? sim->ctx : NULL, AB_ERR_ARG, "output grid needs >= 2 times");
   for (size_t i = 1; i < n; i++)

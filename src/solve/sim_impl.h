@@ -68,7 +68,11 @@ struct ab_sim {
 
   char solver_msg[512];       /* CVODES's own message of the last failure */
   sim_solver solver;
+  mdl_extra_force extra;      /* test-only force (fn NULL: none) */
 };
+
+/* Tests only: a force the model does not know (params.h), copied. */
+int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra);
 
 /* Rebuild params (and a ramp drive) if any design number changed since the
  * last build; returns 0 or -1 (message in err). sim_values.c. */

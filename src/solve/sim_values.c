@@ -19,6 +19,7 @@ int sim_refresh_params(ab_sim *sim, char *err, size_t errlen) {
   mdl_drag_table table = {sim->table_n, sim->table_re, sim->table_cd};
   if (mdl_params_build(sim->value, &table, &sim->params, err, errlen) != 0) return -1;
   memcpy(sim->built, sim->value, sizeof sim->value);
+  sim->params.extra = sim->extra.fn ? &sim->extra : NULL;
   if (sim->drive.kind == MDL_DRIVE_RAMP) {
     sim->drive.accel = sim->params.accel;
     sim->drive.nominal = sim->params.nominal;
