@@ -67,8 +67,8 @@ struct ab_sim {
   int have_run;
 
   char solver_msg[512];       /* CVODES's own message of the last failure */
-  sim_solver solver;
   mdl_extra_force extra;      /* test-only force (fn NULL: none) */
+  sim_solver solver;
 };
 
 /* Tests only: a force the model does not know (params.h), copied. */
