@@ -256,8 +256,13 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text, const char
     case AB_T_STR: {
       char *s = dup_text(text);
       if (!s) return ab_fail(ctx, AB_ERR_NOMEM, "%s: key '%s': out of memory", where, k->name);
-      int rc = id == AB_KEY_DRAG_TABLE ? des_drag_table_read(ctx, d, s, where) : AB_OK;
-      if (rc) return free(s), rc;
+      if (id == AB_KEY_DRAG_TABLE) { /* the design holds the table its text names */
+        char *path = des_resolve_path(d, s);
+        int rc = path ? des_drag_table_read(ctx, d, path, where)
+                      : ab_fail(ctx, AB_ERR_NOMEM, "%s: key '%s': out of memory", where, k->name);
+        free(path);
+        if (rc) return free(s), rc;
+      }
       free(d->text[id]);
       d->text[id] = s;
       d->line[id] = line;

@@ -15,19 +15,6 @@
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
-/* rel as seen from the directory of the design's file (d->path): absolute
- * paths and designs without a file give rel unchanged. Returns a malloc'd
- * string the caller frees, or NULL when out of memory (or rel is NULL). */
-char *des_resolve_path(const ab_design *d, const char *rel);
-
-/* Read the drag table file rel (resolved by des_resolve_path) into d,
- * replacing the one held; on failure d is unchanged and the message starts
- * with where and names the table file and line. drag_table.c. */
-int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
-void des_drag_table_free(ab_design *d);
-/* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
-int des_drag_table_copy(const ab_design *src, ab_design *dst);
-
 #endif
 
 enum ab_key_type { AB_T_NUM, AB_T_INT, AB_T_BOOL, AB_T_ENUM, AB_T_STR };
@@ -136,10 +123,11 @@ int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line);
  * string the caller frees, or NULL when out of memory (or rel is NULL). */
 char *des_resolve_path(const ab_design *d, const char *rel);
 
-/* Read the drag table file rel (resolved by des_resolve_path) into d,
- * replacing the one held; on failure d is unchanged and the message starts
- * with where and names the table file and line. drag_table.c. */
-int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where);
+/* Read the drag table file at path (already resolved by des_resolve_path)
+ * into d, replacing the one held; on failure d is unchanged and the message
+ * starts with where and names the table file and line. drag_table.c, which
+ * reads only ab_design's fields, never calls design.c. */
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *path, const char *where);
 void des_drag_table_free(ab_design *d);
 /* dst (holding none) gets a copy of src's table: AB_OK or AB_ERR_NOMEM. */
 int des_drag_table_copy(const ab_design *src, ab_design *dst);

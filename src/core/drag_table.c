@@ -27,19 +27,12 @@ static int parse_row(const char *line, double *re, double *cd) {
   return *end == '\0' ? 0 : -1;
 }
 
-/* Read "re,cd" rows (comment lines '#', one header line) from rel, resolved
- * against the design file's folder; Re strictly increasing, both positive.
- * Returns ln Re and ln C_D arrays (malloc'd). Errors name file and line. */
-static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, double **log_re,
-                      double **log_cd) {
-  char *path = des_resolve_path(d, rel);
-  if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drag table path");
+/* Read "re,cd" rows (comment lines '#', one header line) from path; Re
+ * strictly increasing, both positive. Returns ln Re and ln C_D arrays
+ * (malloc'd). Errors name file and line. */
+static int read_table(ab_ctx *ctx, const char *path, int *n, double **log_re, double **log_cd) {
   FILE *f = fopen(path, "r");
-  if (!f) {
-    int code = ab_fail(ctx, AB_ERR_IO, "%s: drag.table: %s", path, strerror(errno));
-    free(path);
-    return code;
-  }
+  if (!f) return ab_fail(ctx, AB_ERR_IO, "%s: drag.table: %s", path, strerror(errno));
   double *re = malloc(MAX_ROWS * sizeof *re), *cd = malloc(MAX_ROWS * sizeof *cd);
   int rows = 0, line_no = 0, header_seen = 0, status = AB_OK;
   char line[512];
@@ -70,7 +63,6 @@ static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, 
   fclose(f);
   if (status == AB_OK && rows < 2)
     status = ab_fail(ctx, AB_ERR_PARSE, "%s: a drag table needs at least two rows", path);
-  free(path);
   if (status != AB_OK) {
     free(re), free(cd);
     return status;
@@ -79,10 +71,10 @@ static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, 
   return AB_OK;
 }
 
-int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where) {
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *path, const char *where) {
   int n = 0;
   double *re = NULL, *cd = NULL;
-  int status = read_table(ctx, d, rel, &n, &re, &cd);
+  int status = read_table(ctx, path, &n, &re, &cd);
   if (status != AB_OK) {
     char reason[AB_ERRMSG_LEN];
     snprintf(reason, sizeof reason, "%s", ab_ctx_errmsg(ctx));
