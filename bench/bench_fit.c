@@ -1,8 +1,11 @@
 /* bench_fit.c -- a two-parameter fit (beta_fl, mu) of the bundled reference
- * recording from start values 30 % off. Prints wall time, simulations and
- * the share of CPU time spent in CVODES.
+ * recording from start values 30 % off. Prints wall and CPU time, the
+ * simulations, and the time inside simulations (each run's own wall time,
+ * summed over threads: on a loaded machine that can exceed the CPU time, so
+ * it is set against wall time x threads, not CPU time).
  * usage: bench_fit [DESIGN] [RECORDING] [threads] */
 #include <gsl/gsl_errno.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -36,7 +39,9 @@ int main(int argc, char **argv) {
   ab_fit_get_summary(f, &s);
   printf("fit of %s: %.2f s wall, %.2f s CPU, %ld simulations, %d LM iterations, %d stages\n",
          recording, s.wall_time_s, cpu, s.n_simulations, s.iterations, s.n_stages);
-  printf("CVODES share of CPU time: %.0f %%\n", 100 * s.cvodes_time_s / cpu);
+  int threads = o.n_threads > 0 ? o.n_threads : omp_get_max_threads();
+  printf("in simulations: %.2f s summed over %d threads, %.0f %% of wall time x threads\n", s.cvodes_time_s,
+         threads, 100 * s.cvodes_time_s / (s.wall_time_s * threads));
   for (int j = 0; j < ab_fit_n_params(f); j++)
     printf("  %s = %.6g +- %.2g (least squares alone +- %.2g)\n", ab_fit_param_name(f, j),
            ab_fit_value(f, j), ab_fit_stderr(f, j), ab_fit_stderr_least_squares(f, j));

@@ -1,4 +1,6 @@
-/* svg_plot.c -- plots and stacked figures rendered to SVG text.
+/* svg_plot.c -- the plot handle: plots and stacked figures rendered to SVG
+ * text. This file holds the plot state (series, annotations, ranges); the
+ * rest of the renderer is split along its steps, listed in svg_impl.h.
  *
  * A plot owns copies of its series and annotations; rendering is a pure
  * function of that state: layout (margins sized from label widths), axes

@@ -12,10 +12,10 @@
  * more with a bushing, eccentricity or lobes; it pays only with static
  * rolling friction (-13 %). A maximum order of 2 or 3, for the whole run or
  * after the ramp, takes 1.3-2.6x the steps (the step is then set by
- * accuracy) and misses the 1e-4 rad psi bound. ARKODE's L-stable ESDIRK
+ * accuracy) and misses the 1e-4 rad psi bound (5.3e-4 rad). ARKODE's L-stable ESDIRK
  * methods (ARK548L2SA, ARK436L2SA, ESDIRK547L2SA) take 4x fewer steps but
  * 5-6x the right-hand sides (7 implicit stages, ~2 Newton iterations each),
- * 2-4x the time of BDF.
+ * 1.5-4x the time of BDF.
  *
  * The run is split at the time the rotor reaches nominal speed (a kink in
  * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
