@@ -64,7 +64,7 @@ static void test_bad_table_fails_at_the_set(void **state) {
   const char *msg = ab_ctx_errmsg(ctx);
   printf("%s\n", msg);
   assert_non_null(strstr(msg, "--set drag.table="));
-  assert_non_null(strstr(msg, "bad.csv:5: re must increase"));
+  assert_non_null(strstr(msg, "bad.csv:5: drag table: re must increase"));
   assert_int_equal(d->drag_n, 0); /* unchanged: no table, no text */
   assert_null(d->text[AB_KEY_DRAG_TABLE]);
   snprintf(set, sizeof set, "drag.table=%s/missing.csv", dir);

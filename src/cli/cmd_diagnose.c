@@ -1,6 +1,5 @@
 /* cmd_diagnose.c -- `autobal diagnose DESIGN REC.csv`: what the model
  * leaves out of a recording, added, refitted, and shown. */
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +10,8 @@
 
 static const char *help =
     "usage: autobal diagnose DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--json]\n"
-    "                        [--report DIR] [--bic-threshold 10] [--no-generic]\n"
+    "                        [--report DIR] [--bic-threshold 10] [--no-generic] [--threads N]\n"
+    "                        [--columns OLD=NEW,...]\n"
     "\n"
     "1. fit DESIGN's model to the recording (parameters as in `autobal fit`, default\n"
     "   fluid.beta_fl,friction.mu);\n"
@@ -36,7 +36,9 @@ static const char *help =
     "7. judge the final model with the same tests as the base.\n"
     "--json prints base, mismatch, added, removed, generic, final, remaining, verdict_class\n"
     "(adequate, explained, partly_explained, unexplained) and verdict; --report DIR writes\n"
-    "DIR/index.html. --no-generic skips step 6. See docs/diagnosis.md.\n";
+    "DIR/index.html (a folder that cannot be written is reported before the work starts);\n"
+    "--no-generic skips step 6; --threads N runs the candidates on N threads; --columns maps a\n"
+    "camera tool's column names as in `autobal fit`. See docs/diagnosis.md.\n";
 
 int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const char *design, const char *recording);
 
@@ -84,71 +86,76 @@ static void on_progress(void *user, const char *what) {
   cli_progress("diagnose: %s", what);
 }
 
-int cmd_diagnose(int argc, char **argv) {
-  const char *cmd = "diagnose", *report = NULL;
-  char *params = NULL;
-  int json = 0;
-  cli_sets sets = {0};
+typedef struct dx_args {
+  const char *cmd, *columns;
+  char *params;
   dx_options o;
-  dx_options_default(&o);
-  static const struct option options[] = {{"set", required_argument, 0, 's'},
-                                          {"params", required_argument, 0, 'p'},
-                                          {"json", no_argument, 0, 'j'},
-                                          {"report", required_argument, 0, 'r'},
-                                          {"bic-threshold", required_argument, 0, 'b'},
-                                          {"no-generic", no_argument, 0, 'g'},
-                                          {"help", no_argument, 0, 'h'},
-                                          {0, 0, 0, 0}};
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "", options, NULL)) != -1) {
-    int bad = 0;
-    switch (c) {
-    case 's': bad = cli_add_set(&sets, optarg, cmd); break;
-    case 'p': params = optarg; break;
-    case 'j': json = 1; break;
-    case 'r': report = optarg; break;
-    case 'b': bad = cli_number(cmd, "--bic-threshold", optarg, &o.bic_threshold); break;
-    case 'g': o.generic = 0; break;
-    case 'h': fputs(help, stdout); return CLI_OK;
-    default: return cli_usage(cmd, "unknown option");
-    }
-    if (bad) return CLI_USAGE;
+} dx_args;
+
+static int on_option(void *user, int val, const char *arg) {
+  dx_args *a = user;
+  switch (val) {
+  case 'p':
+    free(a->params);
+    if (!(a->params = strdup(arg))) return cli_error(a->cmd, "out of memory");
+    return cli_parse_names(a->cmd, "--params", a->params, AB_FIT_MAX_PARAMS, a->o.fit.params,
+                           &a->o.fit.n_params);
+  case 'b': return cli_number(a->cmd, "--bic-threshold", arg, &a->o.bic_threshold);
+  case 'g': a->o.generic = 0; return CLI_OK;
+  default: a->columns = arg; return CLI_OK;
   }
-  if (optind != argc - 2) return cli_usage(cmd, "expected DESIGN and REC.csv");
-  const char *design_path = argv[optind], *rec_path = argv[optind + 1];
-  if (params) {
-    o.fit.n_params = 0;
-    for (char *tok = strtok(params, ","); tok; tok = strtok(NULL, ",")) {
-      if (o.fit.n_params == AB_FIT_MAX_PARAMS) return cli_usage(cmd, "at most %d --params", AB_FIT_MAX_PARAMS);
-      o.fit.params[o.fit.n_params++] = tok;
-    }
-  }
-  o.fit.progress = on_progress;
+}
+
+static int run(const char *cmd, const cli_common *c, dx_args *a, const char *design_path,
+               const char *rec_path) {
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = cli_load_design(ctx, cmd, design_path, &sets);
+  ab_design *d = cli_load_design(ctx, cmd, design_path, &c->sets);
   ab_recording *rec = NULL;
+  cli_report_dir dir = {0};
   int rc = d ? CLI_OK : CLI_FAILED;
-  if (rc == CLI_OK && ab_recording_load(ctx, rec_path, &rec) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && ab_recording_load_columns(ctx, rec_path, a->columns, &rec) != AB_OK)
+    rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && ab_recording_check_design(ctx, rec, d) != AB_OK) rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c->report, &dir);
   dx_result r;
   int have = 0;
   if (rc == CLI_OK) {
-    if (dx_diagnose(ctx, d, rec, &o, &r) != AB_OK) rc = cli_report(ctx, cmd);
+    if (dx_diagnose(ctx, d, rec, &a->o, &r) != AB_OK) rc = cli_report(ctx, cmd);
     else have = 1;
     cli_progress("%s", "");
   }
-  if (rc == CLI_OK && report) {
-    rc = cli_make_dir(cmd, report);
-    if (rc == CLI_OK && rp_diagnose_report_write(ctx, &r, design_path, rec_path, report) != AB_OK)
-      rc = cli_report(ctx, cmd);
+  if (rc == CLI_OK && c->report) {
+    if (rp_diagnose_report_write(ctx, &r, design_path, rec_path, dir.tmp) != AB_OK) rc = cli_report(ctx, cmd);
+    else rc = cli_report_commit(ctx, cmd, &dir);
   }
-  if (rc == CLI_OK) {
-    if (json) rc = cli_diagnose_json(ctx, cmd, &r, design_path, rec_path);
-    else print_text(&r);
-  }
+  if (rc == CLI_OK && c->json) rc = cli_diagnose_json(ctx, cmd, &r, design_path, rec_path);
+  else if (rc == CLI_OK) print_text(&r);
+  cli_report_abort(&dir);
   if (have) dx_result_free(&r);
   ab_recording_destroy(rec);
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);
   return rc;
+}
+
+int cmd_diagnose(int argc, char **argv) {
+  const char *cmd = "diagnose";
+  dx_args a = {.cmd = cmd};
+  dx_options_default(&a.o);
+  a.o.fit.progress = on_progress;
+  static const struct option own[] = {{"params", required_argument, 0, 'p'},
+                                      {"bic-threshold", required_argument, 0, 'b'},
+                                      {"columns", required_argument, 0, 'c'},
+                                      {"no-generic", no_argument, 0, 'g'},
+                                      {0, 0, 0, 0}};
+  cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
+                   on_option, &a, 2, "DESIGN and REC.csv"};
+  cli_common c;
+  int first, rc = cli_parse(&spec, argc, argv, &c, &first);
+  if (rc == CLI_OK) {
+    if (c.n_threads) a.o.n_threads = c.n_threads;
+    rc = run(cmd, &c, &a, argv[first], argv[first + 1]);
+  }
+  free(a.params);
+  return rc == CLI_HELP ? CLI_OK : rc;
 }
