@@ -24,4 +24,14 @@ frames=$(grep -vc '^#' "$TMP/rec.csv")
 "$AUTOBAL" simulate "$D" --out - | head -1 | grep -q '^t_s,rotor_angle_rad' || fail "--out - did not print the CSV"
 "$AUTOBAL" simulate "$D" --plot /dev/null 2>/dev/null && fail "--plot /dev/null replaced a device"
 [[ -c /dev/null ]] || fail "/dev/null is no longer a device"
+# --set drag.table=FILE is read by the design store as the key is set: the
+# table law then runs (the stand-in table of the wall law gives the wall
+# law's delay to 1 %), and a missing table file is named with the --set.
+"$AUTOBAL" simulate "$D" --set drag.law=table --set "drag.table=$(cd "$SRC" && pwd)/data/drag/wall-standin.csv" --json \
+  > "$TMP/table.json" || fail "simulate with --set drag.table failed"
+dt_table=$(sed -n 's/.*"sync_delay_s": \([0-9.]*\).*/\1/p' "$TMP/table.json")
+awk -v a="$dt" -v b="$dt_table" 'BEGIN { r = b / a - 1; exit !(r < 0.01 && r > -0.01) }' \
+  || fail "table law delay $dt_table s against the wall law's $dt s"
+expect_error missing-drag-table "--set drag.table=" "no-such-table.csv" -- \
+  "$AUTOBAL" simulate "$D" --set drag.law=table --set "drag.table=$TMP/no-such-table.csv" --json
 finish
