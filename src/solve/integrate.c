@@ -6,6 +6,15 @@
  * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
  * re-creates it only when the state size or the sensitivity count changed.
  *
+ * Once the ball has stayed within 0.5 % of nominal speed for a second after
+ * the ramp, the run restarts there (CVodeReInit) with BDF order at most 2:
+ * the motion is then slow against the whirl modes, which keep orders 3-5
+ * (unstable there) at small steps, while A-stable order 2 may take long
+ * ones. 11 % less work on the reference rig, 34 % on an effect-laden one,
+ * psi and Delta t unchanged (tests/test_accuracy.c). The error control is
+ * the same in either phase, so a ball that leaves the band again is still
+ * followed to tolerance.
+ *
  * Tried and not kept (bench_simulate, instruction counts under callgrind):
  * CVodeSetStabLimDet takes 7 % fewer steps on the reference rig but costs
  * 15 % more work (its detector runs every step at order >= 3), and 9-12 %
@@ -36,6 +45,12 @@
 
 #include "core/ctx.h"
 #include "sim_impl.h"
+
+#define SETTLED_BAND 0.005 /* of nominal speed: half the sync band of metrics.c */
+#define SETTLED_HOLD_S 1.0
+#define SETTLED_MAX_ORDER 2
+#define MAX_ORDER 5
+
 
 
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data) {
@@ -205,6 +220,7 @@ static int setup(ab_sim *sim, double t_nominal) {
   if (status != AB_OK) return status;
   set_atol(sim, s->atol);
   int flag = CVodeSVtolerances(s->cvode, sim->value[AB_KEY_SOLVER_RTOL], s->atol);
+  if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, MAX_ORDER); /* a restart lowered it */
   /* a tstop keeps BDF from stepping across the ramp's kink */
   int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
   if (flag == CV_SUCCESS)
@@ -268,13 +284,14 @@ static double nominal_time(const ab_sim *sim) {
 }
 
 /* One CVODES step from the current time toward t_end, within the run's
- * step budget (solver.max_steps bounds the whole run, not one output
+ * step budget (steps_before: those taken before a restart) (solver.max_steps bounds the whole run, not one output
  * interval: a fit or a search must not sit for minutes on one stiff trial
  * point). At the ramp's kink (tstop) the stop is lifted. */
-static int step(ab_sim *sim, double t_end, double *t) {
+static int step(ab_sim *sim, double t_end, long steps_before, double *t) {
   void *cvode = sim->solver.cvode;
   long used = 0;
   CVodeGetNumSteps(cvode, &used);
+  used += steps_before;
   if (used >= (long)sim->value[AB_KEY_SOLVER_MAX_STEPS]) {
     CVodeGetCurrentTime(cvode, t);
     return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
@@ -297,14 +314,49 @@ static int interpolate(ab_sim *sim, size_t i) {
   return store_sample(sim, i, t);
 }
 
-static void collect_stats(void *cvode, ab_metrics *m) {
+/* Add the statistics since the last (re)initialisation to m. */
+static void add_stats(void *cvode, ab_metrics *m) {
   long v = 0;
-  CVodeGetNumSteps(cvode, &v), m->steps = v;
-  CVodeGetNumRhsEvals(cvode, &v), m->rhs_evals = v;
+  CVodeGetNumSteps(cvode, &v), m->steps += v;
+  CVodeGetNumRhsEvals(cvode, &v), m->rhs_evals += v;
   CVodeGetNumLinRhsEvals(cvode, &v), m->rhs_evals += v;
-  CVodeGetNumJacEvals(cvode, &v), m->jac_evals = v;
-  CVodeGetNumNonlinSolvIters(cvode, &v), m->newton_iters = v;
-  CVodeGetNumErrTestFails(cvode, &v), m->error_test_fails = v;
+  CVodeGetNumJacEvals(cvode, &v), m->jac_evals += v;
+  CVodeGetNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
+  CVodeGetNumErrTestFails(cvode, &v), m->error_test_fails += v;
+}
+
+/* The synchronised phase (see the top): where it starts, the restart. */
+typedef struct phase {
+  double t_nominal, in_band_since; /* NAN: not in the band now */
+  int settled;
+  ab_metrics before;               /* statistics before the restart */
+} phase;
+
+/* After a step to t: restart at low order once settled. Samples up to t
+ * are taken from the interpolant first (*next is the next sample), since
+ * the restart drops CVODES's history. */
+static int maybe_settle(ab_sim *sim, phase *ph, double t, size_t *next) {
+  if (ph->settled || !(t > ph->t_nominal)) return AB_OK;
+  sim_solver *s = &sim->solver;
+  double w = N_VGetArrayPointer(s->y)[mdl_ball_speed_index(0)], nominal = sim->params.nominal;
+  if (fabs(w - nominal) >= SETTLED_BAND * nominal) {
+    ph->in_band_since = NAN;
+    return AB_OK;
+  }
+  if (isnan(ph->in_band_since)) ph->in_band_since = t;
+  if (t - ph->in_band_since < SETTLED_HOLD_S) return AB_OK;
+  int status = AB_OK;
+  for (; status == AB_OK && *next < sim->n_out && sim->t_out[*next] <= t; (*next)++)
+    status = interpolate(sim, *next);
+  if (status != AB_OK) return status;
+  double tret;
+  int flag = sim->n_sens > 0 ? CVodeGetSens(s->cvode, &tret, s->yS) : CV_SUCCESS;
+  add_stats(s->cvode, &ph->before);
+  if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, SETTLED_MAX_ORDER);
+  if (flag == CV_SUCCESS) flag = CVodeReInit(s->cvode, t, s->y);
+  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
+  ph->settled = 1;
+  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES restart at synchronisation", t);
 }
 
 int sim_integrate(ab_sim *sim) {
@@ -320,15 +372,17 @@ int sim_integrate(ab_sim *sim) {
   /* CVODES steps on its own and every output time it passed is read from
    * the interpolant: one call per step, not one per sample */
   double t = sim->t_out[0];
+  phase ph = {.t_nominal = t_nominal, .in_band_since = NAN};
   for (size_t i = 1; status == AB_OK && i < sim->n_out;) {
     /* the first output time bounds CVODES's initial step, as it would in
      * CV_NORMAL mode */
-    status = step(sim, i == 1 ? sim->t_out[1] : t_end, &t);
+    status = step(sim, i == 1 ? sim->t_out[1] : t_end, ph.before.steps, &t);
+    if (status == AB_OK) status = maybe_settle(sim, &ph, t, &i);
     for (; status == AB_OK && i < sim->n_out && sim->t_out[i] <= t; i++) status = interpolate(sim, i);
   }
   if (status != AB_OK) return status;
-  memset(&sim->metrics, 0, sizeof sim->metrics);
-  collect_stats(sim->solver.cvode, &sim->metrics);
+  sim->metrics = ph.before;
+  add_stats(sim->solver.cvode, &sim->metrics);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   sim_compute_metrics(sim, t_nominal);
   sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
