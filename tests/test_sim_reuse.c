@@ -1,7 +1,8 @@
 /* test_sim_reuse.c -- one ab_sim run many times gives, bit for bit, what a
  * fresh sim gives: the solver memory kept between runs (CVodeReInit,
  * CVodeSensReInit, re-created when the state size or the sensitivity count
- * changes) carries nothing over; and ab_sim_set_value, which checks one key
+ * changes, order restored after the restart at synchronisation) carries
+ * nothing over; and ab_sim_set_value, which checks one key
  * and rebuilds the model lazily, gives the same runs as
  * ab_design_set_number + ab_sim_update, which validate the whole design. */
 #include <math.h>
@@ -79,6 +80,28 @@ static void test_reused_solver_equals_fresh(void **state) {
   ab_ctx_destroy(ctx);
 }
 
+/* A whole run-up: the run restarts at low order once the ball has settled
+ * (integrate.c), and the next run must start at full order again. */
+static void test_reuse_after_settling(void **state) {
+  (void)state;
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = load_reference(ctx);
+  set_number(ctx, d, "solver.output_dt_s", 0.05);
+  ab_sim *sim = NULL;
+  assert_int_equal(ab_sim_create(ctx, d, &sim), AB_OK);
+  const char *two[] = {"fluid.beta_fl", "friction.mu"};
+  assert_as_fresh(ctx, d, sim, 0, NULL);
+  assert_as_fresh(ctx, d, sim, 0, NULL);
+  assert_as_fresh(ctx, d, sim, 2, two);
+  assert_as_fresh(ctx, d, sim, 2, two);
+  ab_metrics m;
+  ab_sim_metrics(sim, &m);
+  assert_true(m.synchronised);
+  ab_sim_destroy(sim);
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+}
+
 static void test_set_value_equals_update(void **state) {
   (void)state;
   ab_ctx *ctx = ab_ctx_create();
@@ -139,6 +162,7 @@ static void test_set_value_checks_the_key(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_reused_solver_equals_fresh),
+      cmocka_unit_test(test_reuse_after_settling),
       cmocka_unit_test(test_set_value_equals_update),
       cmocka_unit_test(test_set_value_checks_the_key),
   };
