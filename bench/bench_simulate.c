@@ -1,5 +1,6 @@
 /* bench_simulate.c -- time a run-up of a design (the reference rig by default).
  * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...] [--no-reference] [--sens K1,K2,...]
+ *                       [--settle]
  * Prints ms per run-up (in-process, one core, the solver re-armed between
  * runs as a fit or search re-arms it), the CVODES statistics of one run,
  * and how far psi and Delta t are from a run of the same design at
@@ -7,7 +8,8 @@
  * --no-reference skips that run, for whole-process timings). Wall and CPU
  * time are both printed: on a shared machine the CPU time is the steadier.
  * --sens adds forward sensitivities of those keys, error control off, as
- * the fits run them. */
+ * the fits run them. --settle turns on ab_sim_set_settled_restart, as the
+ * design search runs. */
 #include <string.h>
 #include <math.h>
 #include <stdio.h>
@@ -65,16 +67,17 @@ int main(int argc, char **argv) {
   ab_design *d = NULL;
   ab_sim *sim = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) return fail(ctx);
-  int reference = 1, n_sens = 0;
+  int reference = 1, n_sens = 0, settle = 0;
   char *sens[16];
   for (int i = 3; i < argc; i++)
     if (strcmp(argv[i], "--no-reference") == 0) reference = 0;
+    else if (strcmp(argv[i], "--settle") == 0) settle = 1;
     else if (strcmp(argv[i], "--sens") == 0 && i + 1 < argc)
       for (char *k = strtok(argv[++i], ","); k && n_sens < 16; k = strtok(NULL, ",")) sens[n_sens++] = k;
     else if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
   if (ab_sim_create(ctx, d, &sim) != AB_OK ||
       ab_sim_set_sensitivity(sim, n_sens, (const char *const *)sens) != AB_OK ||
-      ab_sim_set_sensitivity_error_control(sim, 0) != AB_OK)
+      ab_sim_set_sensitivity_error_control(sim, 0) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK)
     return fail(ctx);
   double t0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
   for (int i = 0; i < repeats; i++)

@@ -173,6 +173,15 @@ int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys);
  * a run costs half as much and they are good to a few per cent, enough
  * for a Levenberg-Marquardt Jacobian (the fits use it off). */
 int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on);
+/* On: once the ball has stayed within 0.5 % of nominal speed for 1 s after
+ * the ramp, the run restarts there at BDF order <= 2, which the whirl modes
+ * no longer hold to small steps (11 % less work on the reference rig, 34 %
+ * with eccentricity, lobes, static friction and a viscoelastic bushing;
+ * psi and Delta t as accurate). Off by default, and in fits: the restart
+ * time moves in steps with the parameters, small jumps in a least-squares
+ * cost that move the drive bootstrap's standard errors by up to 30 %.
+ * The design search turns it on. */
+int ab_sim_set_settled_restart(ab_sim *sim, int on);
 /* d psi(t_i) / d p_j at sample i, as n_samples x nparams, row-major. */
 const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);

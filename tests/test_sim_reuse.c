@@ -43,10 +43,13 @@ static void assert_same_run(const ab_sim *a, const ab_sim *b, int n_sens) {
 }
 
 /* Run a fresh sim of d with these sensitivities and compare with reused. */
+static int settle = 0; /* ab_sim_set_settled_restart of the fresh sims */
+
 static void assert_as_fresh(ab_ctx *ctx, const ab_design *d, ab_sim *reused, int n_sens,
                             const char *const *keys) {
   ab_sim *fresh = NULL;
   assert_int_equal(ab_sim_create(ctx, d, &fresh), AB_OK);
+  assert_int_equal(ab_sim_set_settled_restart(fresh, settle), AB_OK);
   assert_int_equal(ab_sim_set_sensitivity(fresh, n_sens, keys), AB_OK);
   assert_int_equal(ab_sim_set_sensitivity(reused, n_sens, keys), AB_OK);
   if (ab_sim_run(fresh) != AB_OK || ab_sim_run(reused) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
@@ -89,11 +92,14 @@ static void test_reuse_after_settling(void **state) {
   set_number(ctx, d, "solver.output_dt_s", 0.05);
   ab_sim *sim = NULL;
   assert_int_equal(ab_sim_create(ctx, d, &sim), AB_OK);
+  assert_int_equal(ab_sim_set_settled_restart(sim, 1), AB_OK);
+  settle = 1;
   const char *two[] = {"fluid.beta_fl", "friction.mu"};
   assert_as_fresh(ctx, d, sim, 0, NULL);
   assert_as_fresh(ctx, d, sim, 0, NULL);
   assert_as_fresh(ctx, d, sim, 2, two);
   assert_as_fresh(ctx, d, sim, 2, two);
+  settle = 0;
   ab_metrics m;
   ab_sim_metrics(sim, &m);
   assert_true(m.synchronised);

@@ -97,6 +97,7 @@ int dsg_evaluator_init(ab_ctx *ctx, dsg_evaluator *ev, const dsg_problem *pb) {
   if (!ev->ctx) return ab_fail(ctx, AB_ERR_NOMEM, "fluid design: evaluator context");
   int status = ab_design_copy(ev->ctx, pb->base, &ev->d);
   if (status == AB_OK) status = ab_sim_create(ev->ctx, ev->d, &ev->sim);
+  if (status == AB_OK) status = ab_sim_set_settled_restart(ev->sim, 1); /* no fit: see autobal.h */
   if (status != AB_OK) {
     ab_fail(ctx, status, "%s", ab_ctx_errmsg(ev->ctx));
     dsg_evaluator_free(ev);
@@ -167,6 +168,7 @@ int dsg_trace_run(ab_ctx *ctx, const dsg_problem *pb, double rho, double nu, dsg
   int status = ab_design_copy(ctx, pb->base, &d);
   if (status == AB_OK) status = set_fluid(ctx, pb, d, rho, nu);
   if (status == AB_OK) status = ab_sim_create(ctx, d, &sim);
+  if (status == AB_OK) status = ab_sim_set_settled_restart(sim, 1); /* as the evaluations */
   if (status == AB_OK) status = ab_sim_run(sim);
   if (status == AB_OK) status = ab_sim_metrics(sim, &m);
   if (status == AB_OK) {

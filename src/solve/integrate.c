@@ -6,14 +6,18 @@
  * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
  * re-creates it only when the state size or the sensitivity count changed.
  *
- * Once the ball has stayed within 0.5 % of nominal speed for a second after
- * the ramp, the run restarts there (CVodeReInit) with BDF order at most 2:
+ * With ab_sim_set_settled_restart (design search), once the ball has stayed
+ * within 0.5 % of nominal speed for a second after the ramp, the run
+ * restarts there (CVodeReInit) with BDF order at most 2:
  * the motion is then slow against the whirl modes, which keep orders 3-5
  * (unstable there) at small steps, while A-stable order 2 may take long
  * ones. 11 % less work on the reference rig, 34 % on an effect-laden one,
  * psi and Delta t unchanged (tests/test_accuracy.c). The error control is
  * the same in either phase, so a ball that leaves the band again is still
- * followed to tolerance.
+ * followed to tolerance. Off by default: the restart time moves in steps
+ * with the parameters, small jumps in a least-squares cost; with it on,
+ * bench_fit finds the same values in as many simulations, but the drive
+ * bootstrap's standard errors move by up to 30 %, so fits keep it off.
  *
  * Tried and not kept (bench_simulate, instruction counts under callgrind):
  * CVodeSetStabLimDet takes 7 % fewer steps on the reference rig but costs
@@ -336,7 +340,7 @@ typedef struct phase {
  * are taken from the interpolant first (*next is the next sample), since
  * the restart drops CVODES's history. */
 static int maybe_settle(ab_sim *sim, phase *ph, double t, size_t *next) {
-  if (ph->settled || !(t > ph->t_nominal)) return AB_OK;
+  if (!sim->settled_restart || ph->settled || !(t > ph->t_nominal)) return AB_OK;
   sim_solver *s = &sim->solver;
   double w = N_VGetArrayPointer(s->y)[mdl_ball_speed_index(0)], nominal = sim->params.nominal;
   if (fabs(w - nominal) >= SETTLED_BAND * nominal) {

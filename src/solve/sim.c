@@ -166,6 +166,12 @@ int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys) {
   return AB_OK;
 }
 
+int ab_sim_set_settled_restart(ab_sim *sim, int on) {
+  if (!sim) return AB_ERR_ARG;
+  sim->settled_restart = on != 0;
+  return AB_OK;
+}
+
 int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on) {
   if (!sim) return AB_ERR_ARG;
   sim->sens_error_control = on != 0;

@@ -61,6 +61,7 @@ struct ab_sim {
   double *ball_psi, *ball_speed; /* n_balls x n_out */
   int n_sens;
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
+  int settled_restart;        /* restart at low order once synchronised (default off) */
   int sens_key[SIM_MAX_SENS];
   double *sens_psi, *sens_speed; /* n_out x n_sens */
   ab_metrics metrics;
