@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """peer_scipy.py -- the reference rig's run-up in plain SciPy beside autobal's.
 
-The same equations as src/model (MODEL.md section 2) for the reference rig
+The same equations as src/model (docs/model.md section 2) for the reference rig
 (designs/lab-centrifuge.yaml: one ball, one fluid ring, wall drag law,
 Coulomb friction regularised by tanh, virtual mass C_A = 2), written as a
 SciPy user would: rotor-frame state (u, v, u', v', psi, omega_b, omega_fl),
@@ -111,7 +111,7 @@ def run_up():
 
 
 def sync_delay(t, speed):
-    """MODEL.md section 5, as src/solve/metrics.c reads it from the samples."""
+    """docs/model.md section 5, as src/solve/metrics.c reads it from the samples."""
     band = 0.01 * NOMINAL
     out = [i for i in range(len(t)) if t[i] >= T_NOMINAL - 1e-12 and abs(speed[i] - NOMINAL) > band]
     if not out:

@@ -1,5 +1,5 @@
 /* test_diagnose_outside.c -- physics that is NOT in the model's library
- * (MODEL.md §4), written into the simulator through the test-only hook
+ * (docs/model.md §4), written into the simulator through the test-only hook
  * (mdl_extra_force: not a design key, not a candidate), one from each of
  * several families. The diagnosis must claim no library effect for it,
  * pick the generic correction family of its kind and reach the noise

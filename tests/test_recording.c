@@ -1,4 +1,4 @@
-/* test_recording.c -- recordings (MODEL.md §7): round trip, unwrapping of a
+/* test_recording.c -- recordings (docs/model.md §7): round trip, unwrapping of a
  * fast run-up with drops and nans, and one test per malformed file, each
  * checking the code and that the message names file and line.
  *
@@ -94,7 +94,7 @@ static void expect_bad(const char *name, const char *text, int code, int line, c
 
 /* ---- synthetic run-up --------------------------------------------------- */
 
-#define SIGMA 0.004 /* rad, angle noise of MODEL.md §7 */
+#define SIGMA 0.004 /* rad, angle noise of docs/model.md §7 */
 
 static uint64_t rng_state;
 static double uniform(void) { /* splitmix64: same numbers on every platform */

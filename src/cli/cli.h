@@ -80,6 +80,8 @@ double cli_now_s(void);
 
 /* Load a design and apply the --set list; on failure prints and returns NULL. */
 ab_design *cli_load_design(ab_ctx *ctx, const char *cmd, const char *path, const cli_sets *sets);
+/* Print the design's review warnings as "autobal CMD: warning: ..." on stderr. */
+void cli_print_warnings(const char *cmd, const ab_design *d);
 /* Print "autobal CMD: error: message" and return CLI_FAILED. */
 int cli_report(const ab_ctx *ctx, const char *cmd);
 /* Print a usage error and return CLI_USAGE. */
@@ -111,6 +113,8 @@ typedef struct cli_report_dir {
   char *tmp;
 } cli_report_dir;
 int cli_report_begin(ab_ctx *ctx, const char *cmd, const char *dir, cli_report_dir *r);
+/* mkdir -p DIR (CLI_* code). */
+int cli_make_dir(const char *cmd, const char *dir);
 /* "TMP/name" into buf. */
 const char *cli_report_file(const cli_report_dir *r, const char *name, char *buf, size_t n);
 int cli_report_commit(ab_ctx *ctx, const char *cmd, cli_report_dir *r);
@@ -127,5 +131,7 @@ int cmd_fit(int argc, char **argv);
 int cmd_diagnose(int argc, char **argv);
 int cmd_optimise(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_track(int argc, char **argv);
 
 #endif

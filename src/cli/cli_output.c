@@ -61,6 +61,13 @@ static int make_parents(const char *cmd, const char *dir) {
   return CLI_OK;
 }
 
+/* mkdir -p dir itself (a folder of loose files, e.g. track's debug frames). */
+int cli_make_dir(const char *cmd, const char *dir) {
+  int rc = make_parents(cmd, dir);
+  if (rc == CLI_OK && mkdir(dir, 0777) != 0 && errno != EEXIST) return cli_error(cmd, "%s: %s", dir, strerror(errno));
+  return rc;
+}
+
 int cli_report_begin(ab_ctx *ctx, const char *cmd, const char *dir, cli_report_dir *r) {
   r->dir = dir;
   r->tmp = NULL;

@@ -133,6 +133,8 @@ int cmd_optimise(int argc, char **argv) {
   const dsg_catalogue *catp = a.fluids ? &cat : NULL;
   cli_report_dir dir = {0};
   if (rc == CLI_OK && a.fluids && dsg_catalogue_load(ctx, a.fluids, &cat) != AB_OK) rc = cli_report(ctx, cmd);
+  for (size_t i = 0; rc == CLI_OK && i < cat.n_warning; i++)
+    fprintf(stderr, "autobal %s: warning: %s\n", cmd, cat.warning[i]);
   if (rc == CLI_OK) rc = cli_report_begin(ctx, cmd, c.report, &dir);
   dsg_study study = {0};
   if (rc == CLI_OK) {

@@ -81,11 +81,29 @@ typedef struct ab_key_info {
 /* The schema: AB_N_KEYS entries, in key-id order. */
 extern const ab_key_info ab_keys[AB_N_KEYS];
 
+/* A measured drive (drive.profile), read by the design loader (io layer)
+ * so that the solver never opens files. */
+enum { DES_PROFILE_SPEED, DES_PROFILE_ANGLE };
+typedef struct des_profile {
+  size_t n;        /* samples, 0 = none read */
+  double *t;       /* s, t[0] = 0, increasing (malloc'd) */
+  double *v;       /* rad/s (SPEED) or rad, unwrapped (ANGLE) (malloc'd) */
+  int kind;
+  char *source;    /* the drive.profile text it was read for (malloc'd) */
+} des_profile;
+
+/* Replace dst by a copy of src; 0, or -1 when out of memory (dst empty). */
+int des_profile_copy(des_profile *dst, const des_profile *src);
+void des_profile_free(des_profile *p);
+
 struct ab_design {
   double value[AB_N_KEYS];
   char *text[AB_N_KEYS]; /* STR keys (malloc'd) or NULL */
   int line[AB_N_KEYS];   /* source line: 0 default, -1 command line */
   char *path;            /* file the design was read from, or NULL */
+  char **warning;        /* ab_design_review's findings (malloc'd), n_warning of them */
+  int n_warning;
+  des_profile profile;   /* drive.profile, once ab_design_review has read it */
   /* The table drag.table names (ln Re, ln C_D; drag_n rows, malloc'd), read
    * whenever drag.table is set: it always matches text[AB_KEY_DRAG_TABLE]. */
   int drag_n;
@@ -118,6 +136,16 @@ int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text,
  * are reported at that line, or at line 1. */
 int des_validate(ab_ctx *ctx, const ab_design *d, const int *sect_line);
 
+/* Append a warning to d (formatted; dropped silently when out of memory:
+ * a warning must never turn a good run into a failure). */
+void des_warn(ab_design *d, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void des_clear_warnings(ab_design *d);
+/* "FILE:LINE" or "--set KEY=VALUE" where key id got its value. */
+void des_where_key(const ab_design *d, int id, char *buf, size_t n);
 /* rel as seen from the directory of the design's file (d->path): absolute
  * paths and designs without a file give rel unchanged. Returns a malloc'd
  * string the caller frees, or NULL when out of memory (or rel is NULL). */

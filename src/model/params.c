@@ -29,7 +29,7 @@ static void build_balls(const double *value, mdl_params *p) {
     b->R = 1e-3 * ball_value(value, k, 2, R_mm);
     b->V = M_PI * b->d * b->d * b->d / 6.0;
     b->area = M_PI * b->d * b->d / 4.0;
-    /* MODEL.md: m_e = (rho_b - rho_fl) V with the design's ball density,
+    /* docs/model.md: m_e = (rho_b - rho_fl) V with the design's ball density,
      * even where the given mass implies a slightly different one. */
     b->m_e = (rho_b - p->rho_fl) * b->V;
     b->i_star = rolls ? 0.4 * b->m_b : 0.0;
@@ -142,4 +142,15 @@ int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_param
   p->contact_k = value[AB_KEY_BALL_CONTACT_STIFFNESS];
   p->contact_c = value[AB_KEY_BALL_CONTACT_DAMPING];
   return 0;
+}
+
+double mdl_capacity_ratio(const mdl_params *p) {
+  double capacity = 0;
+  for (int k = 0; k < p->n_balls; k++) capacity += p->ball[k].m_e * p->ball[k].R;
+  return p->unbalance > 0 ? capacity / p->unbalance : INFINITY;
+}
+
+double mdl_unbalanced_amplitude(const mdl_params *p, double omega) {
+  double w2 = omega * omega;
+  return p->unbalance * w2 / hypot(p->k - p->M_tot * w2, p->c * omega);
 }

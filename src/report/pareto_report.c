@@ -72,6 +72,7 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
 
   rpp_glance_table(&pg, s, cat);
 
+  if (s->n > 0) chk(&pg, rp_html_design_warnings(pg.h, s->front[0].problem.base));
   chk(&pg, rp_html_heading(pg.h, 2, "Trade-off fronts"));
   figure(&pg, rpp_fronts_plot(s),
          "Each acceleration's front (lower left is better). A front of one point means one fluid "
@@ -153,6 +154,9 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
     if (f->search.n_front == 0) continue;
     rpp_front_table(&pg, &f->search, &shown->rows[i]);
     if (f->have_sweep && f->sweep.n_front) rpp_catalogue_table(&pg, &f->sweep, cat, 1);
+    if (f->problem.has_temps)
+      rpp_temperature_table(&pg, &f->problem, f->knee_temps, f->n_knee_temps,
+                            f->have_sweep ? &f->sweep : NULL, cat);
   }
 
   chk(&pg, rp_html_heading(pg.h, 2, "Method and assumptions"));
@@ -203,6 +207,7 @@ int rp_pareto_sweep_html(ab_ctx *ctx, const char *design_path, const char *comma
       "speed, against J2, the synchronisation delay (both minimised). \xce\xb2_fl of each fluid "
       "is carried from the design's fluid by the Ekman scaling \xce\xb2 \xe2\x88\x9d "
       "\xcf\x81 \xe2\x88\x9a\xce\xbd (an assumption). The non-dominated fluids are named."));
+  chk(&pg, rp_html_design_warnings(pg.h, pb[0].base));
   for (int i = 0; i < n; i++) {
     const dsg_sweep *s = &sw[i];
     snprintf(buf, sizeof buf, "a = %g rad/s\xc2\xb2", s->accel_rad_s2);
@@ -235,6 +240,7 @@ int rp_pareto_sweep_html(ab_ctx *ctx, const char *design_path, const char *comma
              "Ball speed (top, rotor dashed) and whirl amplitude (bottom) for the catalogue's knee, "
              "its ends and the design's own fluid.");
     rpp_catalogue_table(&pg, s, cat, 0);
+    if (pb[i].has_temps) rpp_temperature_table(&pg, &pb[i], NULL, 0, s, cat);
   }
   snprintf(buf, sizeof buf, "Made by: %s", command ? command : "autobal sweep");
   chk(&pg, rp_html_paragraph(pg.h, buf));

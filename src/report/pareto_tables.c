@@ -137,7 +137,8 @@ void rpp_catalogue_table(page *pg, const dsg_sweep *sw, const dsg_catalogue *cat
     cell(&t, "%.3f", q->sync_delay_s);
     cell(&t, "%.2f", 1e6 * q->residual_amplitude_m);
     cell(&t, "%s%s", on ? "non-dominated" : dsg_feasible(q) ? "dominated" : "infeasible: ",
-         dsg_feasible(q) ? "" : dsg_infeasible_text(q->infeasible, why, sizeof why));
+         dsg_feasible(q) ? "" : sw->why && sw->why[i] ? sw->why[i]
+                              : dsg_infeasible_text(q->infeasible, why, sizeof why));
     cell(&t, "%s", cat->fluid[i].source);
   }
   char caption[128];
@@ -154,7 +155,7 @@ void rpp_method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
            "balancing capacity follows the density, m_e = (\xcf\x81_b \xe2\x88\x92 \xcf\x81_fl) V. "
            "\xce\xb2_fl of each fluid is carried from the design's fluid (\xcf\x81 = %.0f kg/m\xc2\xb3, "
            "\xce\xbd = %.3g mm\xc2\xb2/s, \xce\xb2_fl = %.3g N m s/rad) by the Ekman scaling "
-           "\xce\xb2 \xe2\x88\x9d \xcf\x81 \xe2\x88\x9a\xce\xbd (MODEL.md \xc2\xa7" "4): a modelling "
+           "\xce\xb2 \xe2\x88\x9d \xcf\x81 \xe2\x88\x9a\xce\xbd (docs/model.md \xc2\xa7" "4): a modelling "
            "assumption, not a measurement. Every run holds nominal speed for %.3g s after the ramp, "
            "whatever the acceleration.",
            pb->rho_min, pb->rho_max, pb->nu_min, pb->nu_max, pb->rho_ref, pb->nu_ref, pb->beta_ref,
@@ -186,3 +187,35 @@ void rpp_method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
   chk(pg, rp_html_paragraph(pg->h, p));
 }
 
+void rpp_temperature_table(page *pg, const dsg_problem *pb, const dsg_point *knee, int n_knee,
+                           const dsg_sweep *sw, const dsg_catalogue *cat) {
+  static const char *const header[] = {"fluid", "T [\302\260C]", "\xce\xbd [mm\xc2\xb2/s]",
+                                       "J1 peak [mm]", "J2 \xce\x94t [s]", "status"};
+  table t = {.ncols = 6};
+  char why[256];
+  for (int k = 0; knee && k < n_knee; k++) {
+    cell(&t, "%s", k ? "" : "knee (as a silicone oil)");
+    cell(&t, "%g", dsg_problem_temp(pb, k));
+    cell(&t, "%.4g", knee[k].viscosity_mm2_s);
+    cell(&t, "%.3f", 1e3 * knee[k].peak_amplitude_m);
+    cell(&t, "%.3f", knee[k].sync_delay_s);
+    cell(&t, "%s", dsg_feasible(&knee[k]) ? "" : dsg_infeasible_text(knee[k].infeasible, why, sizeof why));
+  }
+  for (size_t j = 0; sw && sw->temp_points && j < sw->n_front; j++) {
+    size_t i = sw->front[j];
+    for (size_t k = 0; k < sw->n_temps; k++) {
+      const dsg_point *q = &sw->temp_points[i * sw->n_temps + k];
+      cell(&t, "%s", k ? "" : cat->fluid[i].name);
+      cell(&t, "%g", sw->temps_c[k]);
+      cell(&t, "%.4g", q->viscosity_mm2_s);
+      cell(&t, "%.3f", 1e3 * q->peak_amplitude_m);
+      cell(&t, "%.3f", q->sync_delay_s);
+      cell(&t, "%s", dsg_feasible(q) ? "" : dsg_infeasible_text(q->infeasible, why, sizeof why));
+    }
+  }
+  char caption[256];
+  snprintf(caption, sizeof caption,
+           "Over the design's temperature range %g .. %g \xc2\xb0" "C: each fluid is judged by its "
+           "worst case (viscosity from each fluid's viscosity_law)", pb->t_min_c, pb->t_max_c);
+  if (t.n) table_emit(pg, &t, caption, header);
+}

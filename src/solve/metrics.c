@@ -1,7 +1,7 @@
-/* metrics.c -- the summary quantities of MODEL.md §5 from a run's samples. */
+/* metrics.c -- the summary quantities of docs/model.md §5 from a run's samples. */
 #include "sim_impl.h"
 
-#define RESIDUAL_WINDOW_S 2.0 /* MODEL.md §5: peak over the last 2 s */
+#define RESIDUAL_WINDOW_S 2.0 /* docs/model.md §5: peak over the last 2 s */
 
 /* Ideal balancing angle of the balls' resultant is pi (opposite the
  * unbalance); the positioning error is the resultant's angle minus pi. */
@@ -16,7 +16,7 @@ static double positioning_error(const ab_sim *sim, size_t last) {
   return remainder(atan2(sy, sx) - M_PI, 2.0 * M_PI);
 }
 
-#define SYNC_BAND 0.01 /* MODEL.md §5: 1 % of nominal speed */
+#define SYNC_BAND 0.01 /* docs/model.md §5: 1 % of nominal speed */
 
 /* The last time after t_nominal the ball speed is outside the band: the
  * last sample outside, interpolated linearly to the band edge toward the
@@ -38,7 +38,6 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal) {
   ab_metrics *m = &sim->metrics;
   size_t n = sim->n_out, last = n - 1;
   const double *t = sim->col[AB_COL_T], *amp = sim->col[AB_COL_AMPLITUDE];
-  const double *speed = sim->col[AB_COL_BALL_SPEED];
   double t_end = t[last], omega_n = sim->params.nominal;
 
   m->t_nominal_s = t_nominal;
@@ -49,14 +48,25 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal) {
     if (t[i] >= t_end - RESIDUAL_WINDOW_S - 1e-12 && amp[i] > m->residual_amplitude_m)
       m->residual_amplitude_m = amp[i];
   }
-  /* Delta t: the last band crossing after nominal speed. Outside the band
-   * at the end means never synchronised: report the whole remaining time. */
-  m->synchronised = fabs(speed[last] - omega_n) <= SYNC_BAND * omega_n;
-  double crossing = last_crossing(t, speed, n, t_nominal, omega_n);
+  /* Delta t: the last band crossing of any ball after nominal speed.
+   * Outside the band at the end means never synchronised: report the
+   * whole remaining time. */
+  m->synchronised = 1;
+  double crossing = NAN;
+  for (int k = 0; k < sim->params.n_balls; k++) {
+    const double *speed = sim->ball_speed + (size_t)k * n;
+    if (!(fabs(speed[last] - omega_n) <= SYNC_BAND * omega_n)) m->synchronised = 0;
+    double c = last_crossing(t, speed, n, t_nominal, omega_n);
+    if (!isnan(c) && (isnan(crossing) || c > crossing)) crossing = c;
+  }
   if (!m->synchronised || t_nominal >= t_end) m->sync_delay_s = t_end - t_nominal;
   else if (isnan(crossing)) m->sync_delay_s = 0;
   else m->sync_delay_s = crossing - t_nominal;
   if (m->sync_delay_s < 0) m->sync_delay_s = 0;
   m->positioning_error_rad = positioning_error(sim, last);
   m->v_eps_m_s = sim->params.v_eps;
+  m->capacity_ratio = mdl_capacity_ratio(&sim->params);
+  m->unbalanced_amplitude_m = mdl_unbalanced_amplitude(&sim->params, omega_n);
+  m->balanced = m->synchronised &&
+                m->residual_amplitude_m < AB_BALANCED_FRACTION * m->unbalanced_amplitude_m;
 }

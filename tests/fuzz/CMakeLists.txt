@@ -4,7 +4,7 @@
 # builds them, seeds them and runs each for a set time; CTest has a short run
 # of each under the label `fuzz` (this build directory only).
 set(AUTOBAL_FUZZ_SECONDS 4 CACHE STRING "seconds of each harness in the CTest fuzz run")
-foreach(name recording design catalogue drag_table)
+foreach(name recording design catalogue drag_table drive_profile)
   add_executable(fuzz_${name} fuzz_${name}.c)
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_${name} PRIVATE autobal_core)
