@@ -8,7 +8,9 @@
  * the least-squares B-spline a recording's rotor angle goes through. Either
  * way one piece is appended after the last sample with the last speed and
  * no acceleration; the model extends end pieces, so the rotor keeps that
- * speed for as long as the run lasts.
+ * speed for as long as the run lasts. Also when the drive reaches nominal
+ * speed (sim_nominal_time), which the run-length check and the integrator
+ * both need.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +19,19 @@
 #include "sim_impl.h"
 
 #define ANGLE_KNOT_DT_S 1.0 /* as a recording's drive (ab_fit_options.knot_dt_s) */
+
+/* When the rotor reaches nominal speed: the ramp's kink, or for a measured
+ * drive the first time its speed is within 0.5 % of nominal. */
+double sim_nominal_time(const ab_sim *sim) {
+  if (sim->drive.kind == MDL_DRIVE_RAMP) return mdl_drive_t_nominal(&sim->drive);
+  double t_end = sim->t_out[sim->n_out - 1];
+  for (double t = sim->t_out[0]; t <= t_end; t += 0.005) {
+    double phi, omega, alpha;
+    mdl_drive_eval(&sim->drive, t, &phi, &omega, &alpha);
+    if (omega >= 0.995 * sim->params.nominal) return t;
+  }
+  return t_end;
+}
 
 /* in followed by a constant-speed piece of 1 s: a new block (breaks, then
  * 4 coefficients per interval) in *block, described by *out. */

@@ -278,23 +278,10 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
   return AB_OK;
 }
 
-/* When the rotor reaches nominal speed: the ramp's kink, or for a measured
- * drive the first time its speed is within 0.5 % of nominal. */
-double sim_nominal_time(const ab_sim *sim) {
-  if (sim->drive.kind == MDL_DRIVE_RAMP) return mdl_drive_t_nominal(&sim->drive);
-  double t_end = sim->t_out[sim->n_out - 1];
-  for (double t = sim->t_out[0]; t <= t_end; t += 0.005) {
-    double phi, omega, alpha;
-    mdl_drive_eval(&sim->drive, t, &phi, &omega, &alpha);
-    if (omega >= 0.995 * sim->params.nominal) return t;
-  }
-  return t_end;
-}
-
 /* One CVODES step from the current time toward t_end, within the run's
- * step budget (steps_before: those taken before a restart) (solver.max_steps bounds the whole run, not one output
- * interval: a fit or a search must not sit for minutes on one stiff trial
- * point). At the ramp's kink (tstop) the stop is lifted. */
+ * step budget (steps_before: those taken before a restart; solver.max_steps
+ * bounds the whole run, not one output interval: a fit or a search must not
+ * sit for minutes on one stiff trial point). At the ramp's kink (tstop) the stop is lifted. */
 static int step(ab_sim *sim, double t_end, long steps_before, double *t) {
   void *cvode = sim->solver.cvode;
   long used = 0;

@@ -19,13 +19,9 @@
 #include "model/drive.h"
 #include "model/dynamics.h"
 #include "model/params.h"
+#include "results.h"
 
 #define SIM_MAX_SENS 16
-/* Per-ball outputs beyond psi and speed, in ball_extra, in this order. */
-enum { SIM_BX_ANGLE, SIM_BX_RE, SIM_BX_CD, SIM_BX_NORMAL, SIM_BX_FLUID, SIM_BALL_EXTRA };
-static inline size_t sim_bx(size_t n_out, int n_balls, int q, int k, size_t i) {
-  return ((size_t)q * (size_t)n_balls + (size_t)k) * n_out + i;
-}
 
 /* Solver memory kept between runs (integrate.c owns its contents). */
 typedef struct sim_solver {
@@ -108,7 +104,7 @@ int sim_drive_profile(ab_sim *sim, const ab_design *d);
 /* AB_OK, or an error naming the keys when the run has one sample or ends
  * before the rotor reaches nominal speed (not checked for a sample drive). */
 int sim_check_run_length(const ab_sim *sim);
-/* When the rotor reaches nominal speed (integrate.c). */
+/* When the rotor reaches nominal speed (drive_profile.c). */
 double sim_nominal_time(const ab_sim *sim);
 
 #endif
