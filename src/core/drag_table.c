@@ -107,13 +107,11 @@ static int parse(table_reader *T, const char *text, size_t len) {
   return rc;
 }
 
-/* Read "re,cd" rows (comment lines '#', one header line) from rel, resolved
- * against the design file's folder; Re strictly increasing, both positive.
- * Returns ln Re and ln C_D arrays (malloc'd). Errors name file and line. */
-static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, double **log_re,
-                      double **log_cd) {
-  char *path = des_resolve_path(d, rel);
-  if (!path) return ab_fail(ctx, AB_ERR_NOMEM, "drag table: out of memory for its path");
+/* Read "re,cd" rows (comment lines '#', one header line) from path (already
+ * resolved against the design file's folder by design.c); Re strictly
+ * increasing, both positive. Returns ln Re and ln C_D arrays (malloc'd).
+ * Errors name file and line. */
+static int read_table(ab_ctx *ctx, const char *path, int *n, double **log_re, double **log_cd) {
   table_reader T = {.ctx = ctx, .path = path};
   csv_init(&T.csv, CSV_STRICT | CSV_STRICT_FINI);
   ab_buf text = {0};
@@ -126,7 +124,6 @@ static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, 
   csv_free(&T.csv);
   ab_buf_free(&T.rw.text);
   ab_buf_free(&text);
-  free(path);
   if (rc) {
     free(T.re), free(T.cd);
     return rc;
@@ -135,10 +132,10 @@ static int read_table(ab_ctx *ctx, const ab_design *d, const char *rel, int *n, 
   return AB_OK;
 }
 
-int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *rel, const char *where) {
+int des_drag_table_read(ab_ctx *ctx, ab_design *d, const char *path, const char *where) {
   int n = 0;
   double *re = NULL, *cd = NULL;
-  int status = read_table(ctx, d, rel, &n, &re, &cd);
+  int status = read_table(ctx, path, &n, &re, &cd);
   if (status != AB_OK) {
     char reason[AB_ERRMSG_LEN];
     snprintf(reason, sizeof reason, "%s", ab_ctx_errmsg(ctx));
