@@ -72,6 +72,46 @@ static void derive_speed(size_t n, const double *t, const double *angle, double 
   }
 }
 
+/* Balls 1 and up, each with noise from a generator of its own (so ball 0's
+ * file is the same whatever the count), on the frames ball 0 kept: t[] holds
+ * the kept times, compared with the full grid i / fps. */
+static int other_balls(ab_ctx *ctx, const ab_sim *sim, const io_record_opts *o, size_t n, const double *t_kept,
+                       ab_frames *f, double **buf_out) {
+  int nb = ab_sim_n_balls(sim);
+  *buf_out = NULL;
+  if (nb < 2) return AB_OK;
+  double *buf = malloc((size_t)(nb - 1) * 2 * n * sizeof *buf);
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!buf || !rng) {
+    free(buf), gsl_rng_free(rng);
+    return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: record: %d balls of %zu frames", nb, n);
+  }
+  for (int k = 1; k < nb && k < AB_MAX_BALLS; k++) {
+    double *angle = buf + (size_t)(k - 1) * 2 * n, *speed = angle + n;
+    const double *truth = ab_sim_ball_column(sim, k, AB_COL_BALL_ANGLE);
+    gsl_rng_set(rng, o->seed * 1000003UL + (unsigned long)k);
+    double *noisy = malloc(n * sizeof *noisy);
+    if (!noisy) {
+      free(buf), gsl_rng_free(rng);
+      return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: record: ball %d", k);
+    }
+    for (size_t i = 0; i < n; i++) noisy[i] = truth[i] + gsl_ran_gaussian(rng, o->noise_rad);
+    double *t_all = malloc(n * sizeof *t_all);
+    for (size_t i = 0; t_all && i < n; i++) t_all[i] = (double)i / o->fps;
+    if (t_all) derive_speed(n, t_all, noisy, speed);
+    free(t_all);
+    for (size_t i = 0, j = 0; j < f->n && i < n; i++) /* the kept frames, in order */
+      if (fabs((double)i / o->fps - t_kept[j]) < 1e-9) angle[j] = remainder(noisy[i], 2.0 * M_PI), speed[j] = speed[i], j++;
+    free(noisy);
+    f->more_ball_angle[k] = angle;
+    f->more_ball_speed[k] = o->speeds ? speed : NULL;
+  }
+  f->n_balls = nb;
+  gsl_rng_free(rng);
+  *buf_out = buf;
+  return AB_OK;
+}
+
 int io_make_recording(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
                       const char *out_path, const char *truth_path) {
   if (!(o->fps > 0) || !(o->noise_rad >= 0) || !(o->dropout >= 0 && o->dropout < 1))
@@ -128,7 +168,10 @@ int io_make_recording(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
                    .rotor_speed = o->speeds ? rotor_speed : NULL,
                    .ball_speed = o->speeds ? ball_speed : NULL,
                    .n_meta = sizeof keys / sizeof keys[0], .meta_keys = keys, .meta_values = values};
-    status = write_outputs(ctx, d, o, &m, &f, out_path, truth_path);
+    double *more = NULL;
+    status = other_balls(ctx, sim, o, n, t, &f, &more);
+    if (status == AB_OK) status = write_outputs(ctx, d, o, &m, &f, out_path, truth_path);
+    free(more);
   }
   gsl_rng_free(rng);
   ab_sim_destroy(sim);
