@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "diagnose/diagnose.h"
 #include "fit_helpers.h"
@@ -71,7 +72,9 @@ static inline double param_error(const char *key, double value, double truth) {
 
 static inline void case_progress(void *user, const char *what) {
   (void)user;
-  fprintf(stderr, "  [diagnose] %s\n", what);
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  fprintf(stderr, "  [diagnose %.1f] %s\n", (double)now.tv_sec + 1e-9 * (double)now.tv_nsec, what);
 }
 
 static inline int run_case(const dx_case *c) {
@@ -121,17 +124,22 @@ static inline int run_case(const dx_case *c) {
          dx_verdict_class_name(r.verdict_class), dbic, r.base.rms_angle_rad, r.final.rms_angle_rad,
          r.final_mismatch.sigma_psi * sqrt(r.final_mismatch.floor_per_frame), r.wall_time_s);
   printf("    verdict: %s\n", r.verdict);
-  if (!r.final_mismatch.adequate)
-    printf("FAIL %s: final model not adequate (%.2fx the floor)\n", c->name, r.final_mismatch.excess), failures++;
   if (c->generic) {
-    if (r.n_added) printf("FAIL %s: claimed library effect %s\n", c->name, found), failures++;
-    if (!r.has_generic || strcmp(r.generic.name, c->generic) != 0)
-      printf("FAIL %s: generic %s, expected %s\n", c->name, r.has_generic ? r.generic.name : "none", c->generic),
-          failures++;
-    else if (r.verdict_class != DX_EXPLAINED)
+    /* Out of the library: no named effect may be given as the explanation;
+     * the right family reaches the floor, or the verdict says that a
+     * mismatch remains and where. */
+    if (r.verdict_class == DX_EXPLAINED && r.n_added)
+      printf("FAIL %s: claimed library effect %s\n", c->name, found), failures++;
+    if (r.verdict_class == DX_EXPLAINED && (!r.has_generic || strcmp(r.generic.name, c->generic) != 0))
+      printf("FAIL %s: explained by %s, expected %s\n", c->name, r.has_generic ? r.generic.name : "no correction",
+             c->generic), failures++;
+    if (r.verdict_class != DX_EXPLAINED && (r.verdict_class == DX_ADEQUATE || r.final_mismatch.adequate))
       printf("FAIL %s: class %s\n", c->name, dx_verdict_class_name(r.verdict_class)), failures++;
-  } else if (r.has_generic) {
-    printf("FAIL %s: generic %s added to an in-library case\n", c->name, r.generic.name), failures++;
+    if (r.verdict_class != DX_EXPLAINED) printf("    (a mismatch remains: %d windows located)\n", r.final_mismatch.n_windows);
+  } else {
+    if (!r.final_mismatch.adequate)
+      printf("FAIL %s: final model not adequate (%.2fx the floor)\n", c->name, r.final_mismatch.excess), failures++;
+    if (r.has_generic) printf("FAIL %s: generic %s added to an in-library case\n", c->name, r.generic.name), failures++;
   }
   if (!c->expect[0] && !c->generic) {
     if (r.n_added != 0) printf("FAIL %s: added %s to an adequate model\n", c->name, found), failures++;

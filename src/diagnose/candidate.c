@@ -156,6 +156,12 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
    * model does cannot win on the whole recording: stop it there. A
    * removal is a question, not a competitor: it always runs. */
   fo.abandon_cost = ch->remove >= 0 || ch->remove_generic ? 0 : 3 * cost_until(current->fit, fo.first_horizon_s) + 50;
+  if (ch->start) {
+    /* from a screened fit that already reached the whole recording: one
+     * stage there */
+    fo.first_horizon_s = 0;
+    fo.abandon_cost = 0;
+  }
   if (ch->screen) {
     /* Ranking only: a few Levenberg-Marquardt steps per window on windows
      * doubling to the whole recording, from the current model (the
@@ -192,16 +198,18 @@ static int any_arbitrary_bound(const ab_fit *f) {
   return 0;
 }
 
-/* Refit from the fit's own end point: on the whole recording (LM only
- * goes down from there), with the bounds re-centred on it. */
-static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo, ab_fit **f) {
+/* Refit from the design `from` (the scan's best point, or the fit's own end
+ * point) on the whole recording, where LM only goes down, with the bounds
+ * re-centred on it; the refit replaces *f if it runs. */
+static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
+                       const ab_design *from, ab_fit **f) {
   ab_fit_options again = *fo;
   again.first_horizon_s = 0;
   again.n_starts = 1;
   again.beam = 1;
   again.abandon_cost = 0;
   ab_fit *g = NULL;
-  if (run_fit(ctx, env, ab_fit_design(*f), p, &again, &g) == AB_OK) {
+  if (run_fit(ctx, env, from, p, &again, &g) == AB_OK) {
     ab_fit_destroy(*f);
     *f = g;
   }
@@ -266,16 +274,17 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = NULL;
   plist p;
-  int status = ctx ? ab_design_copy(ctx, ab_fit_design(current->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, current, ch, d, &p, c);
+  const dx_model *from = ch->from ? ch->from : current;
+  int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c);
   ab_fit_options fo = change_options(env, ch, current);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
   if (status == AB_OK) {
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
-    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, &f);
-    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, &f);
+    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, &f);
+    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), &f);
     dx_describe(env, current, ch, f, c);
     c->screened = ch->screen;
     *out = f;

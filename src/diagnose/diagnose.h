@@ -44,7 +44,7 @@ const char *dx_verdict_class_name(int c);
 #define DX_MAX_ADDED 4
 #define DX_MAX_ROUNDS 8
 #define DX_N_EFFECTS 8
-#define DX_MAX_CANDIDATES (AB_N_CORR_FAMILIES + 1)
+#define DX_MAX_CANDIDATES (2 * AB_N_CORR_FAMILIES) /* correction families on the current and the base model */
 #define DX_SHAPE_POINTS 96
 
 typedef struct dx_window {
@@ -217,7 +217,8 @@ int dx_effect_index(const char *name);
 /* ---- candidates (candidate.c): one fitted alternative to the model ---- */
 
 /* A model in the diagnosis: its fit and what it has on. */
-typedef struct dx_model {
+typedef struct dx_model dx_model;
+struct dx_model {
   ab_fit *fit;
   int n_params;
   char params[AB_FIT_MAX_PARAMS][64];
@@ -225,7 +226,7 @@ typedef struct dx_model {
   double floor_chi2;  /* chi^2 an adequate model would leave */
   int has[DX_N_EFFECTS];
   int generic;        /* correction family on, or AB_CORR_NONE */
-} dx_model;
+};
 
 typedef struct dx_env {
   const ab_design *design;   /* as diagnosed */
@@ -243,6 +244,7 @@ typedef struct dx_change {
   int remove_generic; /* drop the correction */
   int screen; /* a short fit, to rank candidates */
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
+  const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);

@@ -52,7 +52,7 @@ static ab_fit_options with_nuisance(const dx_options *o) {
   return fo;
 }
 
-#define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
+#define DX_GENERIC_FULL_FITS 2 /* correction families fitted in full after screening */
 
 typedef struct dx_state {
   ab_ctx *ctx;
@@ -308,7 +308,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   for (int i = 0; i < top; i++) {
     int slot = -1;
     for (int j = 0; j < n; j++)
-      if (ch[j].add == full[i].add) slot = j;
+      if (ch[j].add == full[i].add && ch[j].from == full[i].from) slot = j;
     round->candidate[slot] = best[i];
     ab_fit_destroy(fits[slot]);
     fits[slot] = refits[i];
@@ -321,13 +321,19 @@ static int forward_generic(dx_state *st, int *status) {
   if (!round) return 0;
   dx_change ch[DX_MAX_CANDIDATES];
   int n = 0;
-  for (int f = 1; f < AB_N_CORR_FAMILIES; f++) {
-    dx_candidate *c = &round->candidate[n];
-    c->effect = corr_families[f].name;
-    c->signature = corr_families[f].interpretation;
-    c->kind = DX_GENERIC, c->index = f;
-    ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1};
-  }
+  /* Named effects added so far may only absorb part of physics they do not
+   * have: each family is also tried on the base model, without them. */
+  dx_model base = {0};
+  dx_model_adopt(&base, st->r->base_fit, NULL);
+  int on_base = st->r->n_added > 0;
+  for (int pass = 0; pass <= on_base; pass++)
+    for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++) {
+      dx_candidate *c = &round->candidate[n];
+      c->effect = corr_families[f].name;
+      c->signature = pass ? "on the base model, without the named effects" : corr_families[f].interpretation;
+      c->kind = DX_GENERIC, c->index = f;
+      ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1, .from = pass ? &base : NULL};
+    }
   round->n_candidates = n;
   progress(st, "round %d: no named effect reaches the noise floor; screening %d correction families",
            st->r->n_rounds, n);
@@ -338,6 +344,9 @@ static int forward_generic(dx_state *st, int *status) {
   if (best >= 0) {
     round->chosen = best;
     dx_candidate *c = &round->candidate[best];
+    if (ch[best].from) /* the base model with the correction: the named effects go */
+      for (int e = 0; e < DX_N_EFFECTS; e++)
+        if (st->cur.has[e]) st->cur.has[e] = 0, drop_added(st->r, e, NAN);
     st->cur.generic = ch[best].add;
     st->r->has_generic = 1;
     dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
@@ -346,6 +355,7 @@ static int forward_generic(dx_state *st, int *status) {
     *status = relocate(st);
   }
   for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
+  base.fit = NULL; /* borrowed */
   return best >= 0;
 }
 

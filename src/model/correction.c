@@ -7,9 +7,13 @@
  *                   eccentricity are its k = n and k = 1 terms);
  *   lab_harmonic    m_e 1e-3 sum_k (c cos k phi_b + s sin k phi_b), k = 1..2,
  *                   phi_b the ball's absolute angle: a force fixed in space;
- *   slip_race       -tanh(v / v_eps) 1e-3 sum_j c_j B_j(w(|v|)), v the slip
- *                   against the race: a friction law of any shape;
- *   slip_fluid      the same of the slip against the fluid: a drag law;
+ *   slip_race       -1e-3 sum_j c_j L_j(v), v the slip against the race: a
+ *                   friction law, from the odd laws L_j every friction or drag
+ *                   law is built of: Coulomb tanh(v / v_eps), viscous v / v_ref,
+ *                   quadratic v |v| / v_ref^2, a break-away tanh(v / 0.01 v_ref)
+ *                   and sign(v) sqrt(|v| / v_ref) (v_ref = R Omega_nom, the
+ *                   largest slip of the run);
+ *   slip_fluid      the same laws of the slip against the fluid: a drag law;
  *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
  *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
  *   beta_time       beta_fl (1 + 0.01 sum_j c_j B_j(t / t_end)): fluid coupling
@@ -18,9 +22,12 @@
  *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
  *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
  *                   direction-dependent stiffness and damping.
- * B_j are uniform cubic B-splines on [0, 1]; w maps |v| to [0, 1] on an
- * asinh scale so that slow creep (positioning) and fast slip (run-up) both
- * get resolution. The B-spline is evaluated here, in closed form, because
+ * B_j are uniform cubic B-splines on [0, 1]. A B-spline in the slip speed
+ * was tried first: its knots cannot resolve both the creep of the
+ * positioning phase and the run-up's metres per second, and a plain
+ * viscous film (a force proportional to the slip) was not recovered; the
+ * five laws above represent it, and Coulomb and quadratic drag, exactly.
+ * The B-spline is evaluated here, in closed form, because
  * it runs in every right-hand side, where GSL's needs a workspace.
  */
 #include "correction.h"
@@ -30,7 +37,7 @@
 #define SLIP_V0_M_S 1e-3 /* asinh scale of the slip speed */
 
 #define SPLINE5 {"B0", "B1", "B2", "B3", "B4"}
-#define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
+#define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
 
 const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
     [AB_CORR_NONE] = {"none", 0, {0}, "", "", "", "", "no correction"},
@@ -45,11 +52,11 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "a force on the ball fixed in space, once (or twice) per revolution of the ball: gravity in the plane of "
          "the race (a tilted rotor axis), or an external field (a magnet, an air stream) on the laboratory side"},
     [AB_CORR_SLIP_RACE] =
-        {"slip_race", 6, SPLINE6, "mN", "ball", "slip speed against the race, m/s", "mN",
+        {"slip_race", 5, SLIP_LAWS, "mN", "ball", "slip speed against the race, m/s", "mN",
          "a force that depends on how fast the ball slides or rolls on the race: a friction or rolling-"
          "resistance law that differs from the model's (velocity-dependent friction, a seal or wiper, lubricant film)"},
     [AB_CORR_SLIP_FLUID] =
-        {"slip_fluid", 6, SPLINE6, "mN", "ball", "slip speed against the fluid, m/s", "mN",
+        {"slip_fluid", 5, SLIP_LAWS, "mN", "ball", "slip speed against the fluid, m/s", "mN",
          "a force that depends on the ball's speed through the fluid: a drag law that differs from the model's "
          "(wall effects, neighbouring balls, a non-Newtonian fluid, a wake)"},
     [AB_CORR_ROTOR_SPEED] =
@@ -97,9 +104,12 @@ static double harmonics(const double *c, int n_orders, double angle) {
   return s;
 }
 
-static double slip_scale(const mdl_params *p, double v) {
-  double v_max = fmax(p->ball[0].R * p->nominal, 10 * SLIP_V0_M_S);
-  return asinh(fabs(v) / SLIP_V0_M_S) / asinh(v_max / SLIP_V0_M_S);
+/* sum_j c_j L_j(v), the odd slip laws (see the top of the file). */
+static double slip_law(const mdl_params *p, double v) {
+  double v_ref = fmax(p->ball[0].R * p->nominal, 10 * SLIP_V0_M_S), u = v / v_ref;
+  const double *c = p->corr_c;
+  return c[0] * tanh(v / p->v_eps) + c[1] * u + c[2] * u * fabs(u) + c[3] * tanh(100 * u) +
+         c[4] * u / sqrt(fabs(u) + p->v_eps / v_ref);
 }
 
 double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double phi, double omega, double psi) {
@@ -115,13 +125,13 @@ double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double 
 double corr_drag_force(const mdl_params *p, const mdl_ball *b, double v_rel) {
   (void)b;
   if (p->corr_family != AB_CORR_SLIP_FLUID) return 0.0;
-  return tanh(v_rel / p->v_eps) * 1e-3 * spline_sum(p, slip_scale(p, v_rel));
+  return 1e-3 * slip_law(p, v_rel);
 }
 
 double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip) {
   (void)b;
   if (p->corr_family != AB_CORR_SLIP_RACE) return 0.0;
-  return -tanh(v_slip / p->v_eps) * 1e-3 * spline_sum(p, slip_scale(p, v_slip));
+  return -1e-3 * slip_law(p, v_slip);
 }
 
 double corr_beta_factor(const mdl_params *p, double t, double omega) {
@@ -149,8 +159,8 @@ double corr_shape(const mdl_params *p, double x) {
   switch (p->corr_family) {
   case AB_CORR_ROTOR_HARMONIC: return harmonics(c, 4, x);
   case AB_CORR_LAB_HARMONIC: return harmonics(c, 2, x);
-  case AB_CORR_SLIP_RACE: return -tanh(x / p->v_eps) * spline_sum(p, slip_scale(p, x));
-  case AB_CORR_SLIP_FLUID: return tanh(x / p->v_eps) * spline_sum(p, slip_scale(p, x));
+  case AB_CORR_SLIP_RACE: return -slip_law(p, x);
+  case AB_CORR_SLIP_FLUID: return slip_law(p, x);
   case AB_CORR_ROTOR_SPEED: return spline_sum(p, x);
   case AB_CORR_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
   case AB_CORR_BETA_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
