@@ -8,9 +8,11 @@ foreach(src ${AUTOBAL_UNIT_TESTS})
   if(name MATCHES "^test_video")
     target_link_libraries(${name} PRIVATE autobal_video)
   endif()
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
+  if(NOT name MATCHES "^test_diagnose_") # registered per case below
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES
+      ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
+  endif()
 endforeach()
 
 # Command-line tests: tests/cli/*.sh, run with the built program.
@@ -23,7 +25,21 @@ endforeach()
 
 # Statistical checks that fit the same rig many times: too slow under the
 # sanitizers, which the ASan run skips with -LE slow.
-set_tests_properties(test_fit_covariance test_fit test_diagnose_friction
-  test_diagnose_geometry test_diagnose_combined test_diagnose_outside PROPERTIES LABELS slow)
+set_tests_properties(test_fit_covariance test_fit PROPERTIES LABELS slow)
+
+# The diagnosis proof: one CTest per case (the executable runs the cases
+# whose indices it is given), so the cases spread over the cores and each
+# has its own time limit. name:count of cases.
+foreach(entry test_diagnose_friction:5 test_diagnose_geometry:6 test_diagnose_combined:4 test_diagnose_outside:4)
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 count)
+  math(EXPR last "${count} - 1")
+  foreach(i RANGE ${last})
+    add_test(NAME ${name}_${i} COMMAND ${name} ${i})
+    set_tests_properties(${name}_${i} PROPERTIES LABELS slow TIMEOUT 1500
+      ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endforeach()
 # The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
 set_tests_properties(cli_video_fit PROPERTIES LABELS slow)
