@@ -29,15 +29,28 @@ set_tests_properties(test_fit_covariance test_fit PROPERTIES LABELS slow)
 
 # The diagnosis proof: one CTest per case (the executable runs the cases
 # whose indices it is given), so the cases spread over the cores and each
-# has its own time limit. name:count of cases.
-foreach(entry test_diagnose_friction:5 test_diagnose_geometry:6 test_diagnose_combined:4 test_diagnose_outside:4)
+# has its own time limit. name:count:cases run by .ci/run (label slow); the
+# others carry the label proof and run with `scripts/test.sh --proof`
+# (2-7 min each on 2 cores: all of them would take the suite past 30 min).
+foreach(entry test_diagnose_friction:5:0,1,4 test_diagnose_geometry:6:0,2,4 test_diagnose_combined:4:
+        test_diagnose_outside:4:0)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 count)
+  list(LENGTH parts n_parts)
+  set(in_ci "")
+  if(n_parts GREATER 2)
+    list(GET parts 2 in_ci)
+    string(REPLACE "," ";" in_ci "${in_ci}")
+  endif()
   math(EXPR last "${count} - 1")
   foreach(i RANGE ${last})
     add_test(NAME ${name}_${i} COMMAND ${name} ${i})
-    set_tests_properties(${name}_${i} PROPERTIES LABELS slow TIMEOUT 1500
+    set(label proof)
+    if(i IN_LIST in_ci)
+      set(label slow)
+    endif()
+    set_tests_properties(${name}_${i} PROPERTIES LABELS ${label} TIMEOUT 1500
       ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
 endforeach()

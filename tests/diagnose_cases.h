@@ -124,6 +124,12 @@ static inline int run_case(const dx_case *c) {
          dx_verdict_class_name(r.verdict_class), dbic, r.base.rms_angle_rad, r.final.rms_angle_rad,
          r.final_mismatch.sigma_psi * sqrt(r.final_mismatch.floor_per_frame), r.wall_time_s);
   printf("    verdict: %s\n", r.verdict);
+  for (int k = 0; getenv("AUTOBAL_TEST_VERBOSE") && k < r.n_rounds; k++)
+    for (int i = 0; i < r.round[k].n_candidates; i++) {
+      const dx_candidate *cd = &r.round[k].candidate[i];
+      printf("    round %d %s%-24s %s dBIC %+.1f %s\n", k + 1, i == r.round[k].chosen ? "*" : " ", cd->effect,
+             cd->fitted ? (cd->screened ? "screened" : "fitted") : "FAILED", cd->delta_bic, cd->fitted ? "" : cd->failure);
+    }
   if (c->generic) {
     /* Out of the library: no named effect may be given as the explanation;
      * the right family reaches the floor, or the verdict says that a

@@ -226,9 +226,11 @@ static int forward_named(dx_state *st, int *status) {
   fit_all(st, n + 1, ch, all, fits);
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
-  for (int e = 0; e < DX_N_EFFECTS; e++) st->previous_delta[e] = INFINITY;
+  /* Next round, a candidate that made the fit worse is not tried again
+   * (adding an effect does not rescue it); one whose fit failed or was
+   * abandoned is: the model it competes with has changed. */
   for (int i = 0; i < n; i++)
-    if (round->candidate[i].fitted) st->previous_delta[ch[i].add] = round->candidate[i].delta_bic;
+    st->previous_delta[ch[i].add] = round->candidate[i].fitted ? round->candidate[i].delta_bic : -INFINITY;
   int best = *status == AB_OK ? choose(st, round) : -1;
   if (best >= 0) {
     round->chosen = best;
