@@ -203,9 +203,11 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
 
   rp_html_heading(h, 2, "Where the mismatch is");
   add_svg(h, residual_plot(r),
-          "The residual of the unwrapped relative angle \u03c8 over the run-up. Noise scatters inside "
-          "the \u00b12\u03c3 lines; shaded windows are where the base model's residual is systematic "
-          "(\u03c7\u00b2 far above the noise, or too few sign changes). Dashed lines mark the phases.");
+          "The residual of the unwrapped relative angle \u03c8 over the run-up. An adequate model scatters "
+          "inside the \u00b12\u00d7 noise-floor lines (camera noise plus what the rotor angle's noise does "
+          "through the drive); shaded windows are where the base model's residual is systematic (\u03c7\u00b2 "
+          "far above the floor, or too few sign changes, and 1.5\u00d7 the floor in size), red ones where the "
+          "final model's still is. Dashed lines mark the phases.");
   phase_table(h, &r->mismatch, "Base model, by phase of the run-up");
   if (r->final_fit != r->base_fit) phase_table(h, &r->final_mismatch, "Final model, by phase of the run-up");
   if (r->n_removed) {
