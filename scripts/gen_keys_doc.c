@@ -2,7 +2,8 @@
  *
  * Regenerate after any change to src/core/keys.def or enums.def:
  *   gcc -std=c11 -Iinclude -Isrc scripts/gen_keys_doc.c src/core/design.c \
- *       src/core/design_attach.c src/core/ctx.c src/core/drag_table.c src/core/csv_line.c\n     src/core/atomic_file.c -lcsv -lm -o /tmp/gen_keys_doc && /tmp/gen_keys_doc > docs/design-keys.md
+ *       src/core/design_attach.c src/core/ctx.c src/core/drag_table.c src/core/csv_line.c
+ *       src/core/atomic_file.c -lcsv -lm -o /tmp/gen_keys_doc && /tmp/gen_keys_doc > docs/design-keys.md
  * The per-ball keys balls.K.* are written once, with K for the index.
  */
 #include <stdio.h>
