@@ -21,7 +21,7 @@ static const char *help =
     "unbalance, the race channel and every ball (one race of equal balls). The video is\n"
     "encoded with FFmpeg's libraries, the container following the file name (.mkv, .mp4,\n"
     ".nut). The true angles at each frame time (the middle of the exposure) are written as a\n"
-    "recording (MODEL.md §7) to --truth, by default the video's name with .truth.csv.\n"
+    "recording (docs/recording-format.md) to --truth, by default the video's name with .truth.csv.\n"
     "Angles are counter-clockwise on the screen from the +x axis, as `autobal track` reads them.\n"
     "  --fps F          frames per second (default 25)\n"
     "  --size WxH       frame size in pixels, even (default 640x640)\n"

@@ -19,7 +19,7 @@ static const char *help =
     "                     [--debug-count N] [--threads N] [--json]\n"
     "\n"
     "Follow the rotor's marker and every ball through VIDEO (anything FFmpeg decodes) and write\n"
-    "the angles as a recording (MODEL.md §7) that `autobal fit` and `diagnose` read. The rotor\n"
+    "the angles as a recording (docs/recording-format.md) that `autobal fit` and `diagnose` read. The rotor\n"
     "disc's rim is found in the first frame and refitted in every frame (the rotor whirls); the\n"
     "balls' circle and the marker's circle are found as the circles on which something bright\n"
     "stands out. On each circle the image is sampled and each object located as the centre of\n"

@@ -4,7 +4,7 @@
  * systematic (phase of the run-up, time windows, share of the residual)
  * against the noise floor (the camera's noise on psi plus what the rotor
  * angle's noise does through the drive), and then:
- *   forward:  fits every named effect the design leaves off (MODEL.md §4,
+ *   forward:  fits every named effect the design leaves off (docs/model.md §4,
  *             drag law, friction model), adds the best significant one;
  *   backward: after each addition, refits without each effect added before
  *             and drops what no longer earns its place;

@@ -1,4 +1,4 @@
-/* angles_out.h -- tracked or true angles written as a recording (MODEL.md §7)
+/* angles_out.h -- tracked or true angles written as a recording (docs/recording-format.md)
  * through ab_recording_write, with "# key: value" metadata. */
 #ifndef AB_VIDEO_ANGLES_OUT_H
 #define AB_VIDEO_ANGLES_OUT_H
