@@ -53,7 +53,6 @@ typedef struct fit_data {
 
 typedef struct fit_eval {
   ab_ctx *ctx;
-  ab_design *work;
   ab_sim *sim;
   const fit_data *data;
   int n_params;

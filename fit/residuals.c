@@ -24,8 +24,9 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
   e->scale = scale;
   e->ctx = ab_ctx_create();
   if (!e->ctx) return AB_ERR_NOMEM;
-  int status = ab_design_copy(e->ctx, d, &e->work);
-  if (status == AB_OK) status = ab_sim_create(e->ctx, e->work, &e->sim);
+  /* the sim keeps its own copy of the numbers (and table, profile): the
+   * evaluations set them with ab_sim_set_value, the design stays untouched */
+  int status = ab_sim_create(e->ctx, d, &e->sim);
   /* a Jacobian needs a few per cent, not the state's accuracy: half the cost */
   if (status == AB_OK) status = ab_sim_set_sensitivity_error_control(e->sim, 0);
   if (status == AB_OK)
@@ -35,7 +36,6 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
 
 void fit_eval_free(fit_eval *e) {
   ab_sim_destroy(e->sim);
-  ab_design_destroy(e->work);
   ab_ctx_destroy(e->ctx);
   memset(e, 0, sizeof *e);
 }

@@ -216,7 +216,7 @@ static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_
   ab_ctx_clear(ctx);
 }
 
-void dx_describe(const dx_env *env, const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
+void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
   c->index = ch->add;
@@ -243,9 +243,7 @@ void dx_describe(const dx_env *env, const dx_model *current, const dx_change *ch
     double z = fabs(c->param_value[j] / c->param_stderr[j]);
     if (ch->kind == DX_GENERIC && strncmp(name, "correction.", 11) == 0 && z > best_z) best_z = z, c->magnitude = j;
   }
-  if (!(isfinite(c->scan_cost))) return;
-  c->fit_cost = cost_until(f, c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY);
-  (void)env;
+  if (isfinite(c->scan_cost)) c->fit_cost = cost_until(f, c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY);
 }
 
 /* The design and parameter list of the change. */
@@ -285,7 +283,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
     if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, &f);
     if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), &f);
-    dx_describe(env, current, ch, f, c);
+    dx_describe(current, ch, f, c);
     c->screened = ch->screen;
     *out = f;
   } else {

@@ -251,8 +251,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
 /* Fill c with fit f judged against the model `current` (what dx_fit_change
  * does after its fit; also used to judge an effect already in the model
  * against the model without it). */
-void dx_describe(const dx_env *env, const dx_model *current, const dx_change *ch, const ab_fit *f,
-                 dx_candidate *c);
+void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);

@@ -265,7 +265,7 @@ static int backward(dx_state *st, int keep, int *status) {
     dx_change as_added = {.kind = DX_NAMED, .add = who[i], .remove = -1};
     memset(&against[i], 0, sizeof against[i]);
     against[i].effect = dx_effects[who[i]].name;
-    dx_describe(&st->env, &reduced, &as_added, st->cur.fit, &against[i]);
+    dx_describe(&reduced, &as_added, st->cur.fit, &against[i]);
     reduced.fit = NULL;
     if (!dx_significant(&against[i], st->env.o, reduced.stats.chi2) && against[i].delta_bic > worst_delta)
       worst = i, worst_delta = against[i].delta_bic;

@@ -34,7 +34,7 @@
 
 #include <math.h>
 
-#define SLIP_V0_M_S 1e-3 /* asinh scale of the slip speed */
+#define SLIP_V0_M_S 1e-3 /* v_ref is at least 10 x this (a rig that hardly turns) */
 
 #define SPLINE5 {"B0", "B1", "B2", "B3", "B4"}
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
