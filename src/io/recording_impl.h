@@ -1,4 +1,4 @@
-/* recording.h -- private layout of ab_recording (docs/recording-format.md),
+/* recording_impl.h -- private layout of ab_recording (docs/recording-format.md),
  * shared by recording.c (construction, metadata, getters), recording_read.c
  * (files), recording_unwrap.c (checks and unwrapping), recording_write.c.
  *
@@ -10,8 +10,8 @@
  * ball_speed[b] and opt[c] are NULL when the source had no such column.
  * Everything is owned by the recording and freed by ab_recording_destroy.
  */
-#ifndef AB_IO_RECORDING_H
-#define AB_IO_RECORDING_H
+#ifndef AB_IO_RECORDING_IMPL_H
+#define AB_IO_RECORDING_IMPL_H
 
 #include <stdarg.h>
 #include <stddef.h>

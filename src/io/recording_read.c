@@ -14,7 +14,7 @@
 
 #include "core/ctx.h"
 #include "core/csv_line.h"
-#include "recording.h"
+#include "recording_impl.h"
 
 static const char version_line[] = "abb-recording v1";
 

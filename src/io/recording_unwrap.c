@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "core/ctx.h"
-#include "recording.h"
+#include "recording_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -9,7 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/ctx.h"
-#include "recording.h"
+#include "recording_impl.h"
 
 static const char version_line[] = "abb-recording v1";
 

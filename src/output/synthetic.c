@@ -18,7 +18,7 @@
 #include "core/ctx.h"
 #include "core/design.h"
 #include "io/json.h"
-#include "io/recording.h"
+#include "io/recording_impl.h"
 #include "output/run_output.h"
 
 /* The ground truth as JSON into b. */
