@@ -92,7 +92,14 @@ static inline int run_case(const dx_case *c) {
     fprintf(stderr, "%s\n", ab_ctx_errmsg(ctx));
     return 1;
   }
-  unlink(path);
+  /* AUTOBAL_TEST_KEEP=DIR (on the same file system as /tmp) keeps the
+   * recording as DIR/<case name>.csv, to study a case with the CLI */
+  const char *keep = getenv("AUTOBAL_TEST_KEEP");
+  char kept[600];
+  snprintf(kept, sizeof kept, "%s/%s.csv", keep ? keep : ".", c->name);
+  for (char *q = kept + strlen(keep ? keep : ".") + 1; *q; q++)
+    if (*q == '/' || *q == ' ') *q = '_';
+  if (!keep || rename(path, kept) != 0) unlink(path);
   rmdir(dir);
   ab_design_destroy(d);
   d = load_reference(ctx);

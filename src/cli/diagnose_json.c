@@ -89,6 +89,7 @@ static void json_candidate(json_writer *w, const dx_candidate *c) {
   json_number(w, "scan_cost", c->scan_cost);
   json_number(w, "fit_cost", c->fit_cost);
   json_number(w, "score", c->score);
+  json_number(w, "linear_gain", c->kind == DX_GENERIC ? c->linear_gain : NAN);
   if (!c->fitted) json_string(w, "failure", c->failure);
   json_end_object(w);
 }

@@ -227,7 +227,9 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
   double gain = current->stats.chi2 - c->stats.chi2;
   int nested = (e && e->nested) || (ch->kind == DX_GENERIC && ch->add >= 0);
   c->lr_p_value = nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
-  c->share_explained = gain / fmax(current->stats.chi2 - current->floor_chi2, 1e-9 * current->stats.chi2);
+  /* a share of nothing is no number: a model at its floor has no misfit to explain */
+  double excess = current->stats.chi2 - current->floor_chi2;
+  c->share_explained = excess > 0.01 * current->floor_chi2 ? gain / excess : NAN;
   c->n_params = ab_fit_n_params(f);
   c->identified = !any_arbitrary_bound(f);
   c->magnitude = -1;
@@ -291,6 +293,31 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   }
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);
+}
+
+double dx_change_gain(const dx_env *env, const dx_model *current, const dx_change *ch) {
+  const dx_model *from = ch->from ? ch->from : current;
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = NULL;
+  plist p = {0};
+  dx_candidate scratch;
+  memset(&scratch, 0, sizeof scratch);
+  dx_change plain = *ch;
+  plain.start = NULL;
+  int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
+  if (status == AB_OK) status = build_change(env, ctx, from, &plain, d, &p, &scratch);
+  /* the windows the screening grows through, read off one run */
+  double t_end = ab_fit_series(from->fit, AB_FS_T)[ab_fit_n_series(from->fit) - 1];
+  double horizon[3] = {8, 16, t_end}, now[3], step[3], gain = NAN;
+  const char *names[AB_FIT_MAX_PARAMS];
+  for (int j = 0; j < p.n; j++) names[j] = p.name[j];
+  if (status == AB_OK && ab_fit_linear_gain(ctx, d, env->m, p.n, names, 3, horizon, now, step) == AB_OK) {
+    gain = 0;
+    for (int h = 0; h < 3; h++) gain += now[h] > 0 ? (1 - step[h] / now[h]) / 3 : 0;
+  }
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+  return gain;
 }
 
 /* Added only if BIC falls by more than the threshold, a nested effect's

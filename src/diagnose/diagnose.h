@@ -99,6 +99,7 @@ typedef struct dx_candidate {
   double delta_bic;        /* candidate minus current model */
   double lr_p_value;       /* likelihood-ratio test (nested), or NAN */
   double share_explained;  /* of the current model's chi^2 above the floor */
+  double linear_gain;      /* share of chi^2 one Gauss-Newton step predicts it removes (NAN: not ranked so) */
   int identified;          /* 0: a parameter stayed on an arbitrary bound */
   int screened;            /* only screened (a short fit), not fitted in full: never chosen */
   double scan_cost;        /* best 1/2 chi^2 of its scan over scan_horizon_s (NAN: none) */
@@ -248,6 +249,11 @@ typedef struct dx_change {
 } dx_change;
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);
+/* The share of the chi^2 one Gauss-Newton step of the change's new
+ * parameters (and the model's own) is predicted to remove, averaged over
+ * the screening's windows: one simulation, to rank changes before fitting
+ * them (NAN if its run fails). */
+double dx_change_gain(const dx_env *env, const dx_model *current, const dx_change *ch);
 /* Fill c with fit f judged against the model `current` (what dx_fit_change
  * does after its fit; also used to judge an effect already in the model
  * against the model without it). */

@@ -53,6 +53,7 @@ static ab_fit_options with_nuisance(const dx_options *o) {
 }
 
 #define DX_GENERIC_FULL_FITS 2 /* correction families fitted in full after screening */
+#define DX_GENERIC_SCREENS 4   /* screened after the linear ranking */
 
 typedef struct dx_state {
   ab_ctx *ctx;
@@ -317,6 +318,42 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   }
 }
 
+/* Rank the n changes by their linear gain (one run each) and screen the
+ * DX_GENERIC_SCREENS best (a short fit each); the others keep only their
+ * predicted gain. A screening fit costs tens of runs: screening all 18
+ * (9 families, on the current and the base model) was most of a diagnosis
+ * that needs a correction. */
+static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
+  int n = round->n_candidates, pick[DX_MAX_CANDIDATES], k = 0;
+#pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
+  for (int i = 0; i < n; i++) round->candidate[i].linear_gain = dx_change_gain(&st->env, &st->cur, &ch[i]);
+  int taken[DX_MAX_CANDIDATES] = {0};
+  for (; k < DX_GENERIC_SCREENS && k < n; k++) {
+    int best = -1;
+    for (int i = 0; i < n; i++)
+      if (!taken[i] && isfinite(round->candidate[i].linear_gain) &&
+          (best < 0 || round->candidate[i].linear_gain > round->candidate[best].linear_gain))
+        best = i;
+    if (best < 0) break;
+    taken[best] = 1, pick[k] = best;
+  }
+  dx_change sel_ch[DX_GENERIC_SCREENS];
+  dx_candidate sel[DX_GENERIC_SCREENS];
+  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
+  progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
+  fit_all(st, k, sel_ch, sel, sel_fits);
+  for (int j = 0; j < k; j++) {
+    sel[j].linear_gain = round->candidate[pick[j]].linear_gain;
+    round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
+  }
+  for (int i = 0; i < n; i++)
+    if (!taken[i])
+      snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
+               "not screened: one Gauss-Newton step removes %.1f %% of chi^2, below the best %d",
+               100 * round->candidate[i].linear_gain, DX_GENERIC_SCREENS);
+}
+
 /* The generic round: every correction family on the current model. */
 static int forward_generic(dx_state *st, int *status) {
   dx_round *round = new_round(st, DX_GENERIC);
@@ -337,10 +374,10 @@ static int forward_generic(dx_state *st, int *status) {
       ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1, .from = pass ? &base : NULL};
     }
   round->n_candidates = n;
-  progress(st, "round %d: no named effect reaches the noise floor; screening %d correction families",
+  progress(st, "round %d: no named effect reaches the noise floor; ranking %d correction families",
            st->r->n_rounds, n);
   ab_fit *fits[DX_MAX_CANDIDATES] = {0};
-  fit_all(st, n, ch, round->candidate, fits);
+  screen_best_by_gain(st, round, ch, fits);
   refit_best_screened(st, round, ch, fits);
   int best = choose(st, round);
   if (best >= 0) {

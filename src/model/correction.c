@@ -22,7 +22,7 @@
  *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
  *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
  *                   direction-dependent stiffness and damping.
- * B_j are uniform cubic B-splines on [0, 1]. A B-spline in the slip speed
+ * B_j are uniform cubic B-splines covering [0, 1] (see bspline). A B-spline in the slip speed
  * was tried first: its knots cannot resolve both the creep of the
  * positioning phase and the run-up's metres per second, and a plain
  * viscous film (a force proportional to the slip) was not recovered; the
@@ -36,7 +36,7 @@
 
 #define SLIP_V0_M_S 1e-3 /* v_ref is at least 10 x this (a rig that hardly turns) */
 
-#define SPLINE5 {"B0", "B1", "B2", "B3", "B4"}
+#define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
 
 const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
@@ -60,19 +60,19 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "a force that depends on the ball's speed through the fluid: a drag law that differs from the model's "
          "(wall effects, neighbouring balls, a non-Newtonian fluid, a wake)"},
     [AB_CORR_ROTOR_SPEED] =
-        {"rotor_speed", 5, SPLINE5, "mN", "ball", "rotor speed / nominal speed", "mN",
+        {"rotor_speed", 6, SPLINE6, "mN", "ball", "rotor speed / nominal speed", "mN",
          "a push on the ball that depends on the rotor speed alone: speed-dependent coupling between rotor and "
          "balls (windage, a flow through the annulus, a speed-dependent race contact)"},
     [AB_CORR_TIME] =
-        {"time", 5, SPLINE5, "mN", "ball", "time, s", "mN",
+        {"time", 6, SPLINE6, "mN", "ball", "time, s", "mN",
          "a slow drift of the forces on the ball during the run, unrelated to speed or position: heating, a "
          "changing fill, a drifting camera or drive calibration"},
     [AB_CORR_BETA_TIME] =
-        {"beta_time", 5, SPLINE5, "%", "fluid coupling", "time, s", "% of beta_fl",
+        {"beta_time", 6, SPLINE6, "%", "fluid coupling", "time, s", "% of beta_fl",
          "the fluid's coupling to the rotor (beta_fl) changes during the run: the fluid warms and its viscosity "
          "falls, or the fill or its distribution changes"},
     [AB_CORR_BETA_SPEED] =
-        {"beta_speed", 5, SPLINE5, "%", "fluid coupling", "rotor speed / nominal speed", "% of beta_fl",
+        {"beta_speed", 6, SPLINE6, "%", "fluid coupling", "rotor speed / nominal speed", "% of beta_fl",
          "the fluid's coupling to the rotor (beta_fl) depends on the speed: a spin-up law other than the model's "
          "(boundary layers, secondary flow, a free surface)"},
     [AB_CORR_ROTOR_SIDE] =
@@ -82,10 +82,15 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "dependent (anisotropic) stiffness or damping of the bearings or the frame, or a stiffer/softer support"},
 };
 
-/* Uniform cubic B-spline j of n on [0, 1] at x (clamped). */
+/* Uniform cubic B-spline j of n at x in [0, 1] (clamped there). The n
+ * centres run from -h to 1 + h, h = 1 / (n - 3), so that on all of [0, 1]
+ * the basis sums to one and reproduces every cubic: a constant or a linear
+ * drift is exactly representable up to the ends of the run (centres on
+ * [0, 1] alone sum to 5/6 at the ends, and a drift that grows to the end of
+ * the run, like a warming fluid's, was bent there). */
 static double bspline(int j, int n, double x) {
   x = fmin(fmax(x, 0.0), 1.0);
-  double u = fabs(x * (n - 1) - j);
+  double u = fabs(x * (n - 3) + 1 - j);
   if (u < 1) return 2.0 / 3.0 - u * u + 0.5 * u * u * u;
   if (u < 2) return (2 - u) * (2 - u) * (2 - u) / 6.0;
   return 0.0;
