@@ -198,20 +198,25 @@ static int any_arbitrary_bound(const ab_fit *f) {
   return 0;
 }
 
-/* Refit from the design `from` (the scan's best point, or the fit's own end
- * point) on the whole recording, where LM only goes down, with the bounds
- * re-centred on it; the refit replaces *f if it runs. */
+static double final_cost(const ab_fit *f) {
+  ab_fit_summary s;
+  return ab_fit_get_summary(f, &s) == AB_OK ? s.cost_final : NAN;
+}
+
+/* Refit from the design `from` (the scan's best point, the fit's own end
+ * point, or the model's optimum) on the whole recording, where LM only
+ * goes down, with the bounds re-centred on it; the refit replaces *f if it
+ * runs and, with only_if_better, ends with a lower cost. */
 static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
-                       const ab_design *from, ab_fit **f) {
+                       const ab_design *from, int only_if_better, ab_fit **f) {
   ab_fit_options again = *fo;
-  again.first_horizon_s = 0;
-  again.n_starts = 1;
-  again.beam = 1;
-  again.abandon_cost = 0;
+  again.first_horizon_s = 0, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
   ab_fit *g = NULL;
-  if (run_fit(ctx, env, from, p, &again, &g) == AB_OK) {
+  if (run_fit(ctx, env, from, p, &again, &g) == AB_OK && (!only_if_better || final_cost(g) < final_cost(*f))) {
     ab_fit_destroy(*f);
     *f = g;
+  } else {
+    ab_fit_destroy(g);
   }
   ab_ctx_clear(ctx);
 }
@@ -283,8 +288,15 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
   if (status == AB_OK) {
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
-    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, &f);
-    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), &f);
+    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, 0, &f);
+    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), 0, &f);
+    /* A law fitted afresh can end in a valley worse than the model it
+     * extends, and such a candidate is not tried again: then it is also
+     * fitted on the whole recording from that model's optimum with the
+     * effect switched on (the design built above), and the better fit kept. */
+    if (!ch->screen && ch->kind == DX_NAMED && ch->add >= 0 && dx_effects[ch->add].fresh &&
+        final_cost(f) > final_cost(from->fit))
+      refit_from(ctx, env, &p, &fo, d, 1, &f);
     dx_describe(current, ch, f, c);
     c->screened = ch->screen;
     *out = f;
@@ -295,8 +307,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_ctx_destroy(ctx);
 }
 
-double dx_change_gain(const dx_env *env, const dx_model *current, const dx_change *ch) {
+void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c) {
   const dx_model *from = ch->from ? ch->from : current;
+  c->linear_gain = c->linear_rank = NAN;
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = NULL;
   plist p = {0};
@@ -308,16 +321,16 @@ double dx_change_gain(const dx_env *env, const dx_model *current, const dx_chang
   if (status == AB_OK) status = build_change(env, ctx, from, &plain, d, &p, &scratch);
   /* the windows the screening grows through, read off one run */
   double t_end = ab_fit_series(from->fit, AB_FS_T)[ab_fit_n_series(from->fit) - 1];
-  double horizon[3] = {8, 16, t_end}, now[3], step[3], gain = NAN;
+  double horizon[3] = {8, 16, t_end}, now[3], step[3];
   const char *names[AB_FIT_MAX_PARAMS];
   for (int j = 0; j < p.n; j++) names[j] = p.name[j];
   if (status == AB_OK && ab_fit_linear_gain(ctx, d, env->m, p.n, names, 3, horizon, now, step) == AB_OK) {
-    gain = 0;
-    for (int h = 0; h < 3; h++) gain += now[h] > 0 ? (1 - step[h] / now[h]) / 3 : 0;
+    c->linear_gain = now[2] > 0 ? 1 - step[2] / now[2] : 0;
+    c->linear_rank = 0;
+    for (int h = 0; h < 3; h++) c->linear_rank += log(fmax(step[h], 1e-300)) / 3;
   }
   ab_design_destroy(d);
   ab_ctx_destroy(ctx);
-  return gain;
 }
 
 /* Added only if BIC falls by more than the threshold, a nested effect's

@@ -326,13 +326,13 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
 static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int n = round->n_candidates, pick[DX_MAX_CANDIDATES], k = 0;
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
-  for (int i = 0; i < n; i++) round->candidate[i].linear_gain = dx_change_gain(&st->env, &st->cur, &ch[i]);
+  for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
   int taken[DX_MAX_CANDIDATES] = {0};
   for (; k < DX_GENERIC_SCREENS && k < n; k++) {
     int best = -1;
     for (int i = 0; i < n; i++)
-      if (!taken[i] && isfinite(round->candidate[i].linear_gain) &&
-          (best < 0 || round->candidate[i].linear_gain > round->candidate[best].linear_gain))
+      if (!taken[i] && isfinite(round->candidate[i].linear_rank) &&
+          (best < 0 || round->candidate[i].linear_rank < round->candidate[best].linear_rank))
         best = i;
     if (best < 0) break;
     taken[best] = 1, pick[k] = best;
@@ -343,14 +343,11 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
   for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
   progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
   fit_all(st, k, sel_ch, sel, sel_fits);
-  for (int j = 0; j < k; j++) {
-    sel[j].linear_gain = round->candidate[pick[j]].linear_gain;
-    round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
-  }
+  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
   for (int i = 0; i < n; i++)
     if (!taken[i])
       snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
-               "not screened: one Gauss-Newton step removes %.1f %% of chi^2, below the best %d",
+               "not screened: one Gauss-Newton step removes %.1f %% of chi^2, ranked below the best %d",
                100 * round->candidate[i].linear_gain, DX_GENERIC_SCREENS);
 }
 
