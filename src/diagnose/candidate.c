@@ -221,6 +221,12 @@ static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_
   ab_ctx_clear(ctx);
 }
 
+double dx_share_explained(const dx_model *current, double chi2) {
+  /* a share of nothing is no number: a model at its floor has no misfit to explain */
+  double excess = current->stats.chi2 - current->floor_chi2;
+  return excess > 0.01 * current->floor_chi2 ? (current->stats.chi2 - chi2) / excess : NAN;
+}
+
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
@@ -232,9 +238,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
   double gain = current->stats.chi2 - c->stats.chi2;
   int nested = (e && e->nested) || (ch->kind == DX_GENERIC && ch->add >= 0);
   c->lr_p_value = nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
-  /* a share of nothing is no number: a model at its floor has no misfit to explain */
-  double excess = current->stats.chi2 - current->floor_chi2;
-  c->share_explained = excess > 0.01 * current->floor_chi2 ? gain / excess : NAN;
+  c->share_explained = dx_share_explained(current, c->stats.chi2);
   c->n_params = ab_fit_n_params(f);
   c->identified = !any_arbitrary_bound(f);
   c->magnitude = -1;
@@ -335,13 +339,17 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
 
 /* Added only if BIC falls by more than the threshold, a nested effect's
  * likelihood-ratio test rejects the smaller model, no parameter sits on an
- * arbitrary bound, and its magnitude is more than magnitude_sigmas (5)
+ * arbitrary bound, it explains at least min_share (20 %) of the misfit above
+ * the floor, and its magnitude is more than magnitude_sigmas (5)
  * standard errors from zero: the standard error includes the drive's
  * share, which chi^2 alone does not see. The positioning phase is
  * sensitive enough that a sub-micron eccentricity can absorb the drive's
  * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
   if (!c->fitted || c->screened || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
+  /* Far above the floor every extra freedom lowers BIC: an effect must
+   * explain a real part of the misfit, not nibble at something it is not. */
+  if (!(c->share_explained >= o->min_share)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. */

@@ -160,6 +160,10 @@ typedef struct dx_options {
   double bic_threshold;   /* an effect is added when Delta BIC < -this (10) */
   double p_threshold;     /* and, when nested, the LR test p < this (0.01) */
   double magnitude_sigmas;/* and its size more than this many standard errors (5) */
+  double min_share;       /* and it explains at least this share of the chi^2 above the floor (0.2):
+                             on a recording far from the model, effects that only nibble at an
+                             unknown mismatch lower BIC too (they absorbed 5-10 % of a warming
+                             fluid's misfit, 30 x the noise, and were added) */
   double adequate_excess; /* a model is adequate with chi^2 within this factor of the floor (1.5) */
   int generic;            /* try the generic correction (default 1) */
   /* fitted alongside the base parameters in every model, starting at the
@@ -261,6 +265,9 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
  * does after its fit; also used to judge an effect already in the model
  * against the model without it). */
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c);
+/* The share of current's chi^2 above its floor that a model of chi^2 chi2
+ * removes (NAN when current is at its floor). */
+double dx_share_explained(const dx_model *current, double chi2);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);

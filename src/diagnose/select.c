@@ -32,6 +32,7 @@ void dx_options_default(dx_options *o) {
   o->bic_threshold = 10;
   o->p_threshold = 0.01;
   o->magnitude_sigmas = 5;
+  o->min_share = 0.2;
   o->adequate_excess = 1.5;
   o->generic = 1;
   o->n_nuisance = 2;
@@ -116,6 +117,7 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
     dx_candidate *c = &round->candidate[i];
     if (!c->fitted) continue;
     c->delta_bic = c->stats.bic - st->cur.stats.bic;
+    c->share_explained = dx_share_explained(&st->cur, c->stats.chi2);
     int df = c->stats.n_params - st->cur.stats.n_params;
     if (!isnan(c->lr_p_value) && df > 0) /* the p-value follows the new chi^2 gain */
       c->lr_p_value = gsl_cdf_chisq_Q(fmax(st->cur.stats.chi2 - c->stats.chi2, 0), df);
