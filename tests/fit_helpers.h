@@ -10,10 +10,11 @@
 #include "autobal.h"
 #include "output/synthetic.h"
 
-static inline ab_design *load_reference(ab_ctx *ctx) {
+/* A design of the repository, by its path under the source folder. */
+static inline ab_design *load_design(ab_ctx *ctx, const char *file) {
   char path[1024];
   const char *src = getenv("AUTOBAL_SOURCE_DIR");
-  snprintf(path, sizeof path, "%s/designs/lab-centrifuge.yaml", src ? src : ".");
+  snprintf(path, sizeof path, "%s/%s", src ? src : ".", file);
   ab_design *d = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) {
     fprintf(stderr, "%s\n", ab_ctx_errmsg(ctx));
@@ -21,6 +22,8 @@ static inline ab_design *load_reference(ab_ctx *ctx) {
   }
   return d;
 }
+
+static inline ab_design *load_reference(ab_ctx *ctx) { return load_design(ctx, "designs/lab-centrifuge.yaml"); }
 
 static inline void set_number(ab_ctx *ctx, ab_design *d, const char *key, double v) {
   if (ab_design_set_number(ctx, d, key, v) != AB_OK) {

@@ -56,6 +56,18 @@ static void build_races(const double *value, mdl_params *p) {
   }
 }
 
+int mdl_start_psi(const double *value, double *start_psi) {
+  mdl_params p;
+  memset(&p, 0, sizeof p);
+  p.n_balls = (int)value[AB_KEY_BALL_COUNT];
+  p.n_races = (int)value[AB_KEY_BALL_RACES];
+  if (p.n_balls < 1 || p.n_balls > AB_MAX_BALLS || p.n_races < 1 || p.n_races > p.n_balls) return -1;
+  p.rho_fl = value[AB_KEY_FLUID_DENSITY];
+  build_balls(value, &p);
+  for (int k = 0; k < p.n_balls; k++) start_psi[k] = p.ball[k].start_psi;
+  return p.n_balls;
+}
+
 int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_params *p,
                      char *err, size_t errlen) {
   memset(p, 0, sizeof *p);

@@ -89,6 +89,10 @@ typedef struct mdl_extra_force {
 
 /* Build p from design values (indexed by key id). The table, if the law is
  * table, must outlive p. Returns 0, or -1 with a reason in err. */
+/* psi at t = 0 of every ball (start_psi: AB_MAX_BALLS entries), as
+ * mdl_params_build places them; returns the number of balls, or -1 when
+ * ball.count and ball.races do not fit. Needs no drag table. */
+int mdl_start_psi(const double *value, double *start_psi);
 int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_params *p,
                      char *err, size_t errlen);
 

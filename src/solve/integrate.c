@@ -268,8 +268,11 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
   }
   for (int j = 0; j < sim->n_sens; j++) {
     const double *s = N_VGetArrayPointer(sv->ySout[j]);
-    sim->sens_psi[i * (size_t)sim->n_sens + j] = s[mdl_psi_index(0)];
-    sim->sens_speed[i * (size_t)sim->n_sens + j] = s[mdl_ball_speed_index(0)];
+    for (int k = 0; k < p->n_balls; k++) {
+      size_t at = sim_sens_at(sim->n_out, sim->n_sens, k, i) + (size_t)j;
+      sim->sens_psi[at] = s[mdl_psi_index(k)];
+      sim->sens_speed[at] = s[mdl_ball_speed_index(k)];
+    }
   }
   for (int k = 0; k < mdl_state_size(p); k++)
     if (!isfinite(y[k]))

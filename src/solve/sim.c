@@ -214,12 +214,20 @@ const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column) {
   return sim->ball_extra + sim_bx(sim->n_out, sim->params.n_balls, extra[column] - 1, ball, 0);
 }
 
-const double *ab_sim_sens_psi(const ab_sim *sim) {
-  return sim && sim->have_run ? sim->sens_psi : NULL;
+/* Ball b's block of a sensitivity array, NULL without a run, without
+ * sensitivities or for a ball the design does not have. */
+static const double *sens_block(const ab_sim *sim, const double *sens, int ball) {
+  if (!sim || !sim->have_run || !sens || ball < 0 || ball >= sim->params.n_balls) return NULL;
+  return sens + sim_sens_at(sim->n_out, sim->n_sens, ball, 0);
 }
 
-const double *ab_sim_sens_ball_speed(const ab_sim *sim) {
-  return sim && sim->have_run ? sim->sens_speed : NULL;
+const double *ab_sim_sens_psi(const ab_sim *sim) { return sim ? sens_block(sim, sim->sens_psi, 0) : NULL; }
+const double *ab_sim_sens_ball_speed(const ab_sim *sim) { return sim ? sens_block(sim, sim->sens_speed, 0) : NULL; }
+const double *ab_sim_sens_psi_of(const ab_sim *sim, int ball) {
+  return sim ? sens_block(sim, sim->sens_psi, ball) : NULL;
+}
+const double *ab_sim_sens_ball_speed_of(const ab_sim *sim, int ball) {
+  return sim ? sens_block(sim, sim->sens_speed, ball) : NULL;
 }
 
 int ab_sim_metrics(const ab_sim *sim, ab_metrics *m) {
@@ -247,8 +255,9 @@ int ab_sim_run(ab_sim *sim) {
   if (!(sim->ball_speed = calloc(n * (size_t)nb, sizeof(double)))) goto nomem;
   if (!(sim->ball_extra = calloc(n * (size_t)nb * SIM_BALL_EXTRA, sizeof(double)))) goto nomem;
   if (sim->n_sens > 0) {
-    if (!(sim->sens_psi = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
-    if (!(sim->sens_speed = calloc(n * (size_t)sim->n_sens, sizeof(double)))) goto nomem;
+    size_t ns = n * (size_t)nb * (size_t)sim->n_sens;
+    if (!(sim->sens_psi = calloc(ns, sizeof(double)))) goto nomem;
+    if (!(sim->sens_speed = calloc(ns, sizeof(double)))) goto nomem;
   }
   status = sim_integrate(sim);
   if (status != AB_OK) {

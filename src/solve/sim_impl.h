@@ -67,7 +67,7 @@ struct ab_sim {
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
   int settled_restart;        /* restart at low order once synchronised (default off) */
   int sens_key[SIM_MAX_SENS];
-  double *sens_psi, *sens_speed; /* n_out x n_sens */
+  double *sens_psi, *sens_speed; /* n_balls x n_out x n_sens (results.h, sim_sens_at) */
   ab_metrics metrics;
   int have_run;
 
