@@ -24,6 +24,12 @@ ball:
   mass_g: 5
   track_radius_mm: 45
   start_psi_rad: 3.14159265358979
+  # The oil film squeezed out between two balls damps their impact: at the
+  # default 2 N s/m the pair, meeting again at 3.8 s, bounced for two
+  # seconds, 0.3 mm apart at random in the drive's noise (a fit then sat at
+  # twice the camera's noise there); at 20 N s/m the contact is over-
+  # damped (critical is 2 sqrt(k m_red) = 14 N s/m).
+  contact_damping_n_s_m: 20
 
 # 10 cSt silicone oil (PMX-200 10 cSt, data/fluids.csv).
 fluid:
@@ -48,3 +54,11 @@ drive:
 virtual_mass:
   enabled: true
   ca: 2
+
+# Tighter than the default 1e-6: the two balls run together until past the
+# critical speed and then part, and when they part psi depends on
+# everything before it (d psi / d ln beta_fl ~ 80 rad at 11 s), integration
+# error included: at 1e-6 it leaves ~0.02 rad there, above a camera's
+# noise; at 1e-8, 0.002 rad, for 10 % more steps.
+solver:
+  rtol: 1e-8

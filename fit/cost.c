@@ -11,6 +11,15 @@
 #include "core/design.h"
 #include "fit_impl.h"
 
+/* The view of every ball, as a fit sees the recording by default. */
+static int cost_view(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, fit_data *data) {
+  double start[AB_MAX_BALLS];
+  int n = fit_start_psi(ctx, d, start);
+  if (n < 0) return n;
+  int used = fit_balls_used(ctx, m, n, 0);
+  return used < 0 ? used : fit_data_view(ctx, m, -1, used, start, data);
+}
+
 static double cost_of(fit_eval *e, double *r) {
   if (fit_eval_residuals(e, NULL, r, NULL) != 0) return NAN;
   double cost = 0;
@@ -24,7 +33,7 @@ int ab_fit_cost_points(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
   fit_eval e;
   memset(&e, 0, sizeof e);
   for (size_t k = 0; k < n_points; k++) costs[k] = NAN;
-  int status = fit_data_view(ctx, m, -1, d->value[AB_KEY_BALL_START_PSI], &data);
+  int status = cost_view(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, 0, NULL, NULL);
   if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);
@@ -48,7 +57,7 @@ int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *
   fit_eval e;
   memset(&e, 0, sizeof e);
   *cost = NAN;
-  int status = fit_data_view(ctx, m, -1, d->value[AB_KEY_BALL_START_PSI], &data);
+  int status = cost_view(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, 0, NULL, NULL);
   if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);

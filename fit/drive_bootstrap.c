@@ -28,7 +28,7 @@ static int replicate_residuals(const ab_design *d, const fit_data *base, const f
   memset(&e, 0, sizeof e);
   ab_ctx *ctx = ab_ctx_create();
   if (!ctx) return AB_ERR_NOMEM;
-  int status = fit_data_view(ctx, base->m, b, s->start_psi, &data);
+  int status = fit_data_view(ctx, base->m, b, base->n_balls, s->start_psi, &data);
   if (status == AB_OK) {
     /* weights and options of the original: only the drive changes */
     data.use_speed = base->use_speed;
@@ -64,27 +64,29 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
   return used;
 }
 
-/* Mean square residual change per frame (psi rows only), in sigma^2. */
+/* Mean square residual change per ball and frame (psi rows only), in that
+ * ball's sigma^2. */
 static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
                         const int *failed, int n_boot, double *drive_var) {
-  int stride = base->use_speed ? 2 : 1;
-  for (size_t i = 0; i < base->n; i++) {
-    double sum = 0;
-    int used = 0;
-    for (int b = 0; b < n_boot; b++) {
-      if (failed[b]) continue;
-      double dr = rb[(size_t)b * nr + i * (size_t)stride] - r0[i * (size_t)stride];
-      sum += dr * dr, used++;
+  for (int k = 0; k < base->n_balls; k++)
+    for (size_t i = 0; i < base->n; i++) {
+      size_t row = fit_row(base, i, k, 0);
+      double sum = 0;
+      int used = 0;
+      for (int b = 0; b < n_boot; b++) {
+        if (failed[b]) continue;
+        double dr = rb[(size_t)b * nr + row] - r0[row];
+        sum += dr * dr, used++;
+      }
+      drive_var[(size_t)k * base->n + i] = used ? sum / used : 0;
     }
-    drive_var[i] = used ? sum / used : 0;
-  }
 }
 
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
                          const fit_drive_setup *s, double *cov_drive, double *drive_var) {
   int np = s->n_params, n_boot = s->n_boot < base->m->n_boot ? s->n_boot : base->m->n_boot;
   memset(cov_drive, 0, (size_t)(np * np) * sizeof *cov_drive);
-  if (drive_var) memset(drive_var, 0, base->n * sizeof *drive_var);
+  if (drive_var) memset(drive_var, 0, base->n * (size_t)base->n_balls * sizeof *drive_var);
   if (n_boot < 2) return AB_OK;
   if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
     return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));

@@ -11,45 +11,57 @@
 #include "autobal.h"
 #include "ceres_adapter.h"
 
-/* A recording prepared once (measurement.c): what depends on it alone. */
+/* A recording prepared once (measurement.c): what depends on it alone.
+ * Per-ball arrays are n_balls x n, ball k's frames from k n. */
 struct ab_measurement {
   const ab_recording *rec; /* borrowed */
   char source[256];        /* for messages */
   size_t n;                /* frames */
+  int n_balls;             /* balls in the recording */
   double *t;               /* frame times, s */
   double *rotor_angle;     /* unwrapped, NAN if missing */
-  double *psi;             /* ball angle minus the drive, unwrapped, not yet aligned; NAN if missing */
-  double *ball_speed;      /* measured (column, or central differences), NAN if unknown */
+  double *psi;             /* per ball: ball angle minus the drive, unwrapped, not yet aligned; NAN if missing */
+  double *ball_speed;      /* per ball: measured (column, or central differences), NAN if unknown */
   double *rotor_speed;
-  double *rotor_speed_smooth, *ball_speed_smooth, *ball_accel_smooth; /* for C_D*(Re*) */
-  int has_ball_speed;      /* the recording has a ball_speed_rad_s column */
-  double sigma_psi, sigma_speed;
+  double *rotor_speed_smooth, *ball_speed_smooth, *ball_accel_smooth; /* ball 0, for C_D*(Re*) */
+  double sigma_psi[AB_MAX_BALLS], sigma_speed[AB_MAX_BALLS]; /* each ball's noise */
   double sigma_rotor;      /* frame noise of the rotor angle */
   double *grid;            /* simulation output times: 0 (if the first frame is later), frames */
   size_t offset;           /* index of frame 0 in grid */
-  long n_valid;
+  long n_valid[AB_MAX_BALLS]; /* frames with ball k's psi */
   double knot_dt_s;
   ab_drive *drive;
   int n_boot;              /* drive bootstrap replicates */
   ab_drive **boot_drive;
-  double **boot_psi;
+  double **boot_psi;       /* per replicate, per ball */
 };
 
-/* One fit's view of a measurement: psi aligned to the design (a 2 pi
- * shift), the drive of the original or of a bootstrap replicate. */
+/* One fit's view of a measurement: the first n_balls balls' psi, each
+ * aligned to the design (a 2 pi shift), the drive of the original or of a
+ * bootstrap replicate. Residuals are laid out frame by frame, and within
+ * a frame ball by ball (psi, then speed when use_speed): fit_row. */
 typedef struct fit_data {
   const ab_measurement *m;
   const ab_drive *drive;
-  double *psi;           /* owned */
+  int n_balls;           /* balls fitted */
+  double *psi;           /* n_balls x n, owned */
   size_t n;
-  const double *t, *grid, *ball_speed;
+  const double *t, *grid;
+  const double *ball_speed; /* n_balls x n, the measurement's */
   size_t offset;
-  double sigma_psi, sigma_speed;
-  long n_valid;
+  double sigma_psi[AB_MAX_BALLS], sigma_speed[AB_MAX_BALLS];
+  long n_valid;          /* finite psi values, all balls fitted */
   int use_speed;
-  int loss;              /* enum fit_loss, applied per frame in residuals.c */
+  int loss;              /* enum fit_loss, applied per residual in residuals.c */
   double loss_scale;     /* in sigmas */
 } fit_data;
+
+/* Residuals per frame, and the row of ball k's psi (q = 0) or speed (q = 1)
+ * in frame i. */
+static inline int fit_per_frame(const fit_data *d) { return d->n_balls * (d->use_speed ? 2 : 1); }
+static inline size_t fit_row(const fit_data *d, size_t i, int k, int q) {
+  return i * (size_t)fit_per_frame(d) + (size_t)k * (d->use_speed ? 2 : 1) + (size_t)q;
+}
 
 typedef struct fit_eval {
   ab_ctx *ctx;
@@ -63,8 +75,17 @@ typedef struct fit_eval {
   double cvodes_time_s;
 } fit_eval;
 
-/* The view of replicate (-1: the recording itself) aligned to start_psi. */
-int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, double start_psi, fit_data *out);
+/* The view of replicate (-1: the recording itself) of the first n_balls
+ * balls, ball k aligned to start_psi[k]. */
+int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, int n_balls, const double *start_psi,
+                  fit_data *out);
+/* How many balls a fit uses: the recording's, or its first max_balls
+ * (> 0); a failure code when the design has fewer (a ball the model does
+ * not have cannot be fitted). */
+int fit_balls_used(ab_ctx *ctx, const ab_measurement *m, int design_balls, int max_balls);
+/* Every ball's psi at t = 0 in design d (AB_MAX_BALLS entries); returns the
+ * design's ball count, or a failure code. */
+int fit_start_psi(ab_ctx *ctx, const ab_design *d, double *start_psi);
 void fit_data_free(fit_data *d);
 /* Robust noise level of a smooth signal sampled at uniform frames: MAD of
  * fourth differences, which cancel any cubic trend (sigma, or NAN). */
@@ -89,14 +110,15 @@ typedef struct fit_drive_setup {
   const double *scale;
   const double *x;       /* fitted, scaled */
   const double *cov_x;   /* least-squares covariance of x, n_params^2 */
-  double start_psi;
+  const double *start_psi; /* per ball */
   int n_boot, n_threads;
 } fit_drive_setup;
 
 /* Covariance of x caused by the rotor angle's noise through the drive
  * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if
- * not NULL, receives per frame the mean square change of the psi residual
- * (in sigma^2) across replicates: the floor the drive's noise adds. */
+ * not NULL (n_balls x n), receives per ball and frame the mean square
+ * change of the psi residual (in that ball's sigma^2) across replicates:
+ * the floor the drive's noise adds. */
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
                          const fit_drive_setup *s, double *cov_drive, double *drive_var);
 
@@ -112,11 +134,15 @@ struct ab_fit {
   ab_fit_summary summary;
   ab_design *fitted;
   size_t n_series;
-  double *series[AB_N_FIT_SERIES];
+  int n_balls;                    /* balls fitted */
+  ab_fit_ball ball[AB_MAX_BALLS];
+  /* series[k]: ball k's; the series that are not per ball (fit_series_per_ball)
+   * exist for k = 0 only */
+  double *series[AB_MAX_BALLS][AB_N_FIT_SERIES];
 };
 
 /* Fill the series of f from the evaluator e at the fitted values (its
- * sim has just run on the whole recording); drive_var in sigma^2. */
+ * sim has just run on the whole recording); drive_var per ball, in sigma^2. */
 int fit_fill_series(ab_ctx *ctx, ab_fit *f, const fit_data *data, fit_eval *e, const double *drive_var);
 
 #endif

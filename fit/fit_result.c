@@ -1,5 +1,10 @@
 /* fit_result.c -- what a fit hands on: values, errors, series at the frames.
  *
+ * The psi and ball-speed series exist for every ball fitted; the frame's
+ * combined series (AB_FS_PSI_CHI2, _FLOOR, _COUNT) sum over the balls seen
+ * in each frame, each in its own ball's sigma, which is what the
+ * diagnosis's per-frame tests read.
+ *
  * The series are the fitted run beside the measurement, plus the paper's
  * fig. 9 quantities: C_D* and Re* from the measured speeds, the force that
  * accelerates the ball over 1/2 rho A v*^2 with v* = R (Omega - omega_b).
@@ -35,45 +40,102 @@ static void drag_from_measurement(const ab_design *d, const ab_measurement *m, a
   ab_sim_drag_cd(sim, m->n, re_star, cd_law);
 }
 
+/* The series kept for every ball; the others belong to the frame. */
+static int per_ball(int which) {
+  return which == AB_FS_PSI_MEAS || which == AB_FS_PSI_FIT || which == AB_FS_PSI_RESIDUAL ||
+         which == AB_FS_BALL_SPEED_MEAS || which == AB_FS_BALL_SPEED_FIT || which == AB_FS_DRIVE_VAR;
+}
+
+/* Sums over the balls for the summary. */
+typedef struct totals {
+  double psi2, speed2, sigma2_psi, sigma2_speed;
+  long n_psi, n_speed;
+} totals;
+
+/* Ball k's series and statistics, and its share of the frame's combined
+ * series (AB_FS_PSI_CHI2, _FLOOR, _COUNT, zeroed before the first ball). */
+static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k, const double *drive_var,
+                      totals *tot) {
+  size_t n = data->n, at = (size_t)k * n;
+  const double *psi = ab_sim_ball_psi(sim, k), *speed = ab_sim_ball_speed(sim, k);
+  const double *psi_meas = data->psi + at, *speed_meas = data->ball_speed + at;
+  double *const *S = f->series[k], *const *S0 = f->series[0];
+  double sigma = data->sigma_psi[k], s2 = sigma * sigma, sum_psi = 0, sum_speed = 0;
+  long n_psi = 0, n_speed = 0;
+  for (size_t i = 0; i < n; i++) {
+    size_t g = i + data->offset;
+    double rp = psi_meas[i] - psi[g], rs = speed_meas[i] - speed[g];
+    double dv = drive_var ? drive_var[at + i] : 0; /* in sigma^2 */
+    S[AB_FS_PSI_MEAS][i] = psi_meas[i];
+    S[AB_FS_PSI_FIT][i] = psi[g];
+    S[AB_FS_PSI_RESIDUAL][i] = rp;
+    S[AB_FS_BALL_SPEED_MEAS][i] = speed_meas[i];
+    S[AB_FS_BALL_SPEED_FIT][i] = speed[g];
+    S[AB_FS_DRIVE_VAR][i] = dv * s2;
+    if (isfinite(rp)) {
+      sum_psi += rp * rp, n_psi++;
+      S0[AB_FS_PSI_CHI2][i] += rp * rp / s2;
+      S0[AB_FS_PSI_FLOOR][i] += 1 + (isfinite(dv) ? dv : 0);
+      S0[AB_FS_PSI_COUNT][i] += 1;
+    }
+    if (isfinite(rs)) sum_speed += rs * rs, n_speed++;
+  }
+  ab_fit_ball *b = &f->ball[k];
+  b->rms_psi_rad = n_psi ? sqrt(sum_psi / n_psi) : NAN;
+  b->rms_speed_rad_s = n_speed ? sqrt(sum_speed / n_speed) : NAN;
+  b->sigma_psi_rad = sigma, b->sigma_speed_rad_s = data->sigma_speed[k];
+  b->n_frames = n_psi;
+  tot->psi2 += sum_psi, tot->speed2 += sum_speed, tot->n_psi += n_psi, tot->n_speed += n_speed;
+  tot->sigma2_psi += n_psi * s2;
+  tot->sigma2_speed += n_speed * data->sigma_speed[k] * data->sigma_speed[k];
+}
+
+/* The summary over every ball: pooled RMS and noise, frames and residuals. */
+static void summarise(ab_fit *f, const fit_data *data, const totals *tot) {
+  ab_fit_summary *s = &f->summary;
+  s->rms_angle_rad = tot->n_psi ? sqrt(tot->psi2 / tot->n_psi) : NAN;
+  s->rms_speed_rad_s = tot->n_speed ? sqrt(tot->speed2 / tot->n_speed) : NAN;
+  s->sigma_psi_rad = tot->n_psi ? sqrt(tot->sigma2_psi / tot->n_psi) : data->sigma_psi[0];
+  s->sigma_speed_rad_s = tot->n_speed ? sqrt(tot->sigma2_speed / tot->n_speed) : data->sigma_speed[0];
+  s->n_balls = f->n_balls;
+  s->n_residuals = tot->n_psi + (data->use_speed ? tot->n_speed : 0);
+  s->n_frames = 0;
+  for (size_t i = 0; i < data->n; i++) {
+    double *chi2 = &f->series[0][AB_FS_PSI_CHI2][i];
+    s->n_frames += f->series[0][AB_FS_PSI_COUNT][i] > 0;
+    if (!(f->series[0][AB_FS_PSI_COUNT][i] > 0)) *chi2 = NAN;
+  }
+}
+
 int fit_fill_series(ab_ctx *ctx, ab_fit *f, const fit_data *data, fit_eval *e, const double *drive_var) {
   size_t n = data->n;
   const ab_measurement *m = data->m;
   f->n_series = n;
-  for (int s = 0; s < AB_N_FIT_SERIES; s++)
-    if (!(f->series[s] = malloc(n * sizeof(double))))
-      return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit series of %zu frames", n);
-  const double *psi = ab_sim_column(e->sim, AB_COL_PSI), *speed = ab_sim_column(e->sim, AB_COL_BALL_SPEED);
+  for (int k = 0; k < f->n_balls; k++)
+    for (int s = 0; s < AB_N_FIT_SERIES; s++)
+      if ((k == 0 || per_ball(s)) && !(f->series[k][s] = calloc(n, sizeof(double))))
+        return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit series of %zu frames", n);
   const double *rotor = ab_sim_column(e->sim, AB_COL_ROTOR_SPEED), *fluid = ab_sim_column(e->sim, AB_COL_FLUID_SPEED);
-  double sum_psi = 0, sum_speed = 0, s2 = data->sigma_psi * data->sigma_psi;
-  long n_psi = 0, n_speed = 0;
+  double *const *S = f->series[0];
   for (size_t i = 0; i < n; i++) {
     size_t g = i + data->offset;
-    double *const *S = f->series;
     S[AB_FS_T][i] = data->t[i];
-    S[AB_FS_PSI_MEAS][i] = data->psi[i];
-    S[AB_FS_PSI_FIT][i] = psi[g];
-    S[AB_FS_PSI_RESIDUAL][i] = data->psi[i] - psi[g];
-    S[AB_FS_BALL_SPEED_MEAS][i] = data->ball_speed[i];
-    S[AB_FS_BALL_SPEED_FIT][i] = speed[g];
     S[AB_FS_ROTOR_SPEED_MEAS][i] = m->rotor_speed[i];
     S[AB_FS_ROTOR_SPEED_FIT][i] = rotor[g];
     S[AB_FS_FLUID_SPEED_FIT][i] = fluid[g];
-    S[AB_FS_DRIVE_VAR][i] = drive_var ? drive_var[i] * s2 : 0;
-    double rp = data->psi[i] - psi[g], rs = data->ball_speed[i] - speed[g];
-    if (isfinite(rp)) sum_psi += rp * rp, n_psi++;
-    if (isfinite(rs)) sum_speed += rs * rs, n_speed++;
   }
-  f->summary.rms_angle_rad = n_psi ? sqrt(sum_psi / n_psi) : NAN;
-  f->summary.rms_speed_rad_s = n_speed ? sqrt(sum_speed / n_speed) : NAN;
-  drag_from_measurement(f->fitted, m, e->sim, f->series[AB_FS_RE_STAR], f->series[AB_FS_CD_STAR],
-                        f->series[AB_FS_CD_LAW]);
+  totals tot = {0};
+  for (int k = 0; k < f->n_balls; k++) fill_ball(f, data, e->sim, k, drive_var, &tot);
+  summarise(f, data, &tot);
+  drag_from_measurement(f->fitted, m, e->sim, S[AB_FS_RE_STAR], S[AB_FS_CD_STAR], S[AB_FS_CD_LAW]);
   return AB_OK;
 }
 
 void ab_fit_destroy(ab_fit *f) {
   if (!f) return;
   for (int j = 0; j < f->n; j++) free(f->name[j]);
-  for (int s = 0; s < AB_N_FIT_SERIES; s++) free(f->series[s]);
+  for (int k = 0; k < AB_MAX_BALLS; k++)
+    for (int s = 0; s < AB_N_FIT_SERIES; s++) free(f->series[k][s]);
   ab_design_destroy(f->fitted);
   free(f);
 }
@@ -100,6 +162,14 @@ int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s) {
 }
 const ab_design *ab_fit_design(const ab_fit *f) { return f ? f->fitted : NULL; }
 size_t ab_fit_n_series(const ab_fit *f) { return f ? f->n_series : 0; }
-const double *ab_fit_series(const ab_fit *f, int which) {
-  return f && which >= 0 && which < AB_N_FIT_SERIES ? f->series[which] : NULL;
+const double *ab_fit_series(const ab_fit *f, int which) { return ab_fit_ball_series(f, 0, which); }
+int ab_fit_n_balls(const ab_fit *f) { return f ? f->n_balls : 0; }
+int ab_fit_get_ball(const ab_fit *f, int ball, ab_fit_ball *out) {
+  if (!f || !out || ball < 0 || ball >= f->n_balls) return AB_ERR_ARG;
+  *out = f->ball[ball];
+  return AB_OK;
+}
+const double *ab_fit_ball_series(const ab_fit *f, int ball, int which) {
+  if (!f || ball < 0 || ball >= f->n_balls || which < 0 || which >= AB_N_FIT_SERIES) return NULL;
+  return f->series[per_ball(which) ? ball : 0][which];
 }

@@ -131,10 +131,11 @@ typedef struct fit_job {
   double start[AB_FIT_MAX_PARAMS], scale[AB_FIT_MAX_PARAMS];
   double lower[AB_FIT_MAX_PARAMS], upper[AB_FIT_MAX_PARAMS]; /* scaled */
   double t_end, horizon;
+  double start_psi[AB_MAX_BALLS]; /* each ball's in the design */
   fit_data data;
   fit_eval *evals; /* one per thread */
   stage_result beam[FIT_BEAM_MAX], best;
-  double *drive_var;
+  double *drive_var; /* n_balls x frames */
 } fit_job;
 
 static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result *res) {
@@ -193,8 +194,6 @@ static int job_check(fit_job *job, const ab_design *d) {
   if (status == AB_OK) status = ab_design_copy(job->ctx, d, &job->f->fitted);
   if (status == AB_OK) status = apply_metadata(job->ctx, job->f->fitted, job->m->rec);
   if (status == AB_OK) status = check_params(job);
-  if (status == AB_OK && job->o->use_speed && !job->m->has_ball_speed)
-    status = ab_fail(job->ctx, AB_ERR_ARG, "residuals on ball speed need a ball_speed_rad_s column");
   return status;
 }
 
@@ -202,8 +201,16 @@ static int job_check(fit_job *job, const ab_design *d) {
 static int job_prepare(fit_job *job) {
   const ab_fit_options *o = job->o;
   ab_fit *f = job->f;
-  int status = fit_data_view(job->ctx, job->m, -1, f->fitted->value[AB_KEY_BALL_START_PSI], &job->data);
+  int n_design = fit_start_psi(job->ctx, f->fitted, job->start_psi);
+  int n_balls = n_design < 0 ? n_design : fit_balls_used(job->ctx, job->m, n_design, o->max_balls);
+  if (n_balls < 0) return n_balls;
+  int status = fit_data_view(job->ctx, job->m, -1, n_balls, job->start_psi, &job->data);
   if (status != AB_OK) return status;
+  f->n_balls = n_balls;
+  for (int k = 0; o->use_speed && k < n_balls; k++) /* %.0d: ball 0's column has no number */
+    if (!ab_recording_ball_speed_of(job->m->rec, k))
+      return ab_fail(job->ctx, AB_ERR_ARG, "residuals on ball speed need a %s%.0d_speed_rad_s column",
+                     "ball", k);
   job->data.use_speed = o->use_speed;
   job->data.loss = o->loss;
   job->data.loss_scale = o->loss_scale;
@@ -219,7 +226,7 @@ static int job_prepare(fit_job *job) {
   job->n_threads = o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
   if (job->n_threads > job->n_starts) job->n_threads = job->n_starts;
   job->evals = calloc((size_t)job->n_threads, sizeof *job->evals);
-  job->drive_var = calloc(job->m->n, sizeof *job->drive_var);
+  job->drive_var = calloc(job->m->n * (size_t)n_balls, sizeof *job->drive_var);
   if (!job->evals || !job->drive_var) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: fit evaluators");
   for (int k = 0; k < job->n_threads; k++) {
     status = fit_eval_init(&job->evals[k], f->fitted, &job->data, job->np, (const char *const *)f->name, job->scale);
@@ -331,7 +338,7 @@ static int job_covariance(fit_job *job) {
   memcpy(cov, job->best.outcome.covariance, (size_t)(np * np) * sizeof *cov);
   progress(job->o, "drive bootstrap: %d replicates", job->o->drive_bootstrap);
   fit_drive_setup setup = {.n_params = np, .names = (const char *const *)f->name, .scale = job->scale,
-                           .x = job->best.x, .cov_x = cov, .start_psi = f->fitted->value[AB_KEY_BALL_START_PSI],
+                           .x = job->best.x, .cov_x = cov, .start_psi = job->start_psi,
                            .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads};
   int status = fit_drive_covariance(job->ctx, f->fitted, &job->data, &job->evals[0], &setup, cov_drive, job->drive_var);
   if (status != AB_OK) return status;
@@ -371,9 +378,6 @@ static int job_finish(fit_job *job) {
   free(r);
   if (bad) return ab_fail(job->ctx, AB_ERR_FIT, "the fitted parameters do not simulate: %s", ab_ctx_errmsg(e->ctx));
   for (int j = 0; j < job->np; j++) ab_design_set_number(job->ctx, f->fitted, f->name[j], f->value[j]);
-  f->summary.sigma_psi_rad = job->data.sigma_psi;
-  f->summary.sigma_speed_rad_s = job->data.sigma_speed;
-  f->summary.n_frames = job->data.n_valid;
   return fit_fill_series(job->ctx, f, &job->data, e, job->drive_var);
 }
 

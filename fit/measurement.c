@@ -12,6 +12,11 @@
  * so a diagnosis builds them once and every fit, candidate and scan point
  * borrows them. What depends on the design (the 2 pi alignment of psi to
  * the design's start angle) is a per-fit view, fit_data_view.
+ *
+ * Every ball of the recording is prepared: its psi (n_balls x n frames,
+ * ball k's frames from psi + k n), speed and noise level of its own. A
+ * frame where one ball is NAN (occluded, or swapped with another so that
+ * the tracker could not tell them apart) is missing for that ball alone.
  */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -25,6 +30,8 @@
 
 #include "core/ctx.h"
 #include "fit_impl.h"
+#include "core/design.h"
+#include "model/params.h"
 #include "solve/smooth.h"
 
 #define SPEED_KNOT_DT_S 0.2 /* speeds for the paper's C_D*(Re*): finer than the drive */
@@ -63,17 +70,19 @@ static void difference_speed(size_t n, const double *t, const double *angle, dou
   }
 }
 
-/* A drive from rotor angles and the ball's psi against it (NAN where
- * either angle is missing). */
+/* A drive from rotor angles and every ball's psi against it (psi: n_balls
+ * x n, NAN where the ball or the rotor is missing). */
 static int drive_and_psi(ab_ctx *ctx, const ab_measurement *m, const double *rotor, ab_drive **drive,
                          double *psi) {
   int status = ab_drive_from_samples(ctx, m->n, m->t, rotor, m->knot_dt_s, drive);
   if (status != AB_OK) return status;
-  const double *ball = ab_recording_ball_angle(m->rec), *psi_rec = ab_recording_psi(m->rec);
   for (size_t i = 0; i < m->n; i++) {
     double phi;
     ab_drive_eval(*drive, m->t[i], &phi, NULL, NULL);
-    psi[i] = isfinite(psi_rec[i]) ? ball[i] - phi : NAN;
+    for (int k = 0; k < m->n_balls; k++) {
+      const double *ball = ab_recording_ball_angle_of(m->rec, k), *psi_rec = ab_recording_psi_of(m->rec, k);
+      psi[(size_t)k * m->n + i] = isfinite(psi_rec[i]) ? ball[i] - phi : NAN;
+    }
   }
   return AB_OK;
 }
@@ -105,7 +114,7 @@ static int prepare_replicates(ab_ctx *ctx, ab_measurement *m, int n_boot) {
   int failed = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : failed)
   for (int b = 0; b < n_boot; b++) {
-    m->boot_psi[b] = malloc(m->n * sizeof(double));
+    m->boot_psi[b] = malloc(m->n * (size_t)m->n_balls * sizeof(double));
     failed += !m->boot_psi[b] || make_replicate(m, b, &m->boot_drive[b], m->boot_psi[b]) != AB_OK;
   }
   if (failed) return ab_fail(ctx, AB_ERR_RECORDING, "%s: drive bootstrap: %d of %d replicate drives failed",
@@ -114,34 +123,55 @@ static int prepare_replicates(ab_ctx *ctx, ab_measurement *m, int n_boot) {
 }
 
 static int allocate(ab_measurement *m, size_t n) {
-  double **arrays[] = {&m->t, &m->rotor_angle, &m->psi, &m->ball_speed, &m->rotor_speed,
-                       &m->rotor_speed_smooth, &m->ball_speed_smooth, &m->ball_accel_smooth};
+  size_t nb = (size_t)m->n_balls;
+  double **arrays[] = {&m->t, &m->rotor_angle, &m->rotor_speed, &m->rotor_speed_smooth, &m->ball_speed_smooth,
+                       &m->ball_accel_smooth};
   for (size_t k = 0; k < sizeof arrays / sizeof *arrays; k++)
     if (!(*arrays[k] = malloc(n * sizeof(double)))) return AB_ERR_NOMEM;
+  if (!(m->psi = malloc(nb * n * sizeof(double))) || !(m->ball_speed = malloc(nb * n * sizeof(double))))
+    return AB_ERR_NOMEM;
   return (m->grid = malloc((n + 1) * sizeof(double))) ? AB_OK : AB_ERR_NOMEM;
 }
 
-/* Speeds a video tool derives: the column if recorded, else differences;
- * and the finer splines the paper's C_D* needs. */
+/* Speeds a video tool derives: each ball's column if recorded, else
+ * differences; and the finer splines the paper's C_D* needs (ball 0). */
 static int prepare_speeds(ab_ctx *ctx, ab_measurement *m) {
   const ab_recording *rec = m->rec;
-  const double *ball = ab_recording_ball_angle(rec);
-  const double *ball_col = ab_recording_column(rec, "ball_speed_rad_s");
   const double *rotor_col = ab_recording_column(rec, "rotor_speed_rad_s");
-  m->has_ball_speed = ball_col != NULL;
-  if (ball_col) memcpy(m->ball_speed, ball_col, m->n * sizeof(double));
-  else difference_speed(m->n, m->t, ball, m->ball_speed);
+  for (int k = 0; k < m->n_balls; k++) {
+    const double *col = ab_recording_ball_speed_of(rec, k);
+    double *speed = m->ball_speed + (size_t)k * m->n;
+    if (col) memcpy(speed, col, m->n * sizeof(double));
+    else difference_speed(m->n, m->t, ab_recording_ball_angle_of(rec, k), speed);
+  }
   if (rotor_col) memcpy(m->rotor_speed, rotor_col, m->n * sizeof(double));
   else difference_speed(m->n, m->t, m->rotor_angle, m->rotor_speed);
   int status = sim_smooth_angle(ctx, m->n, m->t, m->rotor_angle, SPEED_KNOT_DT_S, NULL,
                                 m->rotor_speed_smooth, NULL);
   if (status == AB_OK)
-    status = sim_smooth_angle(ctx, m->n, m->t, ball, SPEED_KNOT_DT_S, NULL, m->ball_speed_smooth,
-                              m->ball_accel_smooth);
+    status = sim_smooth_angle(ctx, m->n, m->t, ab_recording_ball_angle(rec), SPEED_KNOT_DT_S, NULL,
+                              m->ball_speed_smooth, m->ball_accel_smooth);
   if (status != AB_OK) /* C_D* is a picture, not a requirement */
     for (size_t i = 0; i < m->n; i++) m->rotor_speed_smooth[i] = m->ball_speed_smooth[i] = m->ball_accel_smooth[i] = NAN;
   ab_ctx_clear(ctx);
   return AB_OK;
+}
+
+/* Noise levels of one kind (psi or speed), ball by ball: the estimator of
+ * fit_noise_sigma on each ball's own series. A ball seen in too few
+ * unbroken stretches for an estimate takes another ball's (the same camera
+ * saw them); a noise-free recording is weighted by floor_value instead of
+ * dividing by 0. */
+static void ball_noise(const ab_measurement *m, const double *series, double floor_value, double *sigma) {
+  double other = NAN;
+  for (int k = 0; k < m->n_balls; k++) {
+    sigma[k] = fit_noise_sigma(m->n, m->t, series + (size_t)k * m->n);
+    if (isnan(other) && isfinite(sigma[k])) other = sigma[k];
+  }
+  for (int k = 0; k < m->n_balls; k++) {
+    if (isnan(sigma[k])) sigma[k] = other;
+    if (!(sigma[k] > 0)) sigma[k] = floor_value;
+  }
 }
 
 static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, double knot_dt_s, int n_boot) {
@@ -151,6 +181,7 @@ static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, doub
   if (t[0] < 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording starts at t = %g s < 0", m->source, t[0]);
   if (!(knot_dt_s > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive knot spacing must be positive, not %g s", knot_dt_s);
   m->n = n;
+  m->n_balls = ab_recording_n_balls(rec);
   m->knot_dt_s = knot_dt_s;
   if (allocate(m, n) != AB_OK) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit data of %zu frames", n);
   m->offset = t[0] > 0 ? 1 : 0;
@@ -160,15 +191,16 @@ static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, doub
   memcpy(m->grid + m->offset, t, n * sizeof(double));
   int status = drive_and_psi(ctx, m, m->rotor_angle, &m->drive, m->psi);
   if (status != AB_OK) return ab_fail(ctx, status, "%s: %s", m->source, ab_ctx_errmsg(ctx));
-  for (size_t i = 0; i < n; i++) m->n_valid += isfinite(m->psi[i]);
-  if (m->n_valid == 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording has no frame with both angles", m->source);
-  m->sigma_psi = fit_noise_sigma(n, t, m->psi);
+  long seen = 0;
+  for (int k = 0; k < m->n_balls; k++) {
+    for (size_t i = 0; i < n; i++) m->n_valid[k] += isfinite(m->psi[(size_t)k * n + i]);
+    seen += m->n_valid[k];
+  }
+  if (seen == 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording has no frame with the rotor and a ball", m->source);
+  ball_noise(m, m->psi, 1e-6, m->sigma_psi);
   m->sigma_rotor = fit_noise_sigma(n, t, m->rotor_angle);
   status = prepare_speeds(ctx, m);
-  m->sigma_speed = fit_noise_sigma(n, t, m->ball_speed);
-  /* A noise-free recording: weight by a floor instead of dividing by 0. */
-  if (!(m->sigma_psi > 0)) m->sigma_psi = 1e-6;
-  if (!(m->sigma_speed > 0)) m->sigma_speed = 1e-4;
+  ball_noise(m, m->ball_speed, 1e-4, m->sigma_speed);
   return status == AB_OK ? prepare_replicates(ctx, m, n_boot) : status;
 }
 
@@ -202,31 +234,56 @@ void ab_measurement_destroy(ab_measurement *m) {
   free(m);
 }
 
-double ab_measurement_sigma_psi(const ab_measurement *m) { return m ? m->sigma_psi : NAN; }
+double ab_measurement_sigma_psi(const ab_measurement *m) { return m ? m->sigma_psi[0] : NAN; }
+double ab_measurement_sigma_psi_of(const ab_measurement *m, int ball) {
+  return m && ball >= 0 && ball < m->n_balls ? m->sigma_psi[ball] : NAN;
+}
+int ab_measurement_n_balls(const ab_measurement *m) { return m ? m->n_balls : 0; }
 int ab_measurement_n_boot(const ab_measurement *m) { return m ? m->n_boot : 0; }
 
-int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, double start_psi, fit_data *out) {
+int fit_start_psi(ab_ctx *ctx, const ab_design *d, double *start_psi) {
+  int n = mdl_start_psi(d->value, start_psi);
+  return n > 0 ? n : ab_fail(ctx, AB_ERR_SCHEMA, "ball.count and ball.races do not fit");
+}
+
+int fit_balls_used(ab_ctx *ctx, const ab_measurement *m, int design_balls, int max_balls) {
+  int n = max_balls > 0 && max_balls < m->n_balls ? max_balls : m->n_balls;
+  if (n > design_balls)
+    return ab_fail(ctx, AB_ERR_ARG, "%s has %d balls, the design %d: ball %d has no model "
+                   "(give the design ball.count %d)", ab_recording_source(m->rec), n, design_balls, design_balls, n);
+  return n;
+}
+
+int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, int n_balls, const double *start_psi,
+                  fit_data *out) {
   memset(out, 0, sizeof *out);
+  if (n_balls < 1 || n_balls > m->n_balls)
+    return ab_fail(ctx, AB_ERR_ARG, "fit of %d balls on a recording of %d", n_balls, m->n_balls);
   out->m = m;
+  out->n_balls = n_balls;
   out->drive = replicate < 0 ? m->drive : m->boot_drive[replicate];
   const double *psi = replicate < 0 ? m->psi : m->boot_psi[replicate];
-  out->psi = malloc(m->n * sizeof(double));
+  out->psi = malloc(m->n * (size_t)n_balls * sizeof(double));
   if (!out->psi) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: fit data of %zu frames", m->n);
-  /* The recording's psi is unwrapped from its first frame, which lies in
-   * (-pi, pi]; the model starts at the design's start_psi. Both describe the
-   * same ball, so they differ by a whole number of turns, removed here. */
-  double first = NAN;
-  for (size_t i = 0; i < m->n && isnan(first); i++) first = psi[i];
-  double shift = 2 * M_PI * round((start_psi - first) / (2 * M_PI));
-  for (size_t i = 0; i < m->n; i++) out->psi[i] = psi[i] + shift;
+  /* Each ball's recorded psi is unwrapped from its first frame, which lies
+   * in (-pi, pi]; the model starts it at the design's start angle. Both
+   * describe the same ball, so they differ by a whole number of turns,
+   * removed here ball by ball. */
+  for (int k = 0; k < n_balls; k++) {
+    const double *in = psi + (size_t)k * m->n;
+    double *to = out->psi + (size_t)k * m->n, first = NAN;
+    for (size_t i = 0; i < m->n && isnan(first); i++) first = in[i];
+    double shift = isfinite(first) ? 2 * M_PI * round((start_psi[k] - first) / (2 * M_PI)) : 0;
+    for (size_t i = 0; i < m->n; i++) to[i] = in[i] + shift;
+    out->sigma_psi[k] = m->sigma_psi[k];
+    out->sigma_speed[k] = m->sigma_speed[k];
+    out->n_valid += m->n_valid[k];
+  }
   out->n = m->n;
   out->t = m->t;
   out->grid = m->grid;
   out->offset = m->offset;
   out->ball_speed = m->ball_speed;
-  out->sigma_psi = m->sigma_psi;
-  out->sigma_speed = m->sigma_speed;
-  out->n_valid = m->n_valid;
   return AB_OK;
 }
 

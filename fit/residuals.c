@@ -1,12 +1,13 @@
 /* residuals.c -- weighted residuals of a recording against the model.
  *
- * r_i = (psi_model(t_i) - psi_measured(t_i)) / sigma_psi on the unwrapped
- * relative angle: the ball slips back many turns during a run-up, and a
- * residual wrapped to (-pi, pi] would saturate and hide the minimum. Divided
- * by the noise estimated from the data, 2 x cost is a chi-square and the
- * covariance comes out in physical units. Optionally the ball speed adds a
- * second residual per frame. The Jacobian is CVODES's forward sensitivity,
- * scaled to the fit's variables x_j = p_j / scale_j.
+ * r_ik = (psi_model,k(t_i) - psi_measured,k(t_i)) / sigma_psi,k for every
+ * ball k fitted, on the unwrapped relative angle: the ball slips back many
+ * turns during a run-up, and a residual wrapped to (-pi, pi] would saturate
+ * and hide the minimum. Divided by each ball's own noise estimated from the
+ * data, 2 x cost is a chi-square and the covariance comes out in physical
+ * units. Optionally each ball's speed adds a residual. The Jacobian is
+ * CVODES's forward sensitivity of that ball, scaled to the fit's variables
+ * x_j = p_j / scale_j. Rows: fit_row (fit_impl.h).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -49,7 +50,7 @@ int fit_eval_set_horizon(fit_eval *e, double horizon) {
 }
 
 size_t fit_eval_n_residuals(const fit_eval *e) {
-  return e->n_frames * (e->data->use_speed ? 2 : 1);
+  return e->n_frames * (size_t)fit_per_frame(e->data);
 }
 
 /* A robust loss rho(z), z = r^2, applied per frame by rewriting the
@@ -112,19 +113,19 @@ int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian)
   ab_sim_metrics(e->sim, &m);
   e->cvodes_time_s += m.wall_time_s;
 
-  const double *psi = ab_sim_column(e->sim, AB_COL_PSI);
-  const double *speed = ab_sim_column(e->sim, AB_COL_BALL_SPEED);
-  const double *sens_psi = ab_sim_sens_psi(e->sim), *sens_speed = ab_sim_sens_ball_speed(e->sim);
-  int np = e->n_params, stride = data->use_speed ? 2 : 1;
-  for (size_t i = 0; i < e->n_frames; i++) {
-    size_t g = i + data->offset;
-    size_t row = i * (size_t)stride;
-    fill(e, psi[g], data->psi[i], data->sigma_psi, jacobian ? sens_psi + g * (size_t)np : NULL,
-         &r[row], jacobian ? jacobian + row * (size_t)np : NULL);
-    if (data->use_speed)
-      fill(e, speed[g], data->ball_speed[i], data->sigma_speed,
-           jacobian ? sens_speed + g * (size_t)np : NULL, &r[row + 1],
-           jacobian ? jacobian + (row + 1) * (size_t)np : NULL);
+  size_t np = (size_t)e->n_params;
+  for (int k = 0; k < data->n_balls; k++) {
+    const double *psi = ab_sim_ball_psi(e->sim, k), *speed = ab_sim_ball_speed(e->sim, k);
+    const double *sens_psi = ab_sim_sens_psi_of(e->sim, k), *sens_speed = ab_sim_sens_ball_speed_of(e->sim, k);
+    const double *psi_meas = data->psi + (size_t)k * data->n, *speed_meas = data->ball_speed + (size_t)k * data->n;
+    for (size_t i = 0; i < e->n_frames; i++) {
+      size_t g = i + data->offset, row = fit_row(data, i, k, 0);
+      fill(e, psi[g], psi_meas[i], data->sigma_psi[k], jacobian ? sens_psi + g * np : NULL, &r[row],
+           jacobian ? jacobian + row * np : NULL);
+      if (data->use_speed)
+        fill(e, speed[g], speed_meas[i], data->sigma_speed[k], jacobian ? sens_speed + g * np : NULL,
+             &r[row + 1], jacobian ? jacobian + (row + 1) * np : NULL);
+    }
   }
   return 0;
 }

@@ -194,7 +194,7 @@ const double *ab_sim_ball_speed(const ab_sim *sim, int ball);
 const double *ab_sim_ball_column(const ab_sim *sim, int ball, int column);
 int ab_sim_metrics(const ab_sim *sim, ab_metrics *m);
 
-/* Forward sensitivities (CVODES) of psi and ball speed of ball 0 with
+/* Forward sensitivities (CVODES) of every ball's psi and speed with
  * respect to named numeric design keys; run with ab_sim_run afterwards.
  * nparams = 0 switches them off. */
 int ab_sim_set_sensitivity(ab_sim *sim, int nparams, const char *const *keys);
@@ -212,9 +212,13 @@ int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on);
  * cost that move the drive bootstrap's standard errors by up to 30 %.
  * The design search turns it on. */
 int ab_sim_set_settled_restart(ab_sim *sim, int on);
-/* d psi(t_i) / d p_j at sample i, as n_samples x nparams, row-major. */
+/* d psi(t_i) / d p_j of ball 0 at sample i, as n_samples x nparams,
+ * row-major (NULL before a run or without sensitivities); owned by the sim. */
 const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);
+/* The same of ball b (0 .. ab_sim_n_balls - 1; NULL for another). */
+const double *ab_sim_sens_psi_of(const ab_sim *sim, int ball);
+const double *ab_sim_sens_ball_speed_of(const ab_sim *sim, int ball);
 
 
 /* ---- recordings (docs/model.md §7) ----------------------------------------- */
@@ -322,17 +326,24 @@ typedef struct ab_fit_options {
   int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */
   int n_no_spread;        /* parameters that start at their design value in every start */
   const char *no_spread[4];
+  int max_balls;          /* fit the first max_balls balls of the recording (default 0: every ball) */
   ab_progress_fn progress;
   void *progress_user;
 } ab_fit_options;
 
 typedef struct ab_fit_summary {
   double cost_initial, cost_final; /* 1/2 chi^2 at the start values / at the fit */
-  double rms_angle_rad;            /* RMS of the psi residual, whole recording */
-  double rms_speed_rad_s;          /* RMS of the ball speed residual */
-  double sigma_psi_rad;            /* noise of psi estimated from the data */
+  double rms_angle_rad;            /* RMS of the psi residual, whole recording, every ball */
+  double rms_speed_rad_s;          /* RMS of the ball speed residual, every ball */
+  /* Noise of psi estimated from the data: each ball's (ab_fit_get_ball)
+   * pooled as sqrt(sum n_k sigma_k^2 / sum n_k), so that rms_angle_rad /
+   * sigma_psi_rad is 1 for a model that leaves only the camera's noise;
+   * with one ball, that ball's. */
+  double sigma_psi_rad;
   double sigma_speed_rad_s;
-  long n_frames;                   /* frames with both angles */
+  long n_frames;                   /* frames with the rotor and at least one ball */
+  long n_residuals;                /* finite residuals: every ball's psi (and speed with use_speed) */
+  int n_balls;                     /* balls fitted */
   int iterations;                  /* Levenberg-Marquardt iterations, all stages */
   int converged;
   long n_simulations;
@@ -353,7 +364,9 @@ typedef struct ab_measurement ab_measurement;
 int ab_measurement_prepare(ab_ctx *ctx, const ab_recording *rec, double knot_dt_s, int n_boot,
                            ab_measurement **out);
 void ab_measurement_destroy(ab_measurement *m);
-double ab_measurement_sigma_psi(const ab_measurement *m);
+double ab_measurement_sigma_psi(const ab_measurement *m); /* ball 0's */
+double ab_measurement_sigma_psi_of(const ab_measurement *m, int ball);
+int ab_measurement_n_balls(const ab_measurement *m);
 int ab_measurement_n_boot(const ab_measurement *m);
 
 /* Fit o->params of d to the recording (prepared here, once). */
@@ -382,17 +395,35 @@ int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s);
 const ab_design *ab_fit_design(const ab_fit *f);
 /* Series at the recording's frames: time, measured and fitted psi, residual
  * psi (rad), measured and fitted ball speed, measured and model rotor speed;
- * NAN where a frame is missing. Owned by the fit, n = ab_fit_n_series. */
+ * NAN where a frame is missing. Owned by the fit, n = ab_fit_n_series.
+ * The psi, ball speed and DRIVE_VAR series are per ball (ab_fit_ball_series;
+ * ab_fit_series gives ball 0's); the others belong to the whole frame. */
 enum ab_fit_series {
   AB_FS_T, AB_FS_PSI_MEAS, AB_FS_PSI_FIT, AB_FS_PSI_RESIDUAL, AB_FS_BALL_SPEED_MEAS,
   AB_FS_BALL_SPEED_FIT, AB_FS_ROTOR_SPEED_MEAS, AB_FS_ROTOR_SPEED_FIT, AB_FS_FLUID_SPEED_FIT,
-  AB_FS_RE_STAR, AB_FS_CD_STAR, AB_FS_CD_LAW,
+  AB_FS_RE_STAR, AB_FS_CD_STAR, AB_FS_CD_LAW, /* ball 0's speeds (the paper's fig. 9) */
   AB_FS_DRIVE_VAR, /* mean square change of the psi residual the drive's noise causes, rad^2
                       (drive bootstrap; 0 without it): the noise floor is sigma^2 + this */
+  /* Every ball combined, frame by frame (what the diagnosis tests): */
+  AB_FS_PSI_CHI2,  /* sum over the balls seen of (psi residual / that ball's sigma)^2; NAN if none */
+  AB_FS_PSI_FLOOR, /* its expectation for an adequate model: sum over them of 1 + DRIVE_VAR / sigma^2 */
+  AB_FS_PSI_COUNT, /* balls seen (psi residuals) in the frame */
   AB_N_FIT_SERIES
 };
 size_t ab_fit_n_series(const ab_fit *f);
 const double *ab_fit_series(const ab_fit *f, int which);
+/* Balls fitted, and what the fit says of ball b: its residual RMS, its
+ * noise estimated from the data, its frames. */
+typedef struct ab_fit_ball {
+  double rms_psi_rad, sigma_psi_rad;
+  double rms_speed_rad_s, sigma_speed_rad_s;
+  long n_frames; /* frames with the rotor and this ball */
+} ab_fit_ball;
+int ab_fit_n_balls(const ab_fit *f);
+int ab_fit_get_ball(const ab_fit *f, int ball, ab_fit_ball *out);
+/* Series `which` of ball b: its own for the per-ball series, the frame's
+ * for the others; NULL for b outside 0 .. ab_fit_n_balls - 1. */
+const double *ab_fit_ball_series(const ab_fit *f, int ball, int which);
 /* 1/2 chi^2 of the design against the recording over t <= horizon_s, driven
  * by the recorded rotor angle: one simulation, no fit (for scans). */
 int ab_fit_cost(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, double horizon_s,

@@ -19,8 +19,10 @@ static const char *help =
     "Identify parameters of DESIGN from a recording REC.csv (docs/recording-format.md: rotor and ball angles\n"
     "at the frame times). The rotor of the model is driven by the recorded rotor angle, smoothed\n"
     "by a cubic B-spline; residuals are on the unwrapped psi, the ball angle relative to that\n"
-    "smoothed rotor angle, at every frame where both angles were detected, weighted by the noise\n"
-    "of psi estimated from the data, and (--speed) also on the ball speed. Levenberg-Marquardt\n"
+    "smoothed rotor angle, of every ball (ball_angle_rad, ball1_angle_rad, ...) at every frame\n"
+    "where the rotor and that ball were detected, each weighted by its own ball's noise of psi\n"
+    "estimated from the data, and (--speed) also on the ball speeds (the design must have as\n"
+    "many balls as the recording, ball.count). Levenberg-Marquardt\n"
     "(Ceres) with CVODES sensitivities fits a short first stretch of the recording from several\n"
     "starting points, then lengthens the stretch until it covers the whole recording. Fluid\n"
     "density and viscosity stated in the recording's metadata override the design's. The start\n"
@@ -30,8 +32,8 @@ static const char *help =
     "  --params K1,K2   design keys to fit, comma-separated (default fluid.beta_fl,friction.mu);\n"
     "                   any real-valued key of 'autobal keys' can be named, at most 16\n"
     "  --set KEY=VALUE  override a design key (repeatable); sets the start of a fitted key\n"
-    "  --speed          also fit the ball speed (needs a ball_speed_rad_s column, see\n"
-    "                   'autobal record --speeds')\n"
+    "  --speed          also fit the ball speed (needs a ball_speed_rad_s column, and\n"
+    "                   ball<i>_speed_rad_s for more balls, see 'autobal record --speeds')\n"
     "  --loss L         none (least squares, default), huber or cauchy: a robust loss that\n"
     "                   down-weights outlier frames (mis-detections)\n"
     "  --loss-scale S   where the robust loss starts, in noise sigmas (default 3)\n"
@@ -42,8 +44,10 @@ static const char *help =
     "                   e.g. --columns time=t_s,disc=rotor_angle_rad,ball=ball_angle_rad\n"
     "  --json           print one JSON object: design, recording, params (name, value, stderr,\n"
     "                   initial), correlation (matrix), cost_initial, cost_final (1/2 chi^2),\n"
-    "                   rms_angle_rad, rms_speed_rad_s, sigma_psi_rad, sigma_speed_rad_s,\n"
-    "                   n_frames, iterations, converged, stages, n_simulations, cvodes_time_s\n"
+    "                   rms_angle_rad, rms_speed_rad_s, sigma_psi_rad, sigma_speed_rad_s\n"
+    "                   (every ball's, pooled), n_frames, n_residuals, balls (one object a\n"
+    "                   ball: rms_psi_rad, sigma_psi_rad, rms_speed_rad_s, n_frames),\n"
+    "                   iterations, converged, stages, n_simulations, cvodes_time_s\n"
     "                   (summed over threads), wall_time_s\n"
     "  --report DIR     write DIR/index.html: a self-contained page with the fit's numbers,\n"
     "                   measured and fitted speeds and psi, residuals, and C_D* against Re*\n"
@@ -112,6 +116,19 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
   json_number(&w, "sigma_psi_rad", s->sigma_psi_rad);
   json_number(&w, "sigma_speed_rad_s", s->sigma_speed_rad_s);
   json_int(&w, "n_frames", s->n_frames);
+  json_int(&w, "n_residuals", s->n_residuals);
+  json_begin_array(&w, "balls");
+  for (int k = 0; k < ab_fit_n_balls(fit); k++) {
+    ab_fit_ball ball;
+    ab_fit_get_ball(fit, k, &ball);
+    json_begin_object(&w, NULL);
+    json_number(&w, "rms_psi_rad", ball.rms_psi_rad);
+    json_number(&w, "sigma_psi_rad", ball.sigma_psi_rad);
+    json_number(&w, "rms_speed_rad_s", ball.rms_speed_rad_s);
+    json_int(&w, "n_frames", ball.n_frames);
+    json_end_object(&w);
+  }
+  json_end_array(&w);
   json_int(&w, "iterations", s->iterations);
   json_bool(&w, "converged", s->converged);
   json_int(&w, "stages", s->n_stages);
@@ -167,6 +184,12 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
   printf("  RMS residual      psi %.4g rad (noise estimated %.4g rad)", s->rms_angle_rad,
          s->sigma_psi_rad);
   if (isfinite(s->rms_speed_rad_s)) printf(", ball speed %.4g rad/s", s->rms_speed_rad_s);
+  for (int k = 0; ab_fit_n_balls(fit) > 1 && k < ab_fit_n_balls(fit); k++) {
+    ab_fit_ball ball;
+    ab_fit_get_ball(fit, k, &ball);
+    printf("\n    ball %d          psi %.4g rad (noise %.4g rad), %ld frames", k, ball.rms_psi_rad, ball.sigma_psi_rad,
+           ball.n_frames);
+  }
   printf("\n  effort            %d stages, %d iterations, %ld simulations, CVODES %.2f s (all "
          "threads), wall %.2f s\n",
          s->n_stages, s->iterations, s->n_simulations, s->cvodes_time_s, s->wall_time_s);

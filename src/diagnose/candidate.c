@@ -23,15 +23,13 @@
 
 #define CANDIDATE_HORIZON_S 12.0 /* first window of a candidate's fit */
 
-/* chi^2 an adequate model would leave: sum over frames of 1 + the drive's share. */
+/* chi^2 an adequate model would leave: sum over frames of the frame's
+ * floor (1 + the drive's share for every ball seen). */
 double dx_floor_chi2(const ab_fit *fit) {
-  ab_fit_summary s;
-  ab_fit_get_summary(fit, &s);
-  const double *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL), *drive = ab_fit_series(fit, AB_FS_DRIVE_VAR);
-  double floor = 0, s2 = s.sigma_psi_rad * s.sigma_psi_rad;
-  for (size_t i = 0; i < ab_fit_n_series(fit); i++)
-    if (isfinite(res[i])) floor += 1 + (isfinite(drive[i]) ? drive[i] / s2 : 0);
-  return floor;
+  const double *floor = ab_fit_series(fit, AB_FS_PSI_FLOOR);
+  double sum = 0;
+  for (size_t i = 0; i < ab_fit_n_series(fit); i++) sum += floor[i];
+  return sum;
 }
 
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
@@ -43,14 +41,12 @@ void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
   m->floor_chi2 = dx_floor_chi2(fit);
 }
 
-/* 1/2 chi^2 of a fit's residual over t <= horizon. */
+/* 1/2 chi^2 of a fit's psi residuals (every ball) over t <= horizon. */
 static double cost_until(const ab_fit *fit, double horizon) {
-  ab_fit_summary s;
-  ab_fit_get_summary(fit, &s);
-  const double *t = ab_fit_series(fit, AB_FS_T), *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
+  const double *t = ab_fit_series(fit, AB_FS_T), *chi2 = ab_fit_series(fit, AB_FS_PSI_CHI2);
   double cost = 0;
   for (size_t i = 0; i < ab_fit_n_series(fit) && t[i] <= horizon; i++)
-    if (isfinite(res[i])) cost += 0.5 * (res[i] / s.sigma_psi_rad) * (res[i] / s.sigma_psi_rad);
+    if (isfinite(chi2[i])) cost += 0.5 * chi2[i];
   return cost;
 }
 

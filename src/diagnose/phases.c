@@ -3,10 +3,12 @@
  * The run-up splits by the rotor speed against the critical speed
  * omega_1 = sqrt(k / M_tot) (acceleration below 0.85 omega_1, passage up to
  * 1.15 omega_1, approach to nominal speed), then by the fitted ball speed
- * (positioning until the last time it is more than 1 % off nominal,
+ * (positioning until the last time one is more than 1 % off nominal,
  * synchronous after). A stretch is systematic, not noise, when its mean
  * (r / sigma)^2 is far above 1 by a chi-square test, or when its residual
  * changes sign far less often than independent noise would (runs test).
+ * With several balls every ball's psi residual counts (see frames below):
+ * "per frame" in the statistics means per residual, one a ball seen.
  */
 #include <gsl/gsl_cdf.h>
 #include <stdlib.h>
@@ -37,51 +39,115 @@ void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s) {
   s->chi2 = 2 * sum.cost_final;
   s->n_params = ab_fit_n_params(fit);
   s->n_frames = sum.n_frames;
-  double n = (double)sum.n_frames, k = s->n_params;
+  /* the information criteria count residuals: with several balls, a frame
+   * holds one per ball seen */
+  double n = (double)sum.n_residuals, k = s->n_params;
   s->bic = s->chi2 + k * log(n);
   s->aicc = s->chi2 + 2 * k + (n - k - 1 > 0 ? 2 * k * (k + 1) / (n - k - 1) : INFINITY);
 }
 
-/* Statistics of the residual r (already in sigmas) over frames [lo, hi);
- * v[i] is what an adequate model leaves at frame i (1 + the drive's share). */
+/* What the tests read of a fit, frame by frame. The chi-square and its
+ * floor combine the balls per frame (the fit's AB_FS_PSI_CHI2, _FLOOR,
+ * _COUNT: each ball's squared residual in its own sigma, summed over the
+ * balls seen); tests of sign and form (runs, lag, harmonics) take each
+ * ball's own series, since balls sit at different angles and a shared
+ * cause moves them differently. */
+typedef struct frames {
+  size_t n;
+  int n_balls;
+  const double *t, *chi2, *floor, *count;
+  const double *psi[AB_MAX_BALLS]; /* fitted psi of ball k, rad */
+  double *r[AB_MAX_BALLS];         /* residual of ball k in its sigmas, owned */
+  double sigma[AB_MAX_BALLS];
+} frames;
+
+static void frames_free(frames *f) {
+  for (int k = 0; k < f->n_balls; k++) free(f->r[k]);
+}
+
+static int frames_of(const ab_fit *fit, frames *f) {
+  memset(f, 0, sizeof *f);
+  f->n = ab_fit_n_series(fit);
+  f->n_balls = ab_fit_n_balls(fit);
+  f->t = ab_fit_series(fit, AB_FS_T);
+  f->chi2 = ab_fit_series(fit, AB_FS_PSI_CHI2);
+  f->floor = ab_fit_series(fit, AB_FS_PSI_FLOOR);
+  f->count = ab_fit_series(fit, AB_FS_PSI_COUNT);
+  for (int k = 0; k < f->n_balls; k++) {
+    ab_fit_ball b;
+    ab_fit_get_ball(fit, k, &b);
+    const double *res = ab_fit_ball_series(fit, k, AB_FS_PSI_RESIDUAL);
+    f->sigma[k] = b.sigma_psi_rad;
+    f->psi[k] = ab_fit_ball_series(fit, k, AB_FS_PSI_FIT);
+    if (!(f->r[k] = malloc(f->n * sizeof(double)))) return AB_ERR_NOMEM;
+    for (size_t i = 0; i < f->n; i++) f->r[k][i] = res[i] / f->sigma[k];
+  }
+  return AB_OK;
+}
+
+/* Statistics over frames [lo, hi): chi2 and floor of every residual
+ * (count), the frames with any. */
 typedef struct stretch {
   double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor;
-  long count;
+  long count, frames;
 } stretch;
 
-static void stretch_stats(const double *r, const double *v, const double *psi, size_t lo, size_t hi,
-                          stretch *st, double *harmonic, double sigma) {
-  double sum2 = 0, lag = 0, floor = 0;
+/* Wald-Wolfowitz runs test on the signs of r over [lo, hi): z, and through
+ * *used whether it says anything (more than 10 values, both signs). */
+static double runs_z(const double *r, size_t lo, size_t hi, int *used) {
   long n = 0, pos = 0, runs = 0;
   int last_sign = 0;
-  double prev = NAN;
-  double hs[6] = {0}, hc[6] = {0};
   for (size_t i = lo; i < hi; i++) {
     if (!isfinite(r[i])) continue;
-    sum2 += r[i] * r[i];
-    floor += v[i];
-    n++;
     int sign = r[i] >= 0 ? 1 : -1;
-    pos += sign > 0;
+    n++, pos += sign > 0;
     if (sign != last_sign) runs++, last_sign = sign;
-    if (isfinite(prev)) lag += r[i] * prev;
-    prev = r[i];
-    for (int k = 0; k < 6 && harmonic; k++) {
-      hs[k] += r[i] * sigma * sin((k + 1) * psi[i]);
-      hc[k] += r[i] * sigma * cos((k + 1) * psi[i]);
-    }
   }
-  st->count = n;
-  st->chi2 = sum2, st->floor = floor;
-  st->chi2_per_frame = n ? sum2 / n : NAN;
-  st->floor_per_frame = n ? floor / n : NAN;
-  st->lag1 = n > 1 && sum2 > 0 ? lag / sum2 : NAN;
   double n1 = (double)pos, n2 = (double)(n - pos);
   double mean = 2 * n1 * n2 / (n1 + n2) + 1;
   double var = 2 * n1 * n2 * (2 * n1 * n2 - n1 - n2) / ((n1 + n2) * (n1 + n2) * (n1 + n2 - 1));
-  st->runs_z = n > 10 && var > 0 ? ((double)runs - mean) / sqrt(var) : 0;
-  for (int k = 0; k < 6 && harmonic; k++)
-    harmonic[k] = n ? 2 * hypot(hs[k], hc[k]) / (double)n : NAN;
+  *used = n > 10 && var > 0;
+  return *used ? ((double)runs - mean) / sqrt(var) : 0;
+}
+
+/* Each ball's runs z combined as Stouffer's sum / sqrt(balls); the lag-1
+ * autocorrelation over every ball; the harmonics of the residual on
+ * sin/cos(n psi) of its own ball, pooled. */
+static void stretch_form(const frames *f, size_t lo, size_t hi, stretch *st, double *harmonic) {
+  double z = 0, lag = 0, hs[6] = {0}, hc[6] = {0};
+  int used_balls = 0;
+  for (int k = 0; k < f->n_balls; k++) {
+    int used;
+    z += runs_z(f->r[k], lo, hi, &used);
+    used_balls += used;
+    double prev = NAN;
+    for (size_t i = lo; i < hi; i++) {
+      double r = f->r[k][i];
+      if (!isfinite(r)) continue;
+      if (isfinite(prev)) lag += r * prev;
+      prev = r;
+      for (int m = 0; m < 6 && harmonic; m++) {
+        hs[m] += r * f->sigma[k] * sin((m + 1) * f->psi[k][i]);
+        hc[m] += r * f->sigma[k] * cos((m + 1) * f->psi[k][i]);
+      }
+    }
+  }
+  st->runs_z = used_balls ? z / sqrt((double)used_balls) : 0;
+  st->lag1 = st->count > 1 && st->chi2 > 0 ? lag / st->chi2 : NAN;
+  for (int m = 0; m < 6 && harmonic; m++)
+    harmonic[m] = st->count ? 2 * hypot(hs[m], hc[m]) / (double)st->count : NAN;
+}
+
+static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, double *harmonic) {
+  memset(st, 0, sizeof *st);
+  for (size_t i = lo; i < hi; i++) {
+    if (!(f->count[i] > 0)) continue;
+    st->chi2 += f->chi2[i], st->floor += f->floor[i];
+    st->count += (long)f->count[i], st->frames++;
+  }
+  st->chi2_per_frame = st->count ? st->chi2 / (double)st->count : NAN;
+  st->floor_per_frame = st->count ? st->floor / (double)st->count : NAN;
+  stretch_form(f, lo, hi, st, harmonic);
 }
 
 /* Systematic: far above the floor by a chi-square test on the residual
@@ -100,8 +166,7 @@ static int is_systematic(const stretch *st, double tolerance) {
 static void phase_of_frames(const ab_fit *fit, int *phase) {
   const ab_design *d = ab_fit_design(fit);
   size_t n = ab_fit_n_series(fit);
-  const double *t = ab_fit_series(fit, AB_FS_T), *rotor = ab_fit_series(fit, AB_FS_ROTOR_SPEED_FIT);
-  const double *ball = ab_fit_series(fit, AB_FS_BALL_SPEED_FIT);
+  const double *rotor = ab_fit_series(fit, AB_FS_ROTOR_SPEED_FIT);
   mdl_params p;
   char err[128];
   double omega_1 = 50, nominal = 0;
@@ -111,9 +176,11 @@ static void phase_of_frames(const ab_fit *fit, int *phase) {
   for (size_t i = 0; i < n && t_nominal == n; i++)
     if (rotor[i] >= 0.995 * nominal) t_nominal = i;
   t_sync = t_nominal;
-  for (size_t i = t_nominal; i < n; i++)
-    if (fabs(ball[i] - nominal) > 0.01 * nominal) t_sync = i + 1;
-  (void)t;
+  for (int k = 0; k < ab_fit_n_balls(fit); k++) { /* synchronous once every ball is */
+    const double *ball = ab_fit_ball_series(fit, k, AB_FS_BALL_SPEED_FIT);
+    for (size_t i = t_nominal; i < n; i++)
+      if (fabs(ball[i] - nominal) > 0.01 * nominal && i + 1 > t_sync) t_sync = i + 1;
+  }
   for (size_t i = 0; i < n; i++) {
     if (i >= t_sync) phase[i] = DX_SYNCHRONOUS;
     else if (i >= t_nominal) phase[i] = DX_POSITIONING;
@@ -141,58 +208,35 @@ static void add_window(dx_mismatch *out, const stretch *st, double t0, double t1
 }
 
 /* Windows of WINDOW_S, merged where neighbours are both systematic. */
-static void locate_windows(dx_mismatch *out, const double *t, const double *r, const double *v, const double *psi,
-                           const int *phase, size_t n, double total, double tolerance) {
-  size_t lo = 0;
+static void locate_windows(dx_mismatch *out, const frames *f, const int *phase, double total, double tolerance) {
+  size_t lo = 0, n = f->n;
+  const double *t = f->t;
   while (lo < n) {
     size_t hi = lo;
     while (hi < n && t[hi] < t[lo] + WINDOW_S) hi++;
     stretch st;
-    stretch_stats(r, v, psi, lo, hi, &st, NULL, out->sigma_psi);
+    stretch_stats(f, lo, hi, &st, NULL);
     if (is_systematic(&st, tolerance))
       add_window(out, &st, t[lo], t[hi - 1], phase[(lo + hi - 1) / 2], total > 0 ? st.chi2 / total : 0);
     lo = hi;
   }
 }
 
-int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out) {
-  memset(out, 0, sizeof *out);
-  size_t n = ab_fit_n_series(fit);
-  const double *t = ab_fit_series(fit, AB_FS_T), *res = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
-  const double *psi = ab_fit_series(fit, AB_FS_PSI_FIT), *drive = ab_fit_series(fit, AB_FS_DRIVE_VAR);
-  ab_fit_summary sum;
-  ab_fit_get_summary(fit, &sum);
-  double sigma = sum.sigma_psi_rad;
-  out->sigma_psi = sigma;
-  double *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
-  int *phase = malloc(n * sizeof *phase);
-  if (!r || !v || !phase) {
-    free(r), free(v), free(phase);
-    return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: diagnosis of %zu frames", n);
-  }
-  for (size_t i = 0; i < n; i++) {
-    r[i] = res[i] / sigma;
-    v[i] = 1 + (isfinite(drive[i]) ? drive[i] / (sigma * sigma) : 0);
-  }
-  stretch whole;
-  stretch_stats(r, v, psi, 0, n, &whole, NULL, sigma);
-  double total = whole.chi2;
-  out->chi2_per_frame = whole.chi2_per_frame;
-  out->floor_per_frame = whole.floor_per_frame;
-  out->excess = whole.floor > 0 ? whole.chi2 / whole.floor : NAN;
-  phase_of_frames(fit, phase);
+/* The statistics of each phase (its frames are contiguous). */
+static int locate_phases(dx_mismatch *out, const frames *f, const int *phase, double total, double tolerance) {
   int any = 0;
+  size_t n = f->n;
   for (int ph = 0; ph < DX_N_PHASES; ph++) {
     dx_phase_stats *s = &out->phase[ph];
     size_t lo = 0;
     while (lo < n && phase[lo] != ph) lo++;
     size_t hi = lo;
     while (hi < n && phase[hi] == ph) hi++;
-    s->t_start_s = lo < n ? t[lo] : NAN;
-    s->t_end_s = hi > lo ? t[hi - 1] : NAN;
+    s->t_start_s = lo < n ? f->t[lo] : NAN;
+    s->t_end_s = hi > lo ? f->t[hi - 1] : NAN;
     stretch st;
-    stretch_stats(r, v, psi, lo, hi, &st, s->harmonic, sigma);
-    s->n_frames = st.count;
+    stretch_stats(f, lo, hi, &st, s->harmonic);
+    s->n_frames = st.frames;
     s->chi2_per_frame = st.chi2_per_frame, s->floor_per_frame = st.floor_per_frame;
     s->excess = st.floor > 0 ? st.chi2 / st.floor : NAN;
     s->runs_z = st.runs_z, s->lag1 = st.lag1;
@@ -200,8 +244,30 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
     s->systematic = is_systematic(&st, tolerance);
     any |= s->systematic;
   }
-  locate_windows(out, t, r, v, psi, phase, n, total, tolerance);
+  return any;
+}
+
+int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out) {
+  memset(out, 0, sizeof *out);
+  ab_fit_summary sum;
+  ab_fit_get_summary(fit, &sum);
+  out->sigma_psi = sum.sigma_psi_rad;
+  frames f;
+  int *phase = malloc((ab_fit_n_series(fit) + 1) * sizeof *phase);
+  if (frames_of(fit, &f) != AB_OK || !phase) {
+    frames_free(&f), free(phase);
+    return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: diagnosis of %zu frames", ab_fit_n_series(fit));
+  }
+  stretch whole;
+  stretch_stats(&f, 0, f.n, &whole, NULL);
+  double total = whole.chi2;
+  out->chi2_per_frame = whole.chi2_per_frame;
+  out->floor_per_frame = whole.floor_per_frame;
+  out->excess = whole.floor > 0 ? whole.chi2 / whole.floor : NAN;
+  phase_of_frames(fit, phase);
+  int any = locate_phases(out, &f, phase, total, tolerance);
+  locate_windows(out, &f, phase, total, tolerance);
   out->adequate = !any && out->n_windows == 0 && out->excess <= tolerance;
-  free(r), free(v), free(phase);
+  frames_free(&f), free(phase);
   return AB_OK;
 }

@@ -27,9 +27,14 @@ expect_exit "column map from a missing name" 1 "rec-camera-names.csv:2: column m
 # The map reads the file (it then reaches the solver, whose reason is carried into the message).
 expect_exit "column map, then CVODES's reason through Ceres" 1 "fit on t <= 0.40 s failed" "solver.max_steps = 10" -- \
   "$AUTOBAL" fit "$D" "$B/rec-camera-names.csv" --columns time=t_s,disc=rotor_angle_rad,marble=ball_angle_rad --set solver.max_steps=10
-for f in ok-rec-cr-only ok-rec-semicolon-crlf ok-rec-tab ok-rec-two-balls; do
+for f in ok-rec-cr-only ok-rec-semicolon-crlf ok-rec-tab; do
   expect_exit "$f is read (reaches the solver)" 1 "solver.max_steps = 10" -- "$AUTOBAL" fit "$D" "$B/$f.csv" --set solver.max_steps=10
 done
+# Every ball is fitted: a design with fewer balls than the recording is refused.
+expect_exit "ok-rec-two-balls is read (reaches the solver)" 1 "solver.max_steps = 10" -- \
+  "$AUTOBAL" fit "$D" "$B/ok-rec-two-balls.csv" --set ball.count=2 --set solver.max_steps=10
+expect_exit "two balls against a one-ball design" 1 "ok-rec-two-balls.csv has 2 balls, the design 1: ball 1 has no model" -- \
+  "$AUTOBAL" fit "$D" "$B/ok-rec-two-balls.csv"
 
 # ---- drag tables ----
 expect_exit "drag header junk" 1 "drag-header-junk.csv:1: drag table: expected the header 're,cd', found 're,cdXYZ junk'" -- \
