@@ -38,9 +38,13 @@ static char *residual_plot(const dx_result *r) {
                      i == 0 ? "still systematic (final)" : NULL, "#f4c7c3");
   mark_phases(p, &r->mismatch);
   const double *t = ab_fit_series(before, AB_FS_T);
-  rp_plot_add_points(p, "base model", n, t, ab_fit_series(before, AB_FS_PSI_RESIDUAL), "#999999", 1.6);
-  if (after != before)
-    rp_plot_add_points(p, "with the added effects", n, t, ab_fit_series(after, AB_FS_PSI_RESIDUAL), "#0072b2", 1.6);
+  /* every ball's residual, in the same colour: the floor is theirs together */
+  for (int k = 0; k < ab_fit_n_balls(before); k++)
+    rp_plot_add_points(p, k ? NULL : "base model", n, t, ab_fit_ball_series(before, k, AB_FS_PSI_RESIDUAL),
+                       "#999999", 1.6);
+  for (int k = 0; after != before && k < ab_fit_n_balls(after); k++)
+    rp_plot_add_points(p, k ? NULL : "with the added effects", n, t, ab_fit_ball_series(after, k, AB_FS_PSI_RESIDUAL),
+                       "#0072b2", 1.6);
   double floor = r->mismatch.sigma_psi * sqrt(r->mismatch.floor_per_frame);
   double band[2] = {2 * floor, -2 * floor}, ends[2] = {t[0], t[n - 1]};
   double upper[2] = {band[0], band[0]}, lower[2] = {band[1], band[1]};

@@ -137,15 +137,22 @@ typedef struct resid_stats {
   double t0, t1;   /* time span of the frames */
 } resid_stats;
 
-static resid_stats residual_stats(const ab_fit *fit, double sigma) {
+/* Every ball's residuals, each against 2 of its own sigma. */
+static resid_stats residual_stats(const ab_fit *fit) {
   size_t n = ab_fit_n_series(fit);
-  const double *t = ab_fit_series(fit, AB_FS_T), *r = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
+  const double *t = ab_fit_series(fit, AB_FS_T);
   resid_stats s = {0, 0, INFINITY, -INFINITY};
-  for (size_t i = 0; i < n; i++) {
+  for (size_t i = 0; i < n; i++)
     if (isfinite(t[i])) s.t0 = fmin(s.t0, t[i]), s.t1 = fmax(s.t1, t[i]);
-    if (!isfinite(r[i])) continue;
-    s.n++;
-    if (isfinite(sigma) && fabs(r[i]) > 2 * sigma) s.outside++;
+  for (int k = 0; k < ab_fit_n_balls(fit); k++) {
+    const double *r = ab_fit_ball_series(fit, k, AB_FS_PSI_RESIDUAL);
+    ab_fit_ball b;
+    ab_fit_get_ball(fit, k, &b);
+    for (size_t i = 0; i < n; i++) {
+      if (!isfinite(r[i])) continue;
+      s.n++;
+      if (isfinite(b.sigma_psi_rad) && fabs(r[i]) > 2 * b.sigma_psi_rad) s.outside++;
+    }
   }
   return s;
 }
@@ -217,11 +224,36 @@ static char *speeds_svg(const ab_fit *fit) {
   return svg;
 }
 
-/* psi measured and fitted, above its residual with a 1 s moving mean and
- * the +-2 sigma band. */
+/* Colours of ball k: measured, fitted (ball 0 in the page's own). */
+static const char *ball_colour(int k, int fitted) {
+  static const char *const measured[] = {C_MEAS, "#E69F00", "#8B4513", "#B8860B"};
+  static const char *const model[] = {C_FIT, "#009E73", "#4B0082", "#2F4F4F"};
+  return (fitted ? model : measured)[k % 4];
+}
+
+/* Ball k's psi (to a) and residual in mrad with its moving mean (to r);
+ * res and mean are scratch of n. */
+static void add_ball_psi(const ab_fit *fit, int k, rp_plot *a, rp_plot *r, double *res, double *mean) {
+  size_t n = ab_fit_n_series(fit);
+  const double *t = ab_fit_series(fit, AB_FS_T), *rr = ab_fit_ball_series(fit, k, AB_FS_PSI_RESIDUAL);
+  int several = ab_fit_n_balls(fit) > 1;
+  char meas[64], model[64], resid[64], avg[64];
+  snprintf(meas, sizeof meas, several ? "ball %d, measured" : "measured (camera)", k);
+  snprintf(model, sizeof model, several ? "ball %d, fitted" : "fitted model", k);
+  snprintf(resid, sizeof resid, several ? "ball %d" : "residual", k);
+  snprintf(avg, sizeof avg, several ? "ball %d, moving mean (1 s)" : "moving mean (1 s)", k);
+  for (size_t i = 0; i < n; i++) res[i] = 1e3 * rr[i];
+  moving_mean(n, t, res, 1.0, mean);
+  rp_plot_add_points(a, meas, n, t, ab_fit_ball_series(fit, k, AB_FS_PSI_MEAS), ball_colour(k, 0), 2.8);
+  rp_plot_add_line(a, model, n, t, ab_fit_ball_series(fit, k, AB_FS_PSI_FIT), ball_colour(k, 1), 0);
+  rp_plot_add_points(r, resid, n, t, res, ball_colour(k, 0), 1.8);
+  rp_plot_add_line(r, avg, n, t, mean, k ? ball_colour(k, 1) : C_ROTOR, 0);
+}
+
+/* psi measured and fitted, every ball, above the residuals with a 1 s
+ * moving mean and the +-2 sigma band. */
 static char *psi_svg(const ab_fit *fit, double sigma, const resid_stats *st) {
   size_t n = ab_fit_n_series(fit);
-  const double *t = ab_fit_series(fit, AB_FS_T), *rr = ab_fit_series(fit, AB_FS_PSI_RESIDUAL);
   rp_figure *f = rp_figure_create(NULL);
   rp_plot *a = rp_plot_create("Ball angle relative to the rotor, psi", "time t [s]", "psi [rad]");
   rp_plot *r = rp_plot_create("Residual of psi, measured \u2212 fitted", "time t [s]",
@@ -229,12 +261,7 @@ static char *psi_svg(const ab_fit *fit, double sigma, const resid_stats *st) {
   double *res = malloc((n ? n : 1) * sizeof *res), *mean = malloc((n ? n : 1) * sizeof *mean);
   char *svg = NULL;
   if (f && a && r && res && mean) {
-    for (size_t i = 0; i < n; i++) res[i] = 1e3 * rr[i];
-    moving_mean(n, t, res, 1.0, mean);
-    rp_plot_add_points(a, "measured (camera)", n, t, ab_fit_series(fit, AB_FS_PSI_MEAS), C_MEAS, 2.8);
-    rp_plot_add_line(a, "fitted model", n, t, ab_fit_series(fit, AB_FS_PSI_FIT), C_FIT, 0);
-    rp_plot_add_points(r, "residual", n, t, res, C_MEAS, 1.8);
-    rp_plot_add_line(r, "moving mean (1 s)", n, t, mean, C_ROTOR, 0);
+    for (int k = 0; k < ab_fit_n_balls(fit); k++) add_ball_psi(fit, k, a, r, res, mean);
     if (isfinite(sigma) && st->t1 > st->t0) {
       double bx[2] = {st->t0, st->t1}, hi[2] = {2e3 * sigma, 2e3 * sigma},
              lo[2] = {-2e3 * sigma, -2e3 * sigma};
@@ -402,6 +429,14 @@ static int cards(rp_html *h, const ab_fit *fit, const ab_fit_summary *s) {
   }
   snprintf(v, sizeof v, "%.3g mrad", 1e3 * s->rms_angle_rad);
   rc |= rp_html_keyvalue(h, "RMS psi residual", v);
+  for (int k = 0; ab_fit_n_balls(fit) > 1 && k < ab_fit_n_balls(fit); k++) {
+    ab_fit_ball b;
+    char key[64];
+    ab_fit_get_ball(fit, k, &b);
+    snprintf(key, sizeof key, "RMS psi, ball %d", k);
+    snprintf(v, sizeof v, "%.3g mrad (noise %.3g), %ld frames", 1e3 * b.rms_psi_rad, 1e3 * b.sigma_psi_rad, b.n_frames);
+    rc |= rp_html_keyvalue(h, key, v);
+  }
   if (isfinite(s->rms_speed_rad_s)) snprintf(v, sizeof v, "%.3g rad/s", s->rms_speed_rad_s);
   else snprintf(v, sizeof v, "-");
   rc |= rp_html_keyvalue(h, "RMS speed residual", v);
@@ -427,7 +462,13 @@ static int intro(rp_html *h, const ab_fit *fit, const ab_fit_summary *s, const r
     const char *sep = i == 0 ? "" : i + 1 == np ? " and" : ",";
     k += snprintf(text + k, sizeof text - (size_t)k, "%s %s", sep, ab_fit_param_name(fit, i));
   }
-  if (k < (int)sizeof text)
+  if (k < (int)sizeof text && s->n_balls > 1)
+    k += snprintf(text + k, sizeof text - (size_t)k,
+                  " are adjusted until the psi of each of its %d balls, the ball angle relative to the "
+                  "smoothed rotor angle, matches the frames in which the rotor and that ball were "
+                  "detected (%ld residuals in %ld frames, each weighted by its own ball's noise).",
+                  s->n_balls, s->n_residuals, s->n_frames);
+  else if (k < (int)sizeof text)
     k += snprintf(text + k, sizeof text - (size_t)k,
                   " are adjusted until its psi, the ball angle relative to the smoothed rotor angle, "
                   "matches the %ld frames in which both angles were detected.", s->n_frames);
@@ -466,7 +507,7 @@ int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const fit_drag_law *law,
   snprintf(title, sizeof title, "Fit of %s to %s", base_name(design_path), base_name(recording_path));
   rp_html *h = rp_html_create(title);
   if (!h) return ab_fail(ctx, AB_ERR_NOMEM, "fit report");
-  resid_stats st = residual_stats(fit, s.sigma_psi_rad);
+  resid_stats st = residual_stats(fit);
   int rc = cards(h, fit, &s);
   rc |= intro(h, fit, &s, &st, design_path, recording_path);
   rc |= rp_html_design_warnings(h, ab_fit_design(fit));
@@ -486,11 +527,11 @@ int rp_fit_report_write(ab_ctx *ctx, const ab_fit *fit, const fit_drag_law *law,
            "Top: psi, the unwrapped ball angle relative to the smoothed rotor angle, measured "
            "(points) and fitted (line); psi is what the fit minimises, and its fall shows the "
            "revolutions the ball slips before it synchronises. Bottom: the residual with its "
-           "1 s moving mean and \u00b12\u03c3 of the estimated noise; %ld of %ld frames "
-           "(%.1f %%) lie outside the band. A good fit leaves the points scattered evenly inside "
+           "1 s moving mean and \u00b12\u03c3 of the estimated noise%s; %ld of %ld residuals "
+           "(%.1f %%) lie outside their ball's band. A good fit leaves the points scattered evenly inside "
            "the band and the moving mean flat at zero; a wave or offset in one phase (run-up, "
            "synchronisation, positioning) points at physics the model leaves out.",
-           st.outside, st.n, st.n ? 100.0 * (double)st.outside / (double)st.n : 0.0);
+           s.n_balls > 1 ? " (pooled over the balls; one colour a ball)" : "", st.outside, st.n, st.n ? 100.0 * (double)st.outside / (double)st.n : 0.0);
   rc |= rp_html_heading(h, 2, "Ball angle psi and residuals");
   rc |= add_svg(h, psi_svg(fit, s.sigma_psi_rad, &st), cap);
 
