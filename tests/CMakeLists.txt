@@ -8,7 +8,7 @@ foreach(src ${AUTOBAL_UNIT_TESTS})
   if(name MATCHES "^test_video")
     target_link_libraries(${name} PRIVATE autobal_video)
   endif()
-  if(NOT name MATCHES "^test_diagnose_") # registered per case below
+  if(NOT name MATCHES "^test_diagnose_|^test_fit_balls$") # registered per case below
     add_test(NAME ${name} COMMAND ${name})
     set_tests_properties(${name} PROPERTIES
       ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
@@ -54,5 +54,13 @@ foreach(entry test_diagnose_friction:5:0,1,4 test_diagnose_geometry:6:0,2,4 test
       ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
 endforeach()
+# Fits on every ball, one CTest a case (Release, 2 cores shared: two balls
+# 50 s, three balls 90 s, hidden frames 30 s).
+foreach(i RANGE 2)
+  add_test(NAME test_fit_balls_${i} COMMAND test_fit_balls ${i})
+  set_tests_properties(test_fit_balls_${i} PROPERTIES TIMEOUT 900
+    ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
+set_tests_properties(test_fit_balls_1 PROPERTIES LABELS slow)
 # The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
 set_tests_properties(cli_video_fit PROPERTIES LABELS slow)

@@ -1,0 +1,177 @@
+/* test_fit_balls.c -- fits that use every ball: beta_fl and mu recovered
+ * from synthetic recordings of the two-ball spindle and of a three-ball
+ * variant (ball.count=3), starting 30 % off, each within 2 standard errors
+ * of the truth; with more balls the least-squares standard errors are
+ * smaller than the same recording's ball 0 alone gives (max_balls = 1). A
+ * ball hidden in some frames (another still seen) drops only its own
+ * residuals.
+ *
+ * Run all, or the tests whose indices are given (0 two balls, 1 three
+ * balls, 2 hidden frames), as tests/CMakeLists.txt registers them. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "fit_helpers.h"
+
+#define BETA 1.5e-3 /* the spindle's own values */
+#define MU 1.5e-4
+
+static ab_ctx *ctx;
+
+/* The spindle, with one more setting (or NULL). */
+static ab_design *spindle(const char *set) {
+  ab_design *d = load_design(ctx, "designs/two-ball-spindle.yaml");
+  if (set && ab_design_set_assignment(ctx, d, set) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  return d;
+}
+
+/* beta_fl and mu from 30 % off, on the first max_balls balls (0: all). */
+static ab_fit *fit_balls(ab_design *d, const ab_recording *rec, int max_balls) {
+  set_number(ctx, d, "fluid.beta_fl", 0.7 * BETA);
+  set_number(ctx, d, "friction.mu", 1.3 * MU);
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  o.max_balls = max_balls;
+  ab_fit *f = NULL;
+  if (ab_fit_run(ctx, d, rec, &o, &f) != AB_OK) fail_msg("fit: %s", ab_ctx_errmsg(ctx));
+  return f;
+}
+
+/* Each parameter within 2 standard errors; prints the README's numbers. */
+static void check_truth(const ab_fit *f, const char *what) {
+  const double truth[2] = {BETA, MU};
+  ab_fit_summary s;
+  ab_fit_get_summary(f, &s);
+  printf("%s (%d balls, %ld residuals): ", what, s.n_balls, s.n_residuals);
+  for (int j = 0; j < 2; j++) {
+    double v = ab_fit_value(f, j), se = ab_fit_stderr(f, j);
+    printf("%s = %.6g +- %.2g (%+.2f se) ", ab_fit_param_name(f, j), v, se, (v - truth[j]) / se);
+    assert_true(isfinite(se) && se > 0);
+    assert_true(fabs(v - truth[j]) <= 2 * se);
+  }
+  printf("rms %.4g rad (sigma %.4g), %.1f s\n", s.rms_angle_rad, s.sigma_psi_rad, s.wall_time_s);
+  for (int k = 0; k < ab_fit_n_balls(f); k++) {
+    ab_fit_ball b;
+    assert_int_equal(ab_fit_get_ball(f, k, &b), AB_OK);
+    printf("    ball %d: rms %.4g rad, sigma %.4g rad, %ld frames\n", k, b.rms_psi_rad, b.sigma_psi_rad, b.n_frames);
+    /* each ball's own noise, estimated from its own psi */
+    assert_true(fabs(b.sigma_psi_rad / 0.004 - 1) < 0.3);
+  }
+}
+
+/* All balls against ball 0 alone of the same recording. */
+static void more_balls_than_one(const char *set, int n_balls, unsigned long seed) {
+  ab_design *d = spindle(set);
+  ab_recording *rec = synthetic(ctx, d, BETA, MU, 0.004, 0, seed);
+  assert_int_equal(ab_recording_n_balls(rec), n_balls);
+  ab_fit *all = fit_balls(d, rec, 0), *one = fit_balls(d, rec, 1);
+  assert_int_equal(ab_fit_n_balls(all), n_balls);
+  assert_int_equal(ab_fit_n_balls(one), 1);
+  check_truth(all, "every ball");
+  check_truth(one, "ball 0 alone");
+  /* The camera's noise is each ball's own, so more balls shrink the
+   * least-squares part; the drive's share (the bootstrap) comes from the one
+   * rotor angle that drives every ball and is not expected to shrink. */
+  for (int j = 0; j < 2; j++) {
+    double ls_all = ab_fit_stderr_least_squares(all, j), ls_one = ab_fit_stderr_least_squares(one, j);
+    printf("  %s: standard error %.3g (least squares %.3g) with every ball, %.3g (%.3g) with ball 0 alone; "
+           "ratio %.2f (%.2f)\n", ab_fit_param_name(all, j), ab_fit_stderr(all, j), ls_all, ab_fit_stderr(one, j),
+           ls_one, ab_fit_stderr(all, j) / ab_fit_stderr(one, j), ls_all / ls_one);
+    assert_true(ls_all < ls_one);
+  }
+  ab_fit_destroy(all);
+  ab_fit_destroy(one);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+}
+
+static void test_two_balls(void **state) {
+  (void)state;
+  more_balls_than_one(NULL, 2, 301);
+}
+
+static void test_three_balls(void **state) {
+  (void)state;
+  more_balls_than_one("ball.count=3", 3, 302);
+}
+
+/* The recording with ball `ball` hidden over frames [lo, hi). */
+static ab_recording *hide(const ab_recording *rec, int ball, size_t lo, size_t hi, double *store) {
+  size_t n = ab_recording_n_frames(rec);
+  memcpy(store, ab_recording_ball_angle_of(rec, ball), n * sizeof *store);
+  for (size_t i = lo; i < hi && i < n; i++) store[i] = NAN;
+  ab_frames f = {.n = n, .t = ab_recording_time(rec), .rotor_angle = ab_recording_rotor_angle(rec),
+                 .ball_angle = ab_recording_ball_angle_of(rec, 0), .n_balls = ab_recording_n_balls(rec)};
+  for (int k = 1; k < f.n_balls; k++) f.more_ball_angle[k] = ab_recording_ball_angle_of(rec, k);
+  if (ball == 0) f.ball_angle = store;
+  else f.more_ball_angle[ball] = store;
+  ab_recording *out = NULL;
+  if (ab_recording_from_frames(ctx, &f, "hidden frames", &out) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  return out;
+}
+
+/* Ball 1 hidden for 4 s once synchronised, ball 0 for 2 s in the run-up
+ * (longer through the critical speed, where psi runs at 16 rad/s, and the
+ * reader refuses the gap: it cannot tell the turns the ball slipped):
+ * the fit still recovers both, and counts each ball's frames. */
+static void test_hidden_frames(void **state) {
+  (void)state;
+  ab_design *d = spindle(NULL);
+  ab_recording *rec = synthetic(ctx, d, BETA, MU, 0.004, 0, 303);
+  size_t n = ab_recording_n_frames(rec);
+  double *a = malloc(n * sizeof *a), *b = malloc(n * sizeof *b);
+  ab_recording *r1 = hide(rec, 1, 400, 500, a); /* 16 .. 20 s */
+  ab_recording *r2 = hide(r1, 0, 75, 125, b);   /* 3 .. 5 s */
+  ab_fit *f = fit_balls(d, r2, 0);
+  check_truth(f, "ball 1 hidden 16-20 s, ball 0 3-5 s");
+  ab_fit_summary s;
+  ab_fit_get_summary(f, &s);
+  assert_int_equal(s.n_residuals, 2 * (long)n - 100 - 50);
+  assert_int_equal(s.n_frames, (long)n); /* some ball is seen in every frame */
+  ab_fit_ball b0, b1;
+  ab_fit_get_ball(f, 0, &b0), ab_fit_get_ball(f, 1, &b1);
+  assert_int_equal(b0.n_frames, (long)n - 50);
+  assert_int_equal(b1.n_frames, (long)n - 100);
+  const double *r = ab_fit_ball_series(f, 1, AB_FS_PSI_RESIDUAL), *count = ab_fit_series(f, AB_FS_PSI_COUNT);
+  assert_true(isnan(r[450]) && isfinite(ab_fit_ball_series(f, 0, AB_FS_PSI_RESIDUAL)[450]));
+  assert_true(count[450] == 1 && count[100] == 1 && count[300] == 2);
+  ab_fit_destroy(f);
+  ab_recording_destroy(r2);
+  ab_recording_destroy(r1);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+  free(a), free(b);
+}
+
+static int setup(void **state) {
+  (void)state;
+  ctx = ab_ctx_create();
+  return ctx ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  ab_ctx_destroy(ctx);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  const struct CMUnitTest all[] = {
+      cmocka_unit_test(test_two_balls),
+      cmocka_unit_test(test_three_balls),
+      cmocka_unit_test(test_hidden_frames),
+  };
+  struct CMUnitTest chosen[3];
+  size_t n = 0;
+  for (size_t i = 0; i < 3; i++) {
+    int take = argc <= 1;
+    for (int a = 1; a < argc; a++) take |= (size_t)atoi(argv[a]) == i;
+    if (take) chosen[n++] = all[i];
+  }
+  return _cmocka_run_group_tests("test_fit_balls", chosen, n, setup, teardown);
+}
