@@ -30,7 +30,12 @@ typedef struct dx_case {
   const char *generic;
   double dropout;
   int geometry_off; /* record with ball volume and track radius 0.1 % off the design's */
+  const char *design; /* design file under the source folder (NULL: the reference rig) */
 } dx_case;
+
+static inline ab_design *case_design(ab_ctx *ctx, const dx_case *c) {
+  return c->design ? load_design(ctx, c->design) : load_reference(ctx);
+}
 
 static inline int add_extra(ab_sim *sim, void *user) {
   mdl_extra_force f = {.fn = (void (*)(void *, const mdl_params *, const mdl_extra_state *, double *, double *,
@@ -79,7 +84,7 @@ static inline void case_progress(void *user, const char *what) {
 
 static inline int run_case(const dx_case *c) {
   ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = load_reference(ctx);
+  ab_design *d = case_design(ctx, c);
   apply_all(ctx, d, c->record, 6);
   if (c->geometry_off) offset_geometry(ctx, d);
   char dir[] = "/tmp/autobal-dx-XXXXXX", path[512];
@@ -95,7 +100,7 @@ static inline int run_case(const dx_case *c) {
   unlink(path);
   rmdir(dir);
   ab_design_destroy(d);
-  d = load_reference(ctx);
+  d = case_design(ctx, c);
   apply_all(ctx, d, c->diagnose, 4);
   dx_options o;
   dx_options_default(&o);
