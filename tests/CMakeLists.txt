@@ -55,12 +55,13 @@ foreach(entry test_diagnose_friction:5:0,1,4 test_diagnose_geometry:6:0,2,4 test
   endforeach()
 endforeach()
 # Fits on every ball, one CTest a case (Release, 2 cores shared: two balls
-# 50 s, three balls 90 s, hidden frames 30 s).
+# 50 s, three balls 90 s, hidden frames 30 s): statistical fits like
+# test_fit, so slow (the sanitizer run skips them; tests/cli/fit_balls.sh
+# fits the bundled two-ball recording in every run).
 foreach(i RANGE 2)
   add_test(NAME test_fit_balls_${i} COMMAND test_fit_balls ${i})
-  set_tests_properties(test_fit_balls_${i} PROPERTIES TIMEOUT 900
+  set_tests_properties(test_fit_balls_${i} PROPERTIES TIMEOUT 900 LABELS slow
     ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
-set_tests_properties(test_fit_balls_1 PROPERTIES LABELS slow)
 # The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
 set_tests_properties(cli_video_fit PROPERTIES LABELS slow)

@@ -9,7 +9,7 @@ REC=$TMP/rec.csv
 "$AUTOBAL" fit "$D" "$REC" --set fluid.beta_fl=504e-6 --set friction.mu=1.95e-4 --json \
   --report "$TMP/report" > "$TMP/fit.json" || fail "fit failed"
 for k in params correlation cost_initial cost_final rms_speed_rad_s rms_angle_rad n_frames \
-  iterations converged wall_time_s sigma_psi_rad n_simulations cvodes_time_s stages; do
+  n_residuals balls rms_psi_rad iterations converged wall_time_s sigma_psi_rad n_simulations cvodes_time_s stages; do
   grep -q "\"$k\":" "$TMP/fit.json" || fail "JSON lacks $k"
 done
 for k in name value stderr initial; do
@@ -22,7 +22,7 @@ initial=$(grep -A3 '"name": "fluid.beta_fl"' "$TMP/fit.json" | sed -n 's/.*"init
 awk -v b="$beta" 'BEGIN { exit !(b > 0.95 * 720e-6 && b < 1.05 * 720e-6) }' \
   || fail "fitted beta_fl = '$beta', expected 720e-6 within 5 %"
 awk -v b="$initial" 'BEGIN { exit !(b == 504e-6) }' || fail "initial beta_fl = '$initial', expected 504e-6"
-frames=$(sed -n 's/.*"n_frames": \([0-9]*\).*/\1/p' "$TMP/fit.json")
+frames=$(sed -n 's/.*"n_frames": \([0-9]*\).*/\1/p' "$TMP/fit.json" | head -1) # the first: the whole fit's (then each ball's)
 [[ $frames -eq 626 ]] || fail "n_frames = $frames, expected 626 (25 s at 25 fps, no dropout)"
 
 H=$TMP/report/index.html
