@@ -11,8 +11,7 @@
 #include "core/design.h"
 #include "fit_impl.h"
 
-/* The view of every ball, as a fit sees the recording by default. */
-static int cost_view(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, fit_data *data) {
+int fit_data_view_default(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, fit_data *data) {
   double start[AB_MAX_BALLS];
   int n = fit_start_psi(ctx, d, start);
   if (n < 0) return n;
@@ -33,7 +32,7 @@ int ab_fit_cost_points(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
   fit_eval e;
   memset(&e, 0, sizeof e);
   for (size_t k = 0; k < n_points; k++) costs[k] = NAN;
-  int status = cost_view(ctx, d, m, &data);
+  int status = fit_data_view_default(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, 0, NULL, NULL);
   if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);
@@ -57,7 +56,7 @@ int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *
   fit_eval e;
   memset(&e, 0, sizeof e);
   *cost = NAN;
-  int status = cost_view(ctx, d, m, &data);
+  int status = fit_data_view_default(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, 0, NULL, NULL);
   if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);

@@ -77,6 +77,9 @@ typedef struct fit_eval {
 
 /* The view of replicate (-1: the recording itself) of the first n_balls
  * balls, ball k aligned to start_psi[k]. */
+/* The view of the recording itself with every ball, aligned to d's start
+ * angles, as a fit sees it by default (cost.c). */
+int fit_data_view_default(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, fit_data *data);
 int fit_data_view(ab_ctx *ctx, const ab_measurement *m, int replicate, int n_balls, const double *start_psi,
                   fit_data *out);
 /* How many balls a fit uses: the recording's, or its first max_balls

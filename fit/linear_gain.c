@@ -53,7 +53,7 @@ static int step_chi2(double *jac, const double *r, size_t k, int np, double *now
 static size_t rows_until(const fit_eval *e, double horizon) {
   size_t k = 0;
   while (k < e->n_frames && e->data->t[k] <= horizon + 1e-9) k++;
-  return k * (e->data->use_speed ? 2 : 1);
+  return k * (size_t)fit_per_frame(e->data);
 }
 
 int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, int n_params,
@@ -73,7 +73,7 @@ int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
   fit_data data;
   fit_eval e;
   memset(&e, 0, sizeof e);
-  int status = fit_data_view(ctx, m, -1, d->value[AB_KEY_BALL_START_PSI], &data);
+  int status = fit_data_view_default(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, n_params, names, scale);
   if (status == AB_OK) status = fit_eval_set_horizon(&e, last);

@@ -58,10 +58,17 @@ endforeach()
 # 50 s, three balls 90 s, hidden frames 30 s): statistical fits like
 # test_fit, so slow (the sanitizer run skips them; tests/cli/fit_balls.sh
 # fits the bundled two-ball recording in every run).
+# The three-ball case (1) is in the proof set, to hold the suite's time.
 foreach(i RANGE 2)
+  set(label slow)
+  if(i EQUAL 1)
+    set(label proof)
+  endif()
   add_test(NAME test_fit_balls_${i} COMMAND test_fit_balls ${i})
-  set_tests_properties(test_fit_balls_${i} PROPERTIES TIMEOUT 900 LABELS slow
+  set_tests_properties(test_fit_balls_${i} PROPERTIES TIMEOUT 900 LABELS ${label}
     ENVIRONMENT "AUTOBAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 # The video -> fit chain: 16 s in Release, a fit under the sanitizers is minutes.
 set_tests_properties(cli_video_fit PROPERTIES LABELS slow)
+# A two-ball fit is a minute in Release and far longer under the sanitizers.
+set_tests_properties(cli_fit_balls PROPERTIES LABELS slow)
