@@ -100,7 +100,7 @@ typedef struct dx_candidate {
   double lr_p_value;       /* likelihood-ratio test (nested), or NAN */
   double share_explained;  /* of the current model's chi^2 above the floor */
   double linear_gain;      /* share of chi^2 one Gauss-Newton step predicts it removes (NAN: not ranked so) */
-  double linear_rank;      /* mean log chi^2 that step leaves on the screening's windows */
+  double linear_rank;      /* log of the chi^2 that step leaves */
   int identified;          /* 0: a parameter stayed on an arbitrary bound */
   int screened;            /* only screened (a short fit), not fitted in full: never chosen */
   double scan_cost;        /* best 1/2 chi^2 of its scan over scan_horizon_s (NAN: none) */
@@ -257,9 +257,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
 /* One Gauss-Newton step of the change's new parameters (and the model's
  * own), predicted from one simulation, to rank changes before fitting
  * them: c->linear_gain, the share of chi^2 it removes on the whole
- * recording; c->linear_rank, the mean log of the chi^2 it leaves on the
- * screening's windows (lower is better; comparable across the models
- * changed, since all are judged on the same data); NAN if the run fails. */
+ * recording; c->linear_rank, the log of the chi^2 it leaves there (lower
+ * is better; comparable across the models changed, since all are judged
+ * on the same data); NAN if the run fails. */
 void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c);
 /* Fill c with fit f judged against the model `current` (what dx_fit_change
  * does after its fit; also used to judge an effect already in the model

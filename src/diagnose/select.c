@@ -54,7 +54,8 @@ static ab_fit_options with_nuisance(const dx_options *o) {
 }
 
 #define DX_GENERIC_FULL_FITS 2 /* correction families fitted in full after screening */
-#define DX_GENERIC_SCREENS 4   /* screened after the linear ranking */
+#define DX_GENERIC_SCREENS 5   /* screened after the linear ranking */
+#define DX_GENERIC_PER_PASS 2  /* of them at least from each model changed */
 
 typedef struct dx_state {
   ab_ctx *ctx;
@@ -320,25 +321,34 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   }
 }
 
-/* Rank the n changes by their linear gain (one run each) and screen the
- * DX_GENERIC_SCREENS best (a short fit each); the others keep only their
- * predicted gain. A screening fit costs tens of runs: screening all 18
- * (9 families, on the current and the base model) was most of a diagnosis
- * that needs a correction. */
+/* Index of the best-ranked candidate not yet taken (of one pass, or any
+ * with pass < 0), or -1. */
+static int best_ranked(const dx_round *round, const dx_change *ch, const int *taken, int pass) {
+  int best = -1;
+  for (int i = 0; i < round->n_candidates; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    if (taken[i] || !isfinite(c->linear_rank) || (pass >= 0 && (ch[i].from != NULL) != pass)) continue;
+    if (best < 0 || c->linear_rank < round->candidate[best].linear_rank) best = i;
+  }
+  return best;
+}
+
+/* Rank the changes by their linear gain (one run each) and screen the
+ * DX_GENERIC_SCREENS best (a short fit each), at least DX_GENERIC_PER_PASS
+ * of them from each model changed (the current one and the base without
+ * the named effects); the others keep only their predicted gain. A
+ * screening fit costs tens of runs: screening all 18 was most of a
+ * diagnosis that needs a correction. Families often come close in the
+ * ranking (a viscous race film: slip against the race 95.0 %, against the
+ * fluid 95.4 %): the screening and the full fits decide. */
 static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
-  int n = round->n_candidates, pick[DX_MAX_CANDIDATES], k = 0;
+  int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
   for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
-  int taken[DX_MAX_CANDIDATES] = {0};
-  for (; k < DX_GENERIC_SCREENS && k < n; k++) {
-    int best = -1;
-    for (int i = 0; i < n; i++)
-      if (!taken[i] && isfinite(round->candidate[i].linear_rank) &&
-          (best < 0 || round->candidate[i].linear_rank < round->candidate[best].linear_rank))
-        best = i;
-    if (best < 0) break;
-    taken[best] = 1, pick[k] = best;
-  }
+  for (int pass = 0; pass < 2; pass++)
+    for (int j = 0, i; j < DX_GENERIC_PER_PASS && (i = best_ranked(round, ch, taken, pass)) >= 0; j++)
+      taken[i] = 1, pick[k++] = i;
+  for (int i; k < DX_GENERIC_SCREENS && (i = best_ranked(round, ch, taken, -1)) >= 0;) taken[i] = 1, pick[k++] = i;
   dx_change sel_ch[DX_GENERIC_SCREENS];
   dx_candidate sel[DX_GENERIC_SCREENS];
   ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
@@ -350,7 +360,7 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
     if (!taken[i])
       snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
                "not screened: one Gauss-Newton step removes %.1f %% of chi^2, ranked below the best %d",
-               100 * round->candidate[i].linear_gain, DX_GENERIC_SCREENS);
+               100 * round->candidate[i].linear_gain, k);
 }
 
 /* The generic round: every correction family on the current model. */

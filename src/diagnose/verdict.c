@@ -87,8 +87,12 @@ void dx_write_verdict(dx_result *r) {
     if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
     break;
   default:
-    if (r->n_added) append(v, n, "%s account%s for %.0f %% of the misfit;", names, r->n_added > 1 ? "" : "s", share);
-    else append(v, n, "The generic correction accounts for %.0f %% of the misfit;", share);
+    /* far from the floor "100 %" of the misfit can leave many times the noise: say both */
+    if (r->n_added) append(v, n, "%s account%s for %.*f %% of the misfit", names, r->n_added > 1 ? "" : "s",
+                           share >= 99 ? 2 : 0, fmin(share, 99.99));
+    else append(v, n, "The generic correction accounts for %.*f %% of the misfit", share >= 99 ? 2 : 0,
+                fmin(share, 99.99));
+    append(v, n, " (chi^2 %.3g times the floor, from %.3g);", f->excess, r->mismatch.excess);
     append(v, n, " a mismatch remains in %s (RMS psi %.4g rad against a floor of %.4g rad), so the model is not yet "
            "adequate and the effects found are not a complete explanation.", where, r->final.rms_angle_rad, floor_rms(f));
     generic_sentence(r, v, n);
