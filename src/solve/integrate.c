@@ -163,6 +163,7 @@ static int arm_state(ab_sim *sim, int n) {
   s->A = SUNDenseMatrix(n, n, s->sunctx);
   if (!s->y || !s->atol || !s->yout || !s->cvode || !s->A)
     return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "CVODES memory for %d states", n);
+  sim_vector_ops_small(s->y), sim_vector_ops_small(s->atol), sim_vector_ops_small(s->yout);
   s->LS = SUNLinSol_Dense(s->y, s->A, s->sunctx);
   if (!s->LS) return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "dense linear solver");
   mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));

@@ -90,6 +90,9 @@ int sim_refresh_sens_params(ab_sim *sim, char *err, size_t errlen);
 /* Integrate over the output grid, filling the result arrays; params must be
  * fresh. integrate.c. */
 int sim_integrate(ab_sim *sim);
+/* Give serial vector v (and every clone of it) the operations of
+ * small_vector.c. */
+void sim_vector_ops_small(N_Vector v);
 /* Free the solver memory (NULL-safe fields). */
 void sim_solver_free(sim_solver *s);
 /* Fill metrics from the result arrays. */
