@@ -43,7 +43,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
 
@@ -164,7 +163,8 @@ static int arm_state(ab_sim *sim, int n) {
   if (!s->y || !s->atol || !s->yout || !s->cvode || !s->A)
     return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "CVODES memory for %d states", n);
   sim_vector_ops_small(s->y), sim_vector_ops_small(s->atol), sim_vector_ops_small(s->yout);
-  s->LS = SUNLinSol_Dense(s->y, s->A, s->sunctx);
+  sim_dense_matrix_ops(s->A);
+  s->LS = sim_dense_solver(s->A, s->sunctx);
   if (!s->LS) return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "dense linear solver");
   mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
   CVodeSetErrHandlerFn(s->cvode, error_handler, sim);

@@ -93,6 +93,11 @@ int sim_integrate(ab_sim *sim);
 /* Give serial vector v (and every clone of it) the operations of
  * small_vector.c. */
 void sim_vector_ops_small(N_Vector v);
+/* Give dense matrix a (and its clones) the operations of small_dense.c. */
+void sim_dense_matrix_ops(SUNMatrix a);
+/* small_dense.c's LU solver for the n x n dense matrix a, or NULL (no
+ * memory); SUNLinSolFree frees it. */
+SUNLinearSolver sim_dense_solver(SUNMatrix a, SUNContext sunctx);
 /* Free the solver memory (NULL-safe fields). */
 void sim_solver_free(sim_solver *s);
 /* Fill metrics from the result arrays. */
