@@ -58,9 +58,6 @@
 
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data) {
   ab_sim *sim = user_data;
-  /* CVODES's sensitivity difference quotients change sim->value directly. */
-  if (sim->n_sens > 0 && sim_refresh_sens_params(sim, sim->solver.err, sizeof sim->solver.err) != 0)
-    return -1;
   int status = mdl_rhs(&sim->params, &sim->drive, t, N_VGetArrayPointer(y),
                        N_VGetArrayPointer(ydot), NULL);
   return status; /* 1 (singular mass matrix) is recoverable */
@@ -73,7 +70,7 @@ static void error_handler(int code, const char *module, const char *function, ch
   snprintf(sim->solver_msg, sizeof sim->solver_msg, "%s/%s: %s", module, function, msg);
 }
 
-static int cv_fail(ab_sim *sim, int flag, const char *call, double t) {
+int sim_cv_fail(ab_sim *sim, int flag, const char *call, double t) {
   char *name = CVodeGetReturnFlagName(flag);
   int code = ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: %s failed at t = %.6g s: %s%s%s%s",
                      sim->design_path, call, t, name ? name : "?",
@@ -118,31 +115,6 @@ static void set_atol(const ab_sim *sim, N_Vector atol) {
     a[mdl_bushing_index(p)] = a[mdl_bushing_index(p) + 1] = sim->value[AB_KEY_SOLVER_ATOL_M];
 }
 
-/* d y0 / d p by a forward difference of the initial state (only start
- * angles move it, but any key may be named). */
-static int initial_sensitivities(ab_sim *sim) {
-  sim_solver *s = &sim->solver;
-  int n = mdl_state_size(&sim->params);
-  double y0[MDL_MAX_STATE], y1[MDL_MAX_STATE];
-  mdl_initial_state(&sim->params, y0);
-  for (int j = 0; j < sim->n_sens; j++) {
-    int key = sim->sens_key[j];
-    double saved = sim->value[key], h = 1e-7 * fmax(fabs(saved), 1e-8);
-    sim->value[key] = saved + h;
-    int bad = sim_refresh_params(sim, s->err, sizeof s->err);
-    if (!bad) mdl_initial_state(&sim->params, y1);
-    sim->value[key] = saved;
-    if (bad || sim_refresh_params(sim, s->err, sizeof s->err))
-      return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: sensitivity of %s: %s", sim->design_path,
-                     ab_keys[key].name, s->err);
-    double *v = N_VGetArrayPointer(s->yS[j]);
-    for (int i = 0; i < n; i++) v[i] = (y1[i] - y0[i]) / h;
-    s->plist[j] = key;
-    s->pbar[j] = fabs(saved) > 0 ? fabs(saved) : 1.0;
-  }
-  return AB_OK;
-}
-
 /* CVODES memory for n states: created at the first run or when n changed
  * (then with y holding the initial state), otherwise re-armed. */
 static int arm_state(ab_sim *sim, int n) {
@@ -152,7 +124,7 @@ static int arm_state(ab_sim *sim, int n) {
   if (s->n == n) {
     mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
     int flag = CVodeReInit(s->cvode, sim->t_out[0], s->y);
-    return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVodeReInit", sim->t_out[0]);
+    return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVodeReInit", sim->t_out[0]);
   }
   free_memory(s);
   s->y = N_VNew_Serial(n, s->sunctx);
@@ -172,48 +144,12 @@ static int arm_state(ab_sim *sim, int n) {
   if (flag == CV_SUCCESS) flag = CVodeSetUserData(s->cvode, sim);
   if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A);
   if (flag != CV_SUCCESS) {
-    int code = cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+    int code = sim_cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
     free_memory(s);
     return code;
   }
   s->n = n;
   return AB_OK;
-}
-
-/* Sensitivity memory for sim->n_sens parameters: (re)initialised when the
- * count changed, re-armed otherwise, switched off for none. */
-static int arm_sensitivities(ab_sim *sim) {
-  sim_solver *s = &sim->solver;
-  if (sim->n_sens == 0) {
-    if (s->sens_on) CVodeSensToggleOff(s->cvode);
-    s->sens_on = 0;
-    return AB_OK;
-  }
-  int flag;
-  if (s->n_sens_alloc != sim->n_sens) {
-    if (s->yS) CVodeSensFree(s->cvode), N_VDestroyVectorArray(s->yS, s->n_sens_alloc);
-    if (s->ySout) N_VDestroyVectorArray(s->ySout, s->n_sens_alloc);
-    s->n_sens_alloc = 0;
-    s->yS = N_VCloneVectorArray(sim->n_sens, s->y);
-    s->ySout = N_VCloneVectorArray(sim->n_sens, s->y);
-    if (!s->yS || !s->ySout) return ab_fail(sim->ctx, AB_ERR_NOMEM, "sensitivity vectors");
-    s->n_sens_alloc = sim->n_sens;
-    int status = initial_sensitivities(sim);
-    if (status != AB_OK) return status;
-    flag = CVodeSensInit1(s->cvode, sim->n_sens, CV_STAGGERED, NULL, s->yS);
-  } else {
-    int status = initial_sensitivities(sim);
-    if (status != AB_OK) return status;
-    flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
-  }
-  s->sens_on = flag == CV_SUCCESS;
-  if (flag == CV_SUCCESS) flag = CVodeSetSensParams(s->cvode, sim->value, s->pbar, s->plist);
-  if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(s->cvode);
-  if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(s->cvode, sim->sens_error_control ? SUNTRUE : SUNFALSE);
-  /* one-sided quotients: half the right-hand sides of centred ones, and
-   * still far more accurate than the 1e-4 a fit's Jacobian needs */
-  if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(s->cvode, CV_FORWARD, 0.0);
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES sensitivity setup", sim->t_out[0]);
 }
 
 /* Arm the solver for a run from t_out[0]: memory, tolerances, options. */
@@ -230,8 +166,8 @@ static int setup(ab_sim *sim, double t_nominal) {
   int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
   if (flag == CV_SUCCESS)
     flag = CVodeSetStopTime(s->cvode, kink_inside ? t_nominal : sim->t_out[sim->n_out - 1] + 1.0);
-  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
-  return arm_sensitivities(sim);
+  if (flag != CV_SUCCESS) return sim_cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+  return sim_arm_sensitivities(sim);
 }
 
 /* Store sample i: the state, what the model derives from it, sensitivities. */
@@ -296,7 +232,7 @@ static int step(ab_sim *sim, double t_end, long steps_before, double *t) {
   int flag = CVode(cvode, t_end, sim->solver.y, t, CV_ONE_STEP);
   if (flag == CV_TSTOP_RETURN) /* past the ramp's kink: no more stops */
     flag = CVodeSetStopTime(cvode, t_end + 1.0);
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVode", *t);
+  return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVode", *t);
 }
 
 /* Sample i at t_out[i] <= the solver's time: CVODES's interpolant of the
@@ -306,12 +242,12 @@ static int interpolate(ab_sim *sim, size_t i) {
   double t = sim->t_out[i];
   int flag = CVodeGetDky(s->cvode, t, 0, s->yout);
   if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeGetSensDky(s->cvode, t, 0, s->ySout);
-  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVodeGetDky", t);
+  if (flag != CV_SUCCESS) return sim_cv_fail(sim, flag, "CVodeGetDky", t);
   return store_sample(sim, i, t);
 }
 
 /* Add the statistics since the last (re)initialisation to m. */
-static void add_stats(void *cvode, ab_metrics *m) {
+static void add_stats(void *cvode, int n_sens, ab_metrics *m) {
   long v = 0;
   CVodeGetNumSteps(cvode, &v), m->steps += v;
   CVodeGetNumRhsEvals(cvode, &v), m->rhs_evals += v;
@@ -319,6 +255,10 @@ static void add_stats(void *cvode, ab_metrics *m) {
   CVodeGetNumJacEvals(cvode, &v), m->jac_evals += v;
   CVodeGetNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
   CVodeGetNumErrTestFails(cvode, &v), m->error_test_fails += v;
+  if (n_sens > 0) { /* sensitivity.c: one model evaluation per sensitivity per call */
+    CVodeGetSensNumRhsEvals(cvode, &v), m->rhs_evals += v * n_sens;
+    CVodeGetSensNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
+  }
 }
 
 /* The synchronised phase (see the top): where it starts, the restart. */
@@ -347,12 +287,12 @@ static int maybe_settle(ab_sim *sim, phase *ph, double t, size_t *next) {
   if (status != AB_OK) return status;
   double tret;
   int flag = sim->n_sens > 0 ? CVodeGetSens(s->cvode, &tret, s->yS) : CV_SUCCESS;
-  add_stats(s->cvode, &ph->before);
+  add_stats(s->cvode, sim->n_sens, &ph->before);
   if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, SETTLED_MAX_ORDER);
   if (flag == CV_SUCCESS) flag = CVodeReInit(s->cvode, t, s->y);
-  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
+  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeSensReInit(s->cvode, SIM_SENS_METHOD, s->yS);
   ph->settled = 1;
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES restart at synchronisation", t);
+  return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVODES restart at synchronisation", t);
 }
 
 int sim_integrate(ab_sim *sim) {
@@ -378,7 +318,7 @@ int sim_integrate(ab_sim *sim) {
   }
   if (status != AB_OK) return status;
   sim->metrics = ph.before;
-  add_stats(sim->solver.cvode, &sim->metrics);
+  add_stats(sim->solver.cvode, sim->n_sens, &sim->metrics);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   sim_compute_metrics(sim, t_nominal);
   sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

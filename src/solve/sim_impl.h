@@ -22,6 +22,7 @@
 #include "results.h"
 
 #define SIM_MAX_SENS 16
+#define SIM_SENS_METHOD CV_STAGGERED /* see integrate.c's top */
 
 /* Solver memory kept between runs (integrate.c owns its contents). */
 typedef struct sim_solver {
@@ -34,8 +35,8 @@ typedef struct sim_solver {
   N_Vector *yS, *ySout;       /* n_sens_alloc vectors each, or NULL */
   int n_sens_alloc;           /* sensitivities CVodeSensInit1 was called with */
   int sens_on;                /* sensitivities active in the CVODES memory */
-  double pbar[SIM_MAX_SENS];
-  int plist[SIM_MAX_SENS];
+  double pbar[SIM_MAX_SENS];   /* scale of each sensitivity's parameter */
+  mdl_params sens_params;     /* sensitivity.c's perturbed copy of params */
   char err[256];              /* the model's reason when an RHS call fails */
 } sim_solver;
 
@@ -84,9 +85,6 @@ int sim_set_extra_force(ab_sim *sim, const mdl_extra_force *extra);
 /* Rebuild params (and a ramp drive) if any design number changed since the
  * last build; returns 0 or -1 (message in err). sim_values.c. */
 int sim_refresh_params(ab_sim *sim, char *err, size_t errlen);
-/* The same, looking only at the sensitivity keys: what CVODES's difference
- * quotients perturb inside the RHS. */
-int sim_refresh_sens_params(ab_sim *sim, char *err, size_t errlen);
 /* Integrate over the output grid, filling the result arrays; params must be
  * fresh. integrate.c. */
 int sim_integrate(ab_sim *sim);
@@ -95,9 +93,16 @@ int sim_integrate(ab_sim *sim);
 void sim_vector_ops_small(N_Vector v);
 /* Give dense matrix a (and its clones) the operations of small_dense.c. */
 void sim_dense_matrix_ops(SUNMatrix a);
-/* small_dense.c's LU solver for the n x n dense matrix a, or NULL (no
- * memory); SUNLinSolFree frees it. */
+/* small_dense.c's LU solver for the n x n dense matrix a, n <= MDL_MAX_STATE,
+ * or NULL (no memory, or n too large); SUNLinSolFree frees it. */
 SUNLinearSolver sim_dense_solver(SUNMatrix a, SUNContext sunctx);
+/* The sensitivities' CVODES memory for sim->n_sens parameters and their
+ * initial values: (re)initialised when the count changed, re-armed
+ * otherwise, switched off for none (sensitivity.c). */
+int sim_arm_sensitivities(ab_sim *sim);
+/* An AB_ERR_SOLVER failure naming CVODES's flag, the call and the time,
+ * with CVODES's and the model's messages; returns the code. */
+int sim_cv_fail(ab_sim *sim, int flag, const char *call, double t);
 /* Free the solver memory (NULL-safe fields). */
 void sim_solver_free(sim_solver *s);
 /* Fill metrics from the result arrays. */

@@ -27,15 +27,6 @@ int sim_refresh_params(ab_sim *sim, char *err, size_t errlen) {
   return 0;
 }
 
-int sim_refresh_sens_params(ab_sim *sim, char *err, size_t errlen) {
-  for (int j = 0; j < sim->n_sens; j++) {
-    int key = sim->sens_key[j];
-    if (memcmp(&sim->value[key], &sim->built[key], sizeof(double)) != 0)
-      return sim_refresh_params(sim, err, errlen);
-  }
-  return 0;
-}
-
 /* The key id named by key, or key_id when key is NULL, into *id: a
  * numeric design key, or a failure. */
 static int resolve_key(ab_sim *sim, const char *key, int key_id, const char *call, int *id) {

@@ -95,24 +95,35 @@ static int lu_setup(SUNLinearSolver ls, SUNMatrix m) {
   return (int)(c->last_flag = 0);
 }
 
+/* x = A^-1 b with the factors, in a local copy (n <= MDL_MAX_STATE): the
+ * compiler then need not assume that x and the factors overlap. */
 static int lu_solve(SUNLinearSolver ls, SUNMatrix m, N_Vector x, N_Vector b, realtype tol) {
   (void)tol;
-  lu_content *c = ls->content;
-  sunindextype n = c->n;
-  const double *a = SM_DATA_D(m);
+  const lu_content *c = ls->content;
+  const int n = (int)c->n;
+  const double *a = SM_DATA_D(m), *bd = N_VGetArrayPointer(b);
+  double v[MDL_MAX_STATE];
+  for (int i = 0; i < n; i++) v[i] = bd[i];
+  for (int k = 0; k < n; k++) {
+    int p = (int)c->piv[k];
+    double t = v[k];
+    v[k] = v[p], v[p] = t;
+  }
+  for (int k = 0; k < n; k++) {
+    const double *col = a + k * n;
+    double vk = v[k];
+    for (int i = k + 1; i < n; i++) v[i] -= col[i] * vk;
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    const double *col = a + k * n;
+    double vk = v[k] / col[k];
+    v[k] = vk;
+    for (int i = 0; i < k; i++) v[i] -= col[i] * vk;
+  }
   double *xd = N_VGetArrayPointer(x);
-  memmove(xd, N_VGetArrayPointer(b), sizeof(double) * (size_t)n);
-  for (sunindextype k = 0; k < n; k++) {
-    double t = xd[k];
-    xd[k] = xd[c->piv[k]], xd[c->piv[k]] = t;
-  }
-  for (sunindextype k = 0; k < n; k++)
-    for (sunindextype i = k + 1; i < n; i++) xd[i] -= a[k * n + i] * xd[k];
-  for (sunindextype k = n - 1; k >= 0; k--) {
-    xd[k] /= a[k * n + k];
-    for (sunindextype i = 0; i < k; i++) xd[i] -= a[k * n + i] * xd[k];
-  }
-  return (int)(c->last_flag = 0);
+  for (int i = 0; i < n; i++) xd[i] = v[i];
+  ((lu_content *)ls->content)->last_flag = 0;
+  return 0;
 }
 
 static int lu_free(SUNLinearSolver ls) {
@@ -124,6 +135,7 @@ static int lu_free(SUNLinearSolver ls) {
 }
 
 SUNLinearSolver sim_dense_solver(SUNMatrix a, SUNContext sunctx) {
+  if (SM_COLUMNS_D(a) > MDL_MAX_STATE) return NULL;
   SUNLinearSolver ls = SUNLinSolNewEmpty(sunctx);
   if (!ls) return NULL;
   ls->ops->gettype = lu_type, ls->ops->getid = lu_id, ls->ops->initialize = lu_initialize;
