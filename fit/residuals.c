@@ -29,6 +29,8 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
   int status = ab_sim_create(e->ctx, d, &e->sim);
   /* a Jacobian needs a few per cent, not the state's accuracy: half the cost */
   if (status == AB_OK) status = ab_sim_set_sensitivity_error_control(e->sim, 0);
+  /* angles and speeds only: no model evaluation per frame */
+  if (status == AB_OK) status = ab_sim_set_force_columns(e->sim, 0);
   if (status == AB_OK)
     status = ab_sim_use_drive(e->sim, data->drive);
   return status;

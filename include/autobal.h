@@ -212,6 +212,11 @@ int ab_sim_set_sensitivity_error_control(ab_sim *sim, int on);
  * cost that move the drive bootstrap's standard errors by up to 30 %.
  * The design search turns it on. */
 int ab_sim_set_settled_restart(ab_sim *sim, int on);
+/* On (the default), every sample evaluates the model's forces for the Re,
+ * C_D and normal-force columns (AB_COL_RE, AB_COL_CD, AB_COL_NORMAL and each
+ * ball's own); off, those columns are NaN and a sample costs CVODES's
+ * interpolation alone: fits, which read angles and speeds, turn them off. */
+int ab_sim_set_force_columns(ab_sim *sim, int on);
 /* d psi(t_i) / d p_j at sample i, as n_samples x nparams, row-major. */
 const double *ab_sim_sens_psi(const ab_sim *sim);
 const double *ab_sim_sens_ball_speed(const ab_sim *sim);

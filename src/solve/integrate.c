@@ -170,15 +170,37 @@ static int setup(ab_sim *sim, double t_nominal) {
   return sim_arm_sensitivities(sim);
 }
 
+int ab_sim_set_force_columns(ab_sim *sim, int on) {
+  if (!sim) return AB_ERR_ARG;
+  sim->no_force_columns = !on;
+  return AB_OK;
+}
+
+/* What the model derives at a sample: the whole right-hand side, or with
+ * ab_sim_set_force_columns off only the drive (the force columns NaN). A
+ * fit of a 60 000-frame recording samples 13 times per CVODES step, and
+ * the model's evaluation was then half of a run-up's instructions. */
+static int sample_aux(ab_sim *sim, double t, const double *y, mdl_aux *aux) {
+  const mdl_params *p = &sim->params;
+  if (sim->no_force_columns) {
+    mdl_drive_eval(&sim->drive, t, &aux->phi, &aux->omega, &aux->alpha);
+    for (int k = 0; k < p->n_balls; k++) aux->re[k] = aux->cd[k] = aux->normal[k] = NAN;
+    return AB_OK;
+  }
+  double ydot[MDL_MAX_STATE];
+  if (mdl_rhs(p, &sim->drive, t, y, ydot, aux) != 0)
+    return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: singular mass matrix at t = %g s", sim->design_path, t);
+  return AB_OK;
+}
+
 /* Store sample i: the state, what the model derives from it, sensitivities. */
 static int store_sample(ab_sim *sim, size_t i, double t) {
   const sim_solver *sv = &sim->solver;
   const mdl_params *p = &sim->params;
   const double *y = N_VGetArrayPointer(sv->yout);
-  double ydot[MDL_MAX_STATE];
   mdl_aux aux;
-  if (mdl_rhs(p, &sim->drive, t, y, ydot, &aux) != 0)
-    return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: singular mass matrix at t = %g s", sim->design_path, t);
+  int status = sample_aux(sim, t, y, &aux);
+  if (status != AB_OK) return status;
   double complex_x = y[0] * cos(aux.phi) - y[1] * sin(aux.phi);
   double complex_y = y[0] * sin(aux.phi) + y[1] * cos(aux.phi);
   double *const *c = sim->col;

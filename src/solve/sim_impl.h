@@ -67,6 +67,7 @@ struct ab_sim {
   int n_sens;
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
   int settled_restart;        /* restart at low order once synchronised (default off) */
+  int no_force_columns;       /* ab_sim_set_force_columns(sim, 0) (default: columns on) */
   int sens_key[SIM_MAX_SENS];
   double *sens_psi, *sens_speed; /* n_out x n_sens */
   ab_metrics metrics;
