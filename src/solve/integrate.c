@@ -53,6 +53,7 @@
 #define SETTLED_HOLD_S 1.0
 #define SETTLED_MAX_ORDER 2
 #define MAX_ORDER 5
+#define ROTOR_TOL_SHARE 0.1 /* of the design's tolerances, on the rotor's states: error_weights */
 
 
 
@@ -115,6 +116,34 @@ static void set_atol(const ab_sim *sim, N_Vector atol) {
     a[mdl_bushing_index(p)] = a[mdl_bushing_index(p) + 1] = sim->value[AB_KEY_SOLVER_ATOL_M];
 }
 
+/* CVODES's error weights: 1 / (rtol |y_i| + atol_i), the rotor's states
+ * (its centre's position and velocity, the bushings' internal states) held
+ * to ROTOR_TOL_SHARE of that. Why: the balls ride on the rotor, and the
+ * rotor's error is what moves psi. With the design's tolerances alone psi
+ * was 1.0-3.4e-4 rad from a run at rtol 1e-9 on the reference rig, as the
+ * step sequence fell (rtol 0.97e-6 .. 1.03e-6; the 1e-4 rad of
+ * test_accuracy held at exactly 1e-6 by chance, 7.2e-5). A tenth on the
+ * rotor: 1.8-5.6e-5 rad for 24 % more steps. Tried and not kept: a tenth
+ * of rtol alone on the rotor (0.8-1.5e-4), of atol_m alone (0.6-2.0e-4),
+ * on the rotor's position alone (0.8-1.4e-4), half of rtol on every state
+ * (0.8-1.6e-4), psi measured against half a turn instead of the unwrapped
+ * angle (1.1-2.4e-4), a tighter Newton convergence coefficient (0.01:
+ * 0.4-2.6e-4). */
+static int error_weights(N_Vector y, N_Vector ewt, void *user_data) {
+  const ab_sim *sim = user_data;
+  const mdl_params *p = &sim->params;
+  const double *yd = N_VGetArrayPointer(y), *a = N_VGetArrayPointer(sim->solver.atol);
+  double *w = N_VGetArrayPointer(ewt), rtol = sim->value[AB_KEY_SOLVER_RTOL];
+  int n = mdl_state_size(p);
+  for (int i = 0; i < n; i++) {
+    int rotor = i < 4 || (p->bushing_on && i >= mdl_bushing_index(p));
+    double tol = (rtol * fabs(yd[i]) + a[i]) * (rotor ? ROTOR_TOL_SHARE : 1.0);
+    if (!(tol > 0)) return -1;
+    w[i] = 1.0 / tol;
+  }
+  return 0;
+}
+
 /* CVODES memory for n states: created at the first run or when n changed
  * (then with y holding the initial state), otherwise re-armed. */
 static int arm_state(ab_sim *sim, int n) {
@@ -160,7 +189,7 @@ static int setup(ab_sim *sim, double t_nominal) {
   int status = arm_state(sim, mdl_state_size(&sim->params));
   if (status != AB_OK) return status;
   set_atol(sim, s->atol);
-  int flag = CVodeSVtolerances(s->cvode, sim->value[AB_KEY_SOLVER_RTOL], s->atol);
+  int flag = CVodeWFtolerances(s->cvode, error_weights);
   if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, MAX_ORDER); /* a restart lowered it */
   /* a tstop keeps BDF from stepping across the ramp's kink */
   int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
