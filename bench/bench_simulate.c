@@ -67,17 +67,18 @@ int main(int argc, char **argv) {
   ab_design *d = NULL;
   ab_sim *sim = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) return fail(ctx);
-  int reference = 1, n_sens = 0, settle = 0;
+  int reference = 1, n_sens = 0, settle = 0, sens_error_control = 0;
   char *sens[16];
   for (int i = 3; i < argc; i++)
     if (strcmp(argv[i], "--no-reference") == 0) reference = 0;
     else if (strcmp(argv[i], "--settle") == 0) settle = 1;
+    else if (strcmp(argv[i], "--sens-error-control") == 0) sens_error_control = 1;
     else if (strcmp(argv[i], "--sens") == 0 && i + 1 < argc)
       for (char *k = strtok(argv[++i], ","); k && n_sens < 16; k = strtok(NULL, ",")) sens[n_sens++] = k;
     else if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
   if (ab_sim_create(ctx, d, &sim) != AB_OK ||
       ab_sim_set_sensitivity(sim, n_sens, (const char *const *)sens) != AB_OK ||
-      ab_sim_set_sensitivity_error_control(sim, 0) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK)
+      ab_sim_set_sensitivity_error_control(sim, sens_error_control) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK)
     return fail(ctx);
   double t0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
   for (int i = 0; i < repeats; i++)

@@ -66,16 +66,22 @@ static int perturbed_params(ab_sim *sim, int key, double value, mdl_drive *drive
 }
 
 /* CVSensRhsFn: ySdot_j for every sensitivity (see the top); ydot is
- * f(t, y). tmp1 holds the shifted state, tmp2 CVODES's error weights. */
+ * f(t, y). tmp1 holds the shifted state, tmp2 the weights of h: the
+ * design's 1 / (rtol |y| + atol), not CVODES's error weights, which hold
+ * the rotor to a tenth (integrate.c): h s_j then moved the rotor by 1e-12
+ * of its whirl, below the rounding of its forces, and dpsi/dbeta_fl came
+ * out 7 % off (test_sensitivity). */
 static int sens_rhs(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS, N_Vector *ySdot,
                     void *user_data, N_Vector tmp1, N_Vector tmp2) {
   ab_sim *sim = user_data;
   sim_solver *s = &sim->solver;
   double inv_delta = 1.0 / sqrt(fmax(sim->value[AB_KEY_SOLVER_RTOL], DBL_EPSILON));
-  if (CVodeGetErrWeights(s->cvode, tmp2) != CV_SUCCESS) return -1;
   const double *yd = N_VGetArrayPointer(y), *f0 = N_VGetArrayPointer(ydot);
-  double *shifted = N_VGetArrayPointer(tmp1);
+  const double *atol = N_VGetArrayPointer(s->atol);
+  double *shifted = N_VGetArrayPointer(tmp1), *w = N_VGetArrayPointer(tmp2);
+  double rtol = sim->value[AB_KEY_SOLVER_RTOL];
   int n = (int)N_VGetLength(y);
+  for (int i = 0; i < n; i++) w[i] = 1.0 / (rtol * fabs(yd[i]) + atol[i]);
   for (int j = 0; j < ns; j++) {
     double pbar = s->pbar[j];
     double h = pbar / fmax(N_VWrmsNorm(yS[j], tmp2) * pbar, inv_delta);
@@ -92,21 +98,26 @@ static int sens_rhs(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS,
   return 0;
 }
 
-/* Under error control, CVODES's estimate from the state's tolerances
- * (CVodeSensEEtolerances). Without it the tolerances only end the
- * sensitivities' Newton iteration, and SENS_NEWTON_SLACK times the
- * state's (scaled by pbar as the estimate is) ends it after one
- * iteration in most steps: 1.05-1.1 per step instead of 1.3, 8 % fewer
- * right-hand sides, and the sensitivities no less accurate (their
- * difference from central differences of whole runs, test_sensitivity,
- * went from 1.5-3.3e-3 to 1.1-4.0e-5, the same as with error control:
- * a long Newton iteration on a lagged Jacobian is not more exact). The
- * tolerance vectors pass through ySout, which the run overwrites. */
+/* The sensitivities' tolerances: those CVODES estimates from the state's
+ * (CVodeSensEEtolerances: rtol, atol / pbar_j), written out because the
+ * state's error weights are integrate.c's own (the rotor at a tenth) and
+ * the estimate would take that tenth too: the sensitivities' error test
+ * then asked for more than their difference quotients hold (test_sensitivity
+ * under error control: more than 10^6 steps, against 1.2e5 for its whole
+ * 12 s with these, 1.3e5 before the tenth). Without error control the tolerances
+ * only end the sensitivities' Newton iteration, and SENS_NEWTON_SLACK times
+ * them ends it after one iteration in most steps: 1.05-1.1 per step
+ * instead of 1.3, 8 % fewer right-hand sides, and the sensitivities no
+ * less accurate (their difference from central differences of whole runs,
+ * test_sensitivity, went from 1.5-3.3e-3 to 1.1-4.0e-5, the same as with
+ * error control: a long Newton iteration on a lagged Jacobian is not more
+ * exact). The tolerance vectors pass through ySout, which the run
+ * overwrites. */
 static int set_tolerances(ab_sim *sim) {
   sim_solver *s = &sim->solver;
-  if (sim->sens_error_control) return CVodeSensEEtolerances(s->cvode);
-  for (int j = 0; j < sim->n_sens; j++) N_VScale(SENS_NEWTON_SLACK / s->pbar[j], s->atol, s->ySout[j]);
-  return CVodeSensSVtolerances(s->cvode, SENS_NEWTON_SLACK * sim->value[AB_KEY_SOLVER_RTOL], s->ySout);
+  double slack = sim->sens_error_control ? 1.0 : SENS_NEWTON_SLACK;
+  for (int j = 0; j < sim->n_sens; j++) N_VScale(slack / s->pbar[j], s->atol, s->ySout[j]);
+  return CVodeSensSVtolerances(s->cvode, slack * sim->value[AB_KEY_SOLVER_RTOL], s->ySout);
 }
 
 int sim_arm_sensitivities(ab_sim *sim) {
