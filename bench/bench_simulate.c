@@ -1,6 +1,6 @@
 /* bench_simulate.c -- time a run-up of a design (the reference rig by default).
  * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...] [--no-reference] [--sens K1,K2,...]
- *                       [--settle]
+ *                       [--sens-error-control] [--settle]
  * Prints ms per run-up (in-process, one core, the solver re-armed between
  * runs as a fit or search re-arms it), the CVODES statistics of one run,
  * and how far psi and Delta t are from a run of the same design at
@@ -8,7 +8,8 @@
  * --no-reference skips that run, for whole-process timings). Wall and CPU
  * time are both printed: on a shared machine the CPU time is the steadier.
  * --sens adds forward sensitivities of those keys, error control off, as
- * the fits run them. --settle turns on ab_sim_set_settled_restart, as the
+ * the fits run them (--sens-error-control: on); RHS evaluations and Newton
+ * iterations then include the sensitivities'. --settle turns on ab_sim_set_settled_restart, as the
  * design search runs. */
 #include <string.h>
 #include <math.h>
@@ -90,9 +91,10 @@ int main(int argc, char **argv) {
   if (reference && reference_gap(ctx, d, sim, &dpsi, &ddt) != AB_OK) return fail(ctx);
   printf("run-up of %s: %.3f ms per run, %.3f ms CPU (%d runs, one core)\n", path, 1e3 * total / repeats,
          1e3 * cpu / repeats, repeats);
-  printf("CVODES: %ld steps, %ld RHS evaluations (incl. %ld Jacobians by difference quotients), "
+  printf("CVODES: %ld steps, %ld RHS evaluations (incl. %ld Jacobians by difference quotients%s), "
          "%ld Newton iterations, %ld error-test failures\n",
-         m.steps, m.rhs_evals, m.jac_evals, m.newton_iters, m.error_test_fails);
+         m.steps, m.rhs_evals, m.jac_evals, n_sens > 0 ? " and the sensitivities' quotients" : "",
+         m.newton_iters, m.error_test_fails);
   printf("sync_delay %.4f s, peak amplitude %.4g m\n", m.sync_delay_s, m.peak_amplitude_m);
   if (reference)
     printf("against rtol 1e-9: max |psi - psi_ref| %.2e rad (limit 1e-4), |dt - dt_ref| %.2e s (limit 5e-3)\n",

@@ -1,6 +1,7 @@
-/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver, output on the requested grid read
- * from CVODES's interpolant (one-step mode), and optional forward
- * sensitivities by CVODES's difference quotients.
+/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver
+ * (small_dense.c), output on the requested grid read from CVODES's
+ * interpolant (one-step mode), and optional forward sensitivities
+ * (sensitivity.c: their right-hand side, tolerances and memory).
  *
  * The solver memory lives in sim->solver from the first run to
  * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
@@ -29,6 +30,21 @@
  * methods (ARK548L2SA, ARK436L2SA, ESDIRK547L2SA) take 4x fewer steps but
  * 5-6x the right-hand sides (7 implicit stages, ~2 Newton iterations each),
  * 1.5-4x the time of BDF.
+ *
+ * Tried and not kept in the next round (callgrind instructions of one
+ * run-up of the reference rig, 60.8e6 with the defaults below; the step
+ * count itself moves by +-3 % under any small change of the run, so
+ * only more than that counts): CVodeSetLSetupFrequency 5 / 10 / 40
+ * (default 20): +8 / +2 / -2 %; CVodeSetJacEvalFrequency 20 / 200
+ * (default 51): +5 / -0.5 %; CVodeSetNonlinConvCoef 0.3 / 0.03 (default
+ * 0.1): -1 / +2 %, psi no closer to rtol 1e-9 either way;
+ * CVodeSetDeltaGammaMaxLSetup 0.1 / 0.6 (default 0.3): +2 / +1 %.
+ * CV_SIMULTANEOUS instead of CV_STAGGERED for the sensitivities (2
+ * sensitivities, error control off as in fits): 3 % fewer right-hand
+ * sides than staggered with sensitivity.c's Newton slack, but without the sensitivities in the error test their Newton
+ * iteration is not checked and dpsi/dbeta_fl came out 42 % off
+ * (test_sensitivity). Staggered, every step also evaluates f(t_n, y_n)
+ * once for the sensitivities' quotients; that is CVODES's, not ours.
  *
  * The run is split at the time the rotor reaches nominal speed (a kink in
  * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
