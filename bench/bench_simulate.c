@@ -1,6 +1,6 @@
 /* bench_simulate.c -- time a run-up of a design (the reference rig by default).
  * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...] [--no-reference] [--sens K1,K2,...]
- *                       [--sens-error-control] [--settle]
+ *                       [--sens-error-control] [--settle] [--no-force-columns]
  * Prints ms per run-up (in-process, one core, the solver re-armed between
  * runs as a fit or search re-arms it), the CVODES statistics of one run,
  * and how far psi and Delta t are from a run of the same design at
@@ -9,7 +9,8 @@
  * time are both printed: on a shared machine the CPU time is the steadier.
  * --sens adds forward sensitivities of those keys, error control off, as
  * the fits run them (--sens-error-control: on); RHS evaluations and Newton
- * iterations then include the sensitivities'. --settle turns on ab_sim_set_settled_restart, as the
+ * iterations then include the sensitivities'. --no-force-columns samples
+ * without the model's forces, as fits do (ab_sim_set_force_columns). --settle turns on ab_sim_set_settled_restart, as the
  * design search runs. */
 #include <string.h>
 #include <math.h>
@@ -68,18 +69,20 @@ int main(int argc, char **argv) {
   ab_design *d = NULL;
   ab_sim *sim = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) return fail(ctx);
-  int reference = 1, n_sens = 0, settle = 0, sens_error_control = 0;
+  int reference = 1, n_sens = 0, settle = 0, sens_error_control = 0, force_columns = 1;
   char *sens[16];
   for (int i = 3; i < argc; i++)
     if (strcmp(argv[i], "--no-reference") == 0) reference = 0;
     else if (strcmp(argv[i], "--settle") == 0) settle = 1;
     else if (strcmp(argv[i], "--sens-error-control") == 0) sens_error_control = 1;
+    else if (strcmp(argv[i], "--no-force-columns") == 0) force_columns = 0;
     else if (strcmp(argv[i], "--sens") == 0 && i + 1 < argc)
       for (char *k = strtok(argv[++i], ","); k && n_sens < 16; k = strtok(NULL, ",")) sens[n_sens++] = k;
     else if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
   if (ab_sim_create(ctx, d, &sim) != AB_OK ||
       ab_sim_set_sensitivity(sim, n_sens, (const char *const *)sens) != AB_OK ||
-      ab_sim_set_sensitivity_error_control(sim, sens_error_control) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK)
+      ab_sim_set_sensitivity_error_control(sim, sens_error_control) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK ||
+      ab_sim_set_force_columns(sim, force_columns) != AB_OK)
     return fail(ctx);
   double t0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
   for (int i = 0; i < repeats; i++)

@@ -39,6 +39,11 @@
  * (default 51): +5 / -0.5 %; CVodeSetNonlinConvCoef 0.3 / 0.03 (default
  * 0.1): -1 / +2 %, psi no closer to rtol 1e-9 either way;
  * CVodeSetDeltaGammaMaxLSetup 0.1 / 0.6 (default 0.3): +2 / +1 %.
+ * CVodeSetStabLimDet: the same steps, +29 % instructions. Maximum order 4
+ * with the rotor at the design's tolerances (instead of a tenth, see
+ * error_weights): 5025 steps instead of 5487, but psi 0.4-1.1e-4 rad from
+ * rtol 1e-9 (rtol 0.97-1.03e-6), over the bound once; with the rotor at
+ * 0.3: 5760 steps, 1.9-2.6e-5 rad. Maximum order 3: 9825 steps.
  * CV_SIMULTANEOUS instead of CV_STAGGERED for the sensitivities (2
  * sensitivities, error control off as in fits): 3 % fewer right-hand
  * sides than staggered with sensitivity.c's Newton slack, but without the sensitivities in the error test their Newton
