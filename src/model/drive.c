@@ -17,14 +17,37 @@ static void ramp(const mdl_drive *d, double t, double *phi, double *omega, doubl
   }
 }
 
+/* The interval i < n with breaks[i] <= t < breaks[i + 1] (the first or
+ * the last one outside the breaks): guessed from t's place between the
+ * first and the last break, exact for uniform breaks, then a galloping
+ * search from the guess, so a recording's drive refined in a few places
+ * costs a few comparisons. A bisection over all breaks was 6 % of a fit
+ * of a 60 000-frame recording (its drive has thousands of intervals). */
+static int find_interval(const mdl_drive *d, double t) {
+  const double *b = d->breaks;
+  const int n = d->n;
+  double span = b[n] - b[0];
+  int lo = span > 0 && t > b[0] ? (int)fmin((t - b[0]) / span * n, n - 1) : 0, hi;
+  if (lo == 0 || b[lo] <= t) { /* search up: lo holds, hi = lo + 1, 2, 4 ... */
+    int step = 1;
+    for (hi = lo + 1; hi < n && b[hi] <= t; step *= 2) lo = hi, hi = lo + 2 * step;
+    if (hi > n) hi = n;
+  } else { /* search down */
+    int step = 1;
+    for (hi = lo, lo = hi - 1; lo > 0 && b[lo] > t; step *= 2) hi = lo, lo = hi - 2 * step;
+    if (lo < 0) lo = 0;
+  }
+  while (hi - lo > 1) {
+    int mid = lo + (hi - lo) / 2;
+    if (b[mid] <= t) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
 static void piecewise(const mdl_drive *d, double t, double *phi, double *omega, double *alpha) {
   /* Outside the breaks the end pieces are extended: the solver may step a
    * little past the last frame before interpolating back. */
-  int lo = 0, hi = d->n; /* breaks[lo] <= t < breaks[hi], by bisection */
-  while (hi - lo > 1) {
-    int mid = (lo + hi) / 2;
-    if (d->breaks[mid] <= t) lo = mid; else hi = mid;
-  }
+  int lo = find_interval(d, t);
   const double *c = d->coef + 4 * lo;
   double s = t - 0.5 * (d->breaks[lo] + d->breaks[lo + 1]);
   *phi = c[0] + s * (c[1] + s * (c[2] + s * c[3]));

@@ -13,7 +13,6 @@
  */
 #include <gsl/gsl_bspline.h>
 #include <gsl/gsl_multifit.h>
-#include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 #include <stdlib.h>
 #include <string.h>
@@ -186,8 +185,9 @@ static int refine(const samples *s, const double *residual, double min_width, do
   int out = nb;
   if (!abs_res || !sum || !count || !split) goto done;
   for (size_t i = 0; i < s->n; i++) abs_res[i] = fabs(residual[i]);
-  gsl_sort(abs_res, 1, s->n);
-  double sigma = 1.4826 * gsl_stats_median_from_sorted_data(abs_res, 1, s->n);
+  /* the median by selection (GSL's quickselect, reorders abs_res), not a
+   * sort: the sort was 7 % of a 60 000-frame fit */
+  double sigma = 1.4826 * gsl_stats_median(abs_res, 1, s->n);
   int k = 0;
   for (size_t i = 0; i < s->n; i++) {
     while (k < intervals - 1 && s->t[i] >= breaks[k + 1]) k++;
