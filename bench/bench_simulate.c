@@ -1,6 +1,6 @@
 /* bench_simulate.c -- time a run-up of a design (the reference rig by default).
  * usage: bench_simulate [DESIGN] [repeats] [KEY=VALUE ...] [--no-reference] [--sens K1,K2,...]
- *                       [--settle]
+ *                       [--sens-error-control] [--settle] [--no-force-columns]
  * Prints ms per run-up (in-process, one core, the solver re-armed between
  * runs as a fit or search re-arms it), the CVODES statistics of one run,
  * and how far psi and Delta t are from a run of the same design at
@@ -8,7 +8,9 @@
  * --no-reference skips that run, for whole-process timings). Wall and CPU
  * time are both printed: on a shared machine the CPU time is the steadier.
  * --sens adds forward sensitivities of those keys, error control off, as
- * the fits run them. --settle turns on ab_sim_set_settled_restart, as the
+ * the fits run them (--sens-error-control: on); RHS evaluations and Newton
+ * iterations then include the sensitivities'. --no-force-columns samples
+ * without the model's forces, as fits do (ab_sim_set_force_columns). --settle turns on ab_sim_set_settled_restart, as the
  * design search runs. */
 #include <string.h>
 #include <math.h>
@@ -67,17 +69,20 @@ int main(int argc, char **argv) {
   ab_design *d = NULL;
   ab_sim *sim = NULL;
   if (ab_design_load(ctx, path, &d) != AB_OK) return fail(ctx);
-  int reference = 1, n_sens = 0, settle = 0;
+  int reference = 1, n_sens = 0, settle = 0, sens_error_control = 0, force_columns = 1;
   char *sens[16];
   for (int i = 3; i < argc; i++)
     if (strcmp(argv[i], "--no-reference") == 0) reference = 0;
     else if (strcmp(argv[i], "--settle") == 0) settle = 1;
+    else if (strcmp(argv[i], "--sens-error-control") == 0) sens_error_control = 1;
+    else if (strcmp(argv[i], "--no-force-columns") == 0) force_columns = 0;
     else if (strcmp(argv[i], "--sens") == 0 && i + 1 < argc)
       for (char *k = strtok(argv[++i], ","); k && n_sens < 16; k = strtok(NULL, ",")) sens[n_sens++] = k;
     else if (ab_design_set_assignment(ctx, d, argv[i]) != AB_OK) return fail(ctx);
   if (ab_sim_create(ctx, d, &sim) != AB_OK ||
       ab_sim_set_sensitivity(sim, n_sens, (const char *const *)sens) != AB_OK ||
-      ab_sim_set_sensitivity_error_control(sim, 0) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK)
+      ab_sim_set_sensitivity_error_control(sim, sens_error_control) != AB_OK || ab_sim_set_settled_restart(sim, settle) != AB_OK ||
+      ab_sim_set_force_columns(sim, force_columns) != AB_OK)
     return fail(ctx);
   double t0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
   for (int i = 0; i < repeats; i++)
@@ -89,9 +94,10 @@ int main(int argc, char **argv) {
   if (reference && reference_gap(ctx, d, sim, &dpsi, &ddt) != AB_OK) return fail(ctx);
   printf("run-up of %s: %.3f ms per run, %.3f ms CPU (%d runs, one core)\n", path, 1e3 * total / repeats,
          1e3 * cpu / repeats, repeats);
-  printf("CVODES: %ld steps, %ld RHS evaluations (incl. %ld Jacobians by difference quotients), "
+  printf("CVODES: %ld steps, %ld RHS evaluations (incl. %ld Jacobians by difference quotients%s), "
          "%ld Newton iterations, %ld error-test failures\n",
-         m.steps, m.rhs_evals, m.jac_evals, m.newton_iters, m.error_test_fails);
+         m.steps, m.rhs_evals, m.jac_evals, n_sens > 0 ? " and the sensitivities' quotients" : "",
+         m.newton_iters, m.error_test_fails);
   printf("sync_delay %.4f s, peak amplitude %.4g m\n", m.sync_delay_s, m.peak_amplitude_m);
   if (reference)
     printf("against rtol 1e-9: max |psi - psi_ref| %.2e rad (limit 1e-4), |dt - dt_ref| %.2e s (limit 5e-3)\n",

@@ -1,6 +1,7 @@
-/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver, output on the requested grid read
- * from CVODES's interpolant (one-step mode), and optional forward
- * sensitivities by CVODES's difference quotients.
+/* integrate.c -- one run-up with CVODES: BDF, dense direct linear solver
+ * (small_dense.c), output on the requested grid read from CVODES's
+ * interpolant (one-step mode), and optional forward sensitivities
+ * (sensitivity.c: their right-hand side, tolerances and memory).
  *
  * The solver memory lives in sim->solver from the first run to
  * ab_sim_destroy: each run re-arms it (CVodeReInit, CVodeSensReInit) and
@@ -30,6 +31,26 @@
  * 5-6x the right-hand sides (7 implicit stages, ~2 Newton iterations each),
  * 1.5-4x the time of BDF.
  *
+ * Tried and not kept in the next round (callgrind instructions of one
+ * run-up of the reference rig, 60.8e6 with the defaults below; the step
+ * count itself moves by +-3 % under any small change of the run, so
+ * only more than that counts): CVodeSetLSetupFrequency 5 / 10 / 40
+ * (default 20): +8 / +2 / -2 %; CVodeSetJacEvalFrequency 20 / 200
+ * (default 51): +5 / -0.5 %; CVodeSetNonlinConvCoef 0.3 / 0.03 (default
+ * 0.1): -1 / +2 %, psi no closer to rtol 1e-9 either way;
+ * CVodeSetDeltaGammaMaxLSetup 0.1 / 0.6 (default 0.3): +2 / +1 %.
+ * CVodeSetStabLimDet: the same steps, +29 % instructions. Maximum order 4
+ * with the rotor at the design's tolerances (instead of a tenth, see
+ * error_weights): 5025 steps instead of 5487, but psi 0.4-1.1e-4 rad from
+ * rtol 1e-9 (rtol 0.97-1.03e-6), over the bound once; with the rotor at
+ * 0.3: 5760 steps, 1.9-2.6e-5 rad. Maximum order 3: 9825 steps.
+ * CV_SIMULTANEOUS instead of CV_STAGGERED for the sensitivities (2
+ * sensitivities, error control off as in fits): 3 % fewer right-hand
+ * sides than staggered with sensitivity.c's Newton slack, but without the sensitivities in the error test their Newton
+ * iteration is not checked and dpsi/dbeta_fl came out 42 % off
+ * (test_sensitivity). Staggered, every step also evaluates f(t_n, y_n)
+ * once for the sensitivities' quotients; that is CVODES's, not ours.
+ *
  * The run is split at the time the rotor reaches nominal speed (a kink in
  * the ramp; a tstop keeps BDF from stepping across it). The synchronisation
  * delay is read from the samples (metrics.c): CVODES's root finding did the
@@ -43,7 +64,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
 
@@ -54,14 +74,12 @@
 #define SETTLED_HOLD_S 1.0
 #define SETTLED_MAX_ORDER 2
 #define MAX_ORDER 5
+#define ROTOR_TOL_SHARE 0.1 /* of the design's tolerances, on the rotor's states: error_weights */
 
 
 
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *user_data) {
   ab_sim *sim = user_data;
-  /* CVODES's sensitivity difference quotients change sim->value directly. */
-  if (sim->n_sens > 0 && sim_refresh_sens_params(sim, sim->solver.err, sizeof sim->solver.err) != 0)
-    return -1;
   int status = mdl_rhs(&sim->params, &sim->drive, t, N_VGetArrayPointer(y),
                        N_VGetArrayPointer(ydot), NULL);
   return status; /* 1 (singular mass matrix) is recoverable */
@@ -74,7 +92,7 @@ static void error_handler(int code, const char *module, const char *function, ch
   snprintf(sim->solver_msg, sizeof sim->solver_msg, "%s/%s: %s", module, function, msg);
 }
 
-static int cv_fail(ab_sim *sim, int flag, const char *call, double t) {
+int sim_cv_fail(ab_sim *sim, int flag, const char *call, double t) {
   char *name = CVodeGetReturnFlagName(flag);
   int code = ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: %s failed at t = %.6g s: %s%s%s%s",
                      sim->design_path, call, t, name ? name : "?",
@@ -119,29 +137,32 @@ static void set_atol(const ab_sim *sim, N_Vector atol) {
     a[mdl_bushing_index(p)] = a[mdl_bushing_index(p) + 1] = sim->value[AB_KEY_SOLVER_ATOL_M];
 }
 
-/* d y0 / d p by a forward difference of the initial state (only start
- * angles move it, but any key may be named). */
-static int initial_sensitivities(ab_sim *sim) {
-  sim_solver *s = &sim->solver;
-  int n = mdl_state_size(&sim->params);
-  double y0[MDL_MAX_STATE], y1[MDL_MAX_STATE];
-  mdl_initial_state(&sim->params, y0);
-  for (int j = 0; j < sim->n_sens; j++) {
-    int key = sim->sens_key[j];
-    double saved = sim->value[key], h = 1e-7 * fmax(fabs(saved), 1e-8);
-    sim->value[key] = saved + h;
-    int bad = sim_refresh_params(sim, s->err, sizeof s->err);
-    if (!bad) mdl_initial_state(&sim->params, y1);
-    sim->value[key] = saved;
-    if (bad || sim_refresh_params(sim, s->err, sizeof s->err))
-      return ab_fail(sim->ctx, AB_ERR_UNPHYSICAL, "%s: sensitivity of %s: %s", sim->design_path,
-                     ab_keys[key].name, s->err);
-    double *v = N_VGetArrayPointer(s->yS[j]);
-    for (int i = 0; i < n; i++) v[i] = (y1[i] - y0[i]) / h;
-    s->plist[j] = key;
-    s->pbar[j] = fabs(saved) > 0 ? fabs(saved) : 1.0;
+/* CVODES's error weights: 1 / (rtol |y_i| + atol_i), the rotor's states
+ * (its centre's position and velocity, the bushings' internal states) held
+ * to ROTOR_TOL_SHARE of that. Why: the balls ride on the rotor, and the
+ * rotor's error is what moves psi. With the design's tolerances alone psi
+ * was 1.0-3.4e-4 rad from a run at rtol 1e-9 on the reference rig, as the
+ * step sequence fell (rtol 0.97e-6 .. 1.03e-6; the 1e-4 rad of
+ * test_accuracy held at exactly 1e-6 by chance, 7.2e-5). A tenth on the
+ * rotor: 1.8-5.6e-5 rad for 24 % more steps. Tried and not kept: a tenth
+ * of rtol alone on the rotor (0.8-1.5e-4), of atol_m alone (0.6-2.0e-4),
+ * on the rotor's position alone (0.8-1.4e-4), half of rtol on every state
+ * (0.8-1.6e-4), psi measured against half a turn instead of the unwrapped
+ * angle (1.1-2.4e-4), a tighter Newton convergence coefficient (0.01:
+ * 0.4-2.6e-4). */
+static int error_weights(N_Vector y, N_Vector ewt, void *user_data) {
+  const ab_sim *sim = user_data;
+  const mdl_params *p = &sim->params;
+  const double *yd = N_VGetArrayPointer(y), *a = N_VGetArrayPointer(sim->solver.atol);
+  double *w = N_VGetArrayPointer(ewt), rtol = sim->value[AB_KEY_SOLVER_RTOL];
+  int n = mdl_state_size(p);
+  for (int i = 0; i < n; i++) {
+    int rotor = i < 4 || (p->bushing_on && i >= mdl_bushing_index(p));
+    double tol = (rtol * fabs(yd[i]) + a[i]) * (rotor ? ROTOR_TOL_SHARE : 1.0);
+    if (!(tol > 0)) return -1;
+    w[i] = 1.0 / tol;
   }
-  return AB_OK;
+  return 0;
 }
 
 /* CVODES memory for n states: created at the first run or when n changed
@@ -153,7 +174,7 @@ static int arm_state(ab_sim *sim, int n) {
   if (s->n == n) {
     mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
     int flag = CVodeReInit(s->cvode, sim->t_out[0], s->y);
-    return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVodeReInit", sim->t_out[0]);
+    return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVodeReInit", sim->t_out[0]);
   }
   free_memory(s);
   s->y = N_VNew_Serial(n, s->sunctx);
@@ -163,7 +184,9 @@ static int arm_state(ab_sim *sim, int n) {
   s->A = SUNDenseMatrix(n, n, s->sunctx);
   if (!s->y || !s->atol || !s->yout || !s->cvode || !s->A)
     return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "CVODES memory for %d states", n);
-  s->LS = SUNLinSol_Dense(s->y, s->A, s->sunctx);
+  sim_vector_ops_small(s->y), sim_vector_ops_small(s->atol), sim_vector_ops_small(s->yout);
+  sim_dense_matrix_ops(s->A);
+  s->LS = sim_dense_solver(s->A, s->sunctx);
   if (!s->LS) return free_memory(s), ab_fail(sim->ctx, AB_ERR_NOMEM, "dense linear solver");
   mdl_initial_state(&sim->params, N_VGetArrayPointer(s->y));
   CVodeSetErrHandlerFn(s->cvode, error_handler, sim);
@@ -171,48 +194,12 @@ static int arm_state(ab_sim *sim, int n) {
   if (flag == CV_SUCCESS) flag = CVodeSetUserData(s->cvode, sim);
   if (flag == CV_SUCCESS) flag = CVodeSetLinearSolver(s->cvode, s->LS, s->A);
   if (flag != CV_SUCCESS) {
-    int code = cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+    int code = sim_cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
     free_memory(s);
     return code;
   }
   s->n = n;
   return AB_OK;
-}
-
-/* Sensitivity memory for sim->n_sens parameters: (re)initialised when the
- * count changed, re-armed otherwise, switched off for none. */
-static int arm_sensitivities(ab_sim *sim) {
-  sim_solver *s = &sim->solver;
-  if (sim->n_sens == 0) {
-    if (s->sens_on) CVodeSensToggleOff(s->cvode);
-    s->sens_on = 0;
-    return AB_OK;
-  }
-  int flag;
-  if (s->n_sens_alloc != sim->n_sens) {
-    if (s->yS) CVodeSensFree(s->cvode), N_VDestroyVectorArray(s->yS, s->n_sens_alloc);
-    if (s->ySout) N_VDestroyVectorArray(s->ySout, s->n_sens_alloc);
-    s->n_sens_alloc = 0;
-    s->yS = N_VCloneVectorArray(sim->n_sens, s->y);
-    s->ySout = N_VCloneVectorArray(sim->n_sens, s->y);
-    if (!s->yS || !s->ySout) return ab_fail(sim->ctx, AB_ERR_NOMEM, "sensitivity vectors");
-    s->n_sens_alloc = sim->n_sens;
-    int status = initial_sensitivities(sim);
-    if (status != AB_OK) return status;
-    flag = CVodeSensInit1(s->cvode, sim->n_sens, CV_STAGGERED, NULL, s->yS);
-  } else {
-    int status = initial_sensitivities(sim);
-    if (status != AB_OK) return status;
-    flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
-  }
-  s->sens_on = flag == CV_SUCCESS;
-  if (flag == CV_SUCCESS) flag = CVodeSetSensParams(s->cvode, sim->value, s->pbar, s->plist);
-  if (flag == CV_SUCCESS) flag = CVodeSensEEtolerances(s->cvode);
-  if (flag == CV_SUCCESS) flag = CVodeSetSensErrCon(s->cvode, sim->sens_error_control ? SUNTRUE : SUNFALSE);
-  /* one-sided quotients: half the right-hand sides of centred ones, and
-   * still far more accurate than the 1e-4 a fit's Jacobian needs */
-  if (flag == CV_SUCCESS) flag = CVodeSetSensDQMethod(s->cvode, CV_FORWARD, 0.0);
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES sensitivity setup", sim->t_out[0]);
 }
 
 /* Arm the solver for a run from t_out[0]: memory, tolerances, options. */
@@ -223,14 +210,37 @@ static int setup(ab_sim *sim, double t_nominal) {
   int status = arm_state(sim, mdl_state_size(&sim->params));
   if (status != AB_OK) return status;
   set_atol(sim, s->atol);
-  int flag = CVodeSVtolerances(s->cvode, sim->value[AB_KEY_SOLVER_RTOL], s->atol);
+  int flag = CVodeWFtolerances(s->cvode, error_weights);
   if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, MAX_ORDER); /* a restart lowered it */
   /* a tstop keeps BDF from stepping across the ramp's kink */
   int kink_inside = t_nominal > sim->t_out[0] && t_nominal < sim->t_out[sim->n_out - 1];
   if (flag == CV_SUCCESS)
     flag = CVodeSetStopTime(s->cvode, kink_inside ? t_nominal : sim->t_out[sim->n_out - 1] + 1.0);
-  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
-  return arm_sensitivities(sim);
+  if (flag != CV_SUCCESS) return sim_cv_fail(sim, flag, "CVODES setup", sim->t_out[0]);
+  return sim_arm_sensitivities(sim);
+}
+
+int ab_sim_set_force_columns(ab_sim *sim, int on) {
+  if (!sim) return AB_ERR_ARG;
+  sim->no_force_columns = !on;
+  return AB_OK;
+}
+
+/* What the model derives at a sample: the whole right-hand side, or with
+ * ab_sim_set_force_columns off only the drive (the force columns NaN). A
+ * fit of a 60 000-frame recording samples 13 times per CVODES step, and
+ * the model's evaluation was then half of a run-up's instructions. */
+static int sample_aux(ab_sim *sim, double t, const double *y, mdl_aux *aux) {
+  const mdl_params *p = &sim->params;
+  if (sim->no_force_columns) {
+    mdl_drive_eval(&sim->drive, t, &aux->phi, &aux->omega, &aux->alpha);
+    for (int k = 0; k < p->n_balls; k++) aux->re[k] = aux->cd[k] = aux->normal[k] = NAN;
+    return AB_OK;
+  }
+  double ydot[MDL_MAX_STATE];
+  if (mdl_rhs(p, &sim->drive, t, y, ydot, aux) != 0)
+    return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: singular mass matrix at t = %g s", sim->design_path, t);
+  return AB_OK;
 }
 
 /* Store sample i: the state, what the model derives from it, sensitivities. */
@@ -238,10 +248,9 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
   const sim_solver *sv = &sim->solver;
   const mdl_params *p = &sim->params;
   const double *y = N_VGetArrayPointer(sv->yout);
-  double ydot[MDL_MAX_STATE];
   mdl_aux aux;
-  if (mdl_rhs(p, &sim->drive, t, y, ydot, &aux) != 0)
-    return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: singular mass matrix at t = %g s", sim->design_path, t);
+  int status = sample_aux(sim, t, y, &aux);
+  if (status != AB_OK) return status;
   double complex_x = y[0] * cos(aux.phi) - y[1] * sin(aux.phi);
   double complex_y = y[0] * sin(aux.phi) + y[1] * cos(aux.phi);
   double *const *c = sim->col;
@@ -298,7 +307,7 @@ static int step(ab_sim *sim, double t_end, long steps_before, double *t) {
   int flag = CVode(cvode, t_end, sim->solver.y, t, CV_ONE_STEP);
   if (flag == CV_TSTOP_RETURN) /* past the ramp's kink: no more stops */
     flag = CVodeSetStopTime(cvode, t_end + 1.0);
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVode", *t);
+  return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVode", *t);
 }
 
 /* Sample i at t_out[i] <= the solver's time: CVODES's interpolant of the
@@ -308,12 +317,12 @@ static int interpolate(ab_sim *sim, size_t i) {
   double t = sim->t_out[i];
   int flag = CVodeGetDky(s->cvode, t, 0, s->yout);
   if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeGetSensDky(s->cvode, t, 0, s->ySout);
-  if (flag != CV_SUCCESS) return cv_fail(sim, flag, "CVodeGetDky", t);
+  if (flag != CV_SUCCESS) return sim_cv_fail(sim, flag, "CVodeGetDky", t);
   return store_sample(sim, i, t);
 }
 
 /* Add the statistics since the last (re)initialisation to m. */
-static void add_stats(void *cvode, ab_metrics *m) {
+static void add_stats(void *cvode, int n_sens, ab_metrics *m) {
   long v = 0;
   CVodeGetNumSteps(cvode, &v), m->steps += v;
   CVodeGetNumRhsEvals(cvode, &v), m->rhs_evals += v;
@@ -321,6 +330,10 @@ static void add_stats(void *cvode, ab_metrics *m) {
   CVodeGetNumJacEvals(cvode, &v), m->jac_evals += v;
   CVodeGetNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
   CVodeGetNumErrTestFails(cvode, &v), m->error_test_fails += v;
+  if (n_sens > 0) { /* sensitivity.c: one model evaluation per sensitivity per call */
+    CVodeGetSensNumRhsEvals(cvode, &v), m->rhs_evals += v * n_sens;
+    CVodeGetSensNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
+  }
 }
 
 /* The synchronised phase (see the top): where it starts, the restart. */
@@ -349,12 +362,12 @@ static int maybe_settle(ab_sim *sim, phase *ph, double t, size_t *next) {
   if (status != AB_OK) return status;
   double tret;
   int flag = sim->n_sens > 0 ? CVodeGetSens(s->cvode, &tret, s->yS) : CV_SUCCESS;
-  add_stats(s->cvode, &ph->before);
+  add_stats(s->cvode, sim->n_sens, &ph->before);
   if (flag == CV_SUCCESS) flag = CVodeSetMaxOrd(s->cvode, SETTLED_MAX_ORDER);
   if (flag == CV_SUCCESS) flag = CVodeReInit(s->cvode, t, s->y);
-  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeSensReInit(s->cvode, CV_STAGGERED, s->yS);
+  if (flag == CV_SUCCESS && sim->n_sens > 0) flag = CVodeSensReInit(s->cvode, SIM_SENS_METHOD, s->yS);
   ph->settled = 1;
-  return flag == CV_SUCCESS ? AB_OK : cv_fail(sim, flag, "CVODES restart at synchronisation", t);
+  return flag == CV_SUCCESS ? AB_OK : sim_cv_fail(sim, flag, "CVODES restart at synchronisation", t);
 }
 
 int sim_integrate(ab_sim *sim) {
@@ -380,7 +393,7 @@ int sim_integrate(ab_sim *sim) {
   }
   if (status != AB_OK) return status;
   sim->metrics = ph.before;
-  add_stats(sim->solver.cvode, &sim->metrics);
+  add_stats(sim->solver.cvode, sim->n_sens, &sim->metrics);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   sim_compute_metrics(sim, t_nominal);
   sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
