@@ -159,13 +159,14 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
     fo.abandon_cost = 0;
   }
   if (ch->screen) {
-    /* Ranking only: a few Levenberg-Marquardt steps per window on windows
-     * doubling to the whole recording, from the current model (the
-     * correction starts at 0, where the model is the current one), no
-     * bootstrap. */
-    fo.first_horizon_s = 8;
-    fo.horizon_growth = 2;
-    fo.max_iterations = 6;
+    /* Ranking only: a few Levenberg-Marquardt steps from the current
+     * model (the correction starts at 0, where the model is the current
+     * one), no bootstrap, on the whole recording at once, where LM only
+     * goes down: on windows doubling from 8 s the screened fits of the
+     * families that did not fit extrapolated each window's optimum and
+     * ended turns off (RMS psi 2-3 rad, from 0.04). */
+    fo.first_horizon_s = 0;
+    fo.max_iterations = 8;
     fo.drive_bootstrap = 0;
     fo.abandon_cost = 0;
   }

@@ -54,8 +54,9 @@ static ab_fit_options with_nuisance(const dx_options *o) {
 }
 
 #define DX_GENERIC_FULL_FITS 2 /* correction families fitted in full after screening */
-#define DX_GENERIC_SCREENS 5   /* screened after the linear ranking */
-#define DX_GENERIC_PER_PASS 2  /* of them at least from each model changed */
+#define DX_GENERIC_SCREENS 8      /* screened at most after the linear ranking */
+#define DX_GENERIC_SCREENS_MIN 4  /* and at least */
+#define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
 
 typedef struct dx_state {
   ab_ctx *ctx;
@@ -333,22 +334,34 @@ static int best_ranked(const dx_round *round, const dx_change *ch, const int *ta
   return best;
 }
 
-/* Rank the changes by their linear gain (one run each) and screen the
- * DX_GENERIC_SCREENS best (a short fit each), at least DX_GENERIC_PER_PASS
- * of them from each model changed (the current one and the base without
- * the named effects); the others keep only their predicted gain. A
- * screening fit costs tens of runs: screening all 18 was most of a
- * diagnosis that needs a correction. Families often come close in the
- * ranking (a viscous race film: slip against the race 95.0 %, against the
- * fluid 95.4 %): the screening and the full fits decide. */
+/* Rank the changes by their linear gain (one run each) and screen those
+ * whose predicted chi^2 is within DX_GENERIC_RANK_FACTOR of the best (a
+ * short fit each): at least the best of each model changed (the current
+ * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
+ * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
+ * gain. A screening fit costs about ten runs: screening all 18 was most of
+ * a diagnosis that needs a correction. Families that act alike come close
+ * in the ranking (a viscous race film: slip against the race 95.0 %,
+ * against the fluid 95.4 %, three others between): the screening and the
+ * full fits decide among them. */
 static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
   for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
-  for (int pass = 0; pass < 2; pass++)
-    for (int j = 0, i; j < DX_GENERIC_PER_PASS && (i = best_ranked(round, ch, taken, pass)) >= 0; j++)
-      taken[i] = 1, pick[k++] = i;
-  for (int i; k < DX_GENERIC_SCREENS && (i = best_ranked(round, ch, taken, -1)) >= 0;) taken[i] = 1, pick[k++] = i;
+  for (int pass = 0; pass < 2; pass++) {
+    int i = best_ranked(round, ch, taken, pass);
+    if (i >= 0) taken[i] = 1, pick[k++] = i;
+  }
+  const int none_taken[DX_MAX_CANDIDATES] = {0};
+  int top = best_ranked(round, ch, none_taken, -1);
+  while (k < DX_GENERIC_SCREENS) {
+    int i = best_ranked(round, ch, taken, -1);
+    if (i < 0) break;
+    if (k >= DX_GENERIC_SCREENS_MIN &&
+        round->candidate[i].linear_rank > round->candidate[top].linear_rank + log(DX_GENERIC_RANK_FACTOR))
+      break;
+    taken[i] = 1, pick[k++] = i;
+  }
   dx_change sel_ch[DX_GENERIC_SCREENS];
   dx_candidate sel[DX_GENERIC_SCREENS];
   ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
