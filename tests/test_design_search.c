@@ -1,8 +1,9 @@
 /* test_design_search.c -- the fluid design search (issue 5): fronts are
  * non-dominated and beat the catalogue, the hypervolume and knee are exact
  * on known sets, the result does not depend on the thread count, bad
- * bounds and bad catalogues are errors, and the physical trade-off on the
- * reference rig over the silicone-oil series. */
+ * bounds and bad catalogues are errors, the physical trade-off on the
+ * reference rig over the silicone-oil series, and the search's worst case
+ * over a temperature range. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -190,6 +191,73 @@ static void test_threads_same_front(void **state) {
   assert_int_equal(s[0].knee, s[1].knee);
   dsg_search_free(&s[0]), dsg_search_free(&s[1]);
   dsg_problem_free(&pb);
+  ab_design_destroy(d);
+}
+
+/* ---- the search over a temperature range ---------------------------------- */
+
+static void set(ab_design *d, const char *assignment) {
+  if (ab_design_set_assignment(ctx, d, assignment) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+}
+
+/* With fluid.temperature_min_c .. _max_c the search judges each fluid by its
+ * worst case over the range: the optimum's J1 and J2 are the largest of the
+ * fluid run at the range's ends on their own (viscosity by Andrade's law
+ * through search.viscosity_vtc, written out here from fluid_law.h's vtc),
+ * and the optimum is not the one found without the range. */
+static void test_search_over_temperature(void **state) {
+  (void)state;
+  ab_design *d = reference(), *dt = NULL;
+  if (ab_design_copy(ctx, d, &dt) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  set(dt, "fluid.temperature_min_c=10");
+  set(dt, "fluid.temperature_max_c=60");
+  set(dt, "search.temperature_points=2"); /* the ends only: half the cost of 3 */
+  dsg_problem pb[2];
+  problem(d, 6, &pb[0]);
+  problem(dt, 6, &pb[1]);
+  dsg_search s[2];
+  for (int k = 0; k < 2; k++) {
+    dsg_search_options o;
+    dsg_search_options_default(&o);
+    o.budget = BUDGET / 2;
+    if (dsg_search_run(ctx, &pb[k], &o, &s[k]) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+    assert_true(s[k].knee >= 0);
+  }
+  assert_int_equal(s[0].n_temps, 1);
+  assert_int_equal(s[1].n_temps, 2);
+  assert_int_equal(s[1].simulations, 2 * s[1].evaluations);
+  const dsg_point *k0 = &s[0].archive[s[0].front[s[0].knee]];
+  const dsg_point *k1 = &s[1].archive[s[1].front[s[1].knee]];
+
+  /* Andrade through the coefficient: ln nu = a + b / T, nu(98.9) / nu(37.8) = 1 - vtc */
+  const double K = 273.15, vtc = 0.59;
+  double b = -log(1 - vtc) / (1 / (37.8 + K) - 1 / (98.9 + K));
+  double rho[2] = {k1->density_kg_m3, k1->density_kg_m3}, nu[2];
+  const double t_c[2] = {10, 60};
+  for (int j = 0; j < 2; j++) {
+    nu[j] = k1->viscosity_mm2_s * exp(b / (t_c[j] + K) - b / (25 + K));
+    assert_close(nu[j], dsg_search_viscosity_at(&pb[1], k1->viscosity_mm2_s, j), 1e-12 * nu[j]);
+    nu[j] = dsg_search_viscosity_at(&pb[1], k1->viscosity_mm2_s, j); /* the same bits as the search */
+  }
+  dsg_point ends[2];
+  if (dsg_evaluate_batch(ctx, &pb[1], 1, 2, rho, nu, ends) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  printf("# over 10..60 degC: knee %.1f kg/m^3, %.4g mm^2/s at 25 degC (%.4g / %.4g at the ends): "
+         "worst J1 %.6g mm, J2 %.4g s; J1 at the ends %.6g / %.6g mm\n",
+         k1->density_kg_m3, k1->viscosity_mm2_s, nu[0], nu[1], 1e3 * k1->peak_amplitude_m,
+         k1->sync_delay_s, 1e3 * ends[0].peak_amplitude_m, 1e3 * ends[1].peak_amplitude_m);
+  printf("# at 25 degC only: knee %.1f kg/m^3, %.4g mm^2/s, J1 %.6g mm, J2 %.4g s\n",
+         k0->density_kg_m3, k0->viscosity_mm2_s, 1e3 * k0->peak_amplitude_m, k0->sync_delay_s);
+  assert_true(dsg_feasible(&ends[0]) && dsg_feasible(&ends[1]));
+  /* bitwise: a re-armed simulation gives the same bits as a fresh one */
+  double j1 = fmax(ends[0].peak_amplitude_m, ends[1].peak_amplitude_m);
+  double j2 = fmax(ends[0].sync_delay_s, ends[1].sync_delay_s);
+  assert_memory_equal(&k1->peak_amplitude_m, &j1, sizeof j1);
+  assert_memory_equal(&k1->sync_delay_s, &j2, sizeof j2);
+  /* the range changes the answer */
+  assert_true(k1->density_kg_m3 != k0->density_kg_m3 || k1->viscosity_mm2_s != k0->viscosity_mm2_s);
+  assert_true(fabs(k1->peak_amplitude_m - k0->peak_amplitude_m) > 1e-3 * k0->peak_amplitude_m);
+  for (int k = 0; k < 2; k++) dsg_search_free(&s[k]), dsg_problem_free(&pb[k]);
+  ab_design_destroy(dt);
   ab_design_destroy(d);
 }
 
@@ -400,7 +468,7 @@ int main(void) {
       cmocka_unit_test(test_knee),               cmocka_unit_test(test_bad_bounds),
       cmocka_unit_test(test_bad_catalogue),      cmocka_unit_test(test_catalogue_contents),
       cmocka_unit_test(test_front_beats_catalogue), cmocka_unit_test(test_threads_same_front),
-      cmocka_unit_test(test_silicone_tradeoff),
+      cmocka_unit_test(test_silicone_tradeoff), cmocka_unit_test(test_search_over_temperature),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   ab_ctx_destroy(ctx);

@@ -80,13 +80,12 @@ void dsg_json_at_bound(json_writer *w, const dsg_problem *pb, const dsg_point *p
   json_end_array(w);
 }
 
-/* A fluid's J1 and J2 at each temperature of the sweep. */
-static void json_over_temperature(json_writer *w, const dsg_sweep *s, size_t j) {
+/* A fluid's J1 and J2 at each temperature: p[0..m) at pb's temperatures. */
+static void json_over_temperature(json_writer *w, const dsg_problem *pb, const dsg_point *p, size_t m) {
   json_begin_array(w, "over_temperature");
-  for (size_t k = 0; k < s->n_temps; k++) {
-    const dsg_point *p = &s->temp_points[j * s->n_temps + k];
+  for (size_t k = 0; k < m; k++, p++) {
     json_begin_object(w, NULL);
-    json_number(w, "temperature_c", s->temps_c[k]);
+    json_number(w, "temperature_c", dsg_problem_temp(pb, (int)k));
     json_number(w, "viscosity_mm2_s", p->viscosity_mm2_s);
     json_number(w, "peak_amplitude_m", p->peak_amplitude_m);
     json_number(w, "sync_delay_s", p->sync_delay_s);
@@ -94,6 +93,23 @@ static void json_over_temperature(json_writer *w, const dsg_sweep *s, size_t j) 
     json_end_object(w);
   }
   json_end_array(w);
+}
+
+/* How the search judged its points: worst case over the temperature range
+ * (with the law a searched fluid follows), or at one temperature. */
+static void worst_case_rule(json_writer *w, const dsg_problem *pb) {
+  json_bool(w, "worst_case_over_temperature", pb->has_temps);
+  if (!pb->has_temps) return;
+  json_begin_object(w, "search_over_temperature");
+  json_number(w, "min_c", pb->t_min_c);
+  json_number(w, "max_c", pb->t_max_c);
+  json_int(w, "points", pb->n_temps);
+  json_number(w, "viscosity_vtc", pb->search_vtc);
+  json_string(w, "rule", "every searched fluid (density, viscosity at 25 degC) follows Andrade's "
+                         "law through search.viscosity_vtc, as a silicone oil, is run at each "
+                         "temperature and judged by its worst case: the largest peak and delay, "
+                         "infeasible if any temperature is");
+  json_end_object(w);
 }
 
 static void reference_point(json_writer *w, double j1, double j2) {
@@ -117,7 +133,9 @@ void dsg_json_study(json_writer *w, const dsg_study *s, const dsg_catalogue *cat
     }
     json_end_array(w);
     json_int(w, "evaluations", r->evaluations);
+    json_int(w, "simulations", r->simulations);
     json_int(w, "failed_simulations", r->failed);
+    worst_case_rule(w, &s->front[i].problem);
     json_begin_object(w, "plan");
     json_int(w, "grid_density", r->plan.n_rho);
     json_int(w, "grid_viscosity", r->plan.n_nu);
@@ -160,19 +178,12 @@ void dsg_json_study(json_writer *w, const dsg_study *s, const dsg_catalogue *cat
       dsg_json_point_members(w, &r->archive[r->front[r->knee]], 0);
       dsg_json_at_bound(w, &s->front[i].problem, &r->archive[r->front[r->knee]]);
       if (s->front[i].n_knee_temps) {
-        json_begin_array(w, "over_temperature");
-        for (int k = 0; k < s->front[i].n_knee_temps; k++) {
-          const dsg_point *p = &s->front[i].knee_temps[k];
-          json_begin_object(w, NULL);
-          json_number(w, "temperature_c", dsg_problem_temp(&s->front[i].problem, k));
-          json_number(w, "viscosity_mm2_s", p->viscosity_mm2_s);
-          json_number(w, "peak_amplitude_m", p->peak_amplitude_m);
-          json_number(w, "sync_delay_s", p->sync_delay_s);
-          json_bool(w, "feasible", dsg_feasible(p));
-          json_end_object(w);
-        }
-        json_end_array(w);
-        json_string(w, "over_temperature_as", "a silicone oil of the knee's viscosity (vtc 0.59)");
+        json_over_temperature(w, &s->front[i].problem, s->front[i].knee_temps,
+                              (size_t)s->front[i].n_knee_temps);
+        char as[128];
+        snprintf(as, sizeof as, "a silicone-oil-like fluid of the knee's viscosity at 25 degC "
+                 "(vtc %g, search.viscosity_vtc), as the search judged it", s->front[i].problem.search_vtc);
+        json_string(w, "over_temperature_as", as);
       }
       json_string(w, "rule", r->knee_rule);
       json_number(w, "distance_below_line", r->knee_distance);
@@ -215,7 +226,8 @@ void dsg_json_sweeps(json_writer *w, int n, const dsg_problem *pb, const dsg_swe
       if (s->why && s->why[j]) json_string(w, "why", s->why[j]);
       json_string(w, "viscosity_law", dsg_law_name(cat->fluid[j].law.kind));
       json_string(w, "law_source", cat->fluid[j].law_source);
-      if (pb[i].has_temps && s->temp_points) json_over_temperature(w, s, j);
+      if (pb[i].has_temps && s->temp_points)
+        json_over_temperature(w, &pb[i], &s->temp_points[j * s->n_temps], s->n_temps);
       json_end_object(w);
     }
     json_end_array(w);

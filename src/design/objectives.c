@@ -101,6 +101,7 @@ int dsg_problem_init(ab_ctx *ctx, const ab_design *d, double accel, dsg_problem 
   pb->t_min_c = pb->has_temps ? v[AB_KEY_FLUID_T_MIN] : DSG_CATALOGUE_T_C;
   pb->t_max_c = pb->has_temps ? v[AB_KEY_FLUID_T_MAX] : DSG_CATALOGUE_T_C;
   pb->n_temps = pb->has_temps && pb->t_max_c > pb->t_min_c ? (int)v[AB_KEY_SEARCH_T_POINTS] : 1;
+  pb->search_vtc = v[AB_KEY_SEARCH_VTC];
 
   status = ab_design_copy(ctx, d, &pb->base);
   if (status == AB_OK && !pb->measured_drive)
@@ -115,6 +116,12 @@ double dsg_problem_temp(const dsg_problem *pb, int k) {
   if (pb->n_temps <= 1) return pb->t_min_c;
   if (k == pb->n_temps - 1) return pb->t_max_c; /* exact ends */
   return pb->t_min_c + (pb->t_max_c - pb->t_min_c) * k / (pb->n_temps - 1);
+}
+
+double dsg_search_viscosity_at(const dsg_problem *pb, double nu, int k) {
+  if (!pb->has_temps) return nu;
+  dsg_visc_law law = {.kind = DSG_LAW_VTC, .vtc = pb->search_vtc};
+  return dsg_law_viscosity(&law, nu, dsg_problem_temp(pb, k));
 }
 
 int dsg_at_bound(const dsg_problem *pb, double rho, double nu, const char **keys, int max) {
@@ -208,6 +215,44 @@ int dsg_evaluate(dsg_evaluator *ev, double rho, double nu, dsg_point *out) {
   if (invalid) out->infeasible |= DSG_INVALID;
   snprintf(ev->why, sizeof ev->why, "%s", status == AB_OK ? "" : ab_ctx_errmsg(ev->ctx));
   ab_ctx_clear(ev->ctx);
+  return AB_OK;
+}
+
+dsg_point dsg_worst_case(const dsg_point *p, int m) {
+  dsg_point w = p[0];
+  for (int k = 1; k < m; k++) {
+    w.infeasible |= p[k].infeasible;
+    w.synchronised &= p[k].synchronised;
+    w.peak_amplitude_m = fmax(w.peak_amplitude_m, p[k].peak_amplitude_m);
+    w.sync_delay_s = fmax(w.sync_delay_s, p[k].sync_delay_s);
+    w.residual_amplitude_m = fmax(w.residual_amplitude_m, p[k].residual_amplitude_m);
+    if (fabs(p[k].positioning_error_rad) > fabs(w.positioning_error_rad))
+      w.positioning_error_rad = p[k].positioning_error_rad;
+  }
+  if (w.infeasible & DSG_FAILED) /* one temperature without numbers: none for the fluid */
+    w.peak_amplitude_m = w.sync_delay_s = w.residual_amplitude_m = w.positioning_error_rad = NAN;
+  return w;
+}
+
+int dsg_evaluate_over_range(dsg_evaluator *ev, double rho, double nu, dsg_point *out,
+                            dsg_point *at) {
+  const dsg_problem *pb = ev->pb;
+  if (!pb->has_temps) {
+    dsg_evaluate(ev, rho, nu, out);
+    if (at) at[0] = *out;
+    return AB_OK;
+  }
+  dsg_point p[DSG_MAX_TEMPS];
+  char why[sizeof ev->why] = "";
+  int m = pb->n_temps;
+  for (int k = 0; k < m; k++) {
+    dsg_evaluate(ev, rho, dsg_search_viscosity_at(pb, nu, k), &p[k]);
+    if (!why[0] && ev->why[0]) memcpy(why, ev->why, sizeof why);
+  }
+  *out = dsg_worst_case(p, m);
+  out->density_kg_m3 = rho, out->viscosity_mm2_s = nu, out->beta_fl = dsg_beta_for(pb, rho, nu);
+  memcpy(ev->why, why, sizeof why);
+  if (at) memcpy(at, p, (size_t)m * sizeof *p);
   return AB_OK;
 }
 

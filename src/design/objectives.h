@@ -19,6 +19,8 @@
 
 #include "autobal.h"
 
+#define DSG_MAX_TEMPS 33 /* the largest search.temperature_points (keys.def) */
+
 typedef struct dsg_problem {
   ab_design *base;        /* owned: the design with the acceleration and end time applied */
   double accel_rad_s2;    /* run-up acceleration of this problem */
@@ -36,10 +38,17 @@ typedef struct dsg_problem {
   int has_temps;          /* fluid.temperature_min_c .. _max_c given */
   double t_min_c, t_max_c;/* the range (both DSG_CATALOGUE_T_C without one), degC */
   int n_temps;            /* temperatures across it (search.temperature_points; 1 without) */
+  double search_vtc;      /* search.viscosity_vtc: the law of a searched (generic) fluid */
 } dsg_problem;
 
 /* Temperature k of n_temps across the problem's range, degC. */
 double dsg_problem_temp(const dsg_problem *pb, int k);
+/* Viscosity at temperature k of a searched fluid whose viscosity at
+ * DSG_CATALOGUE_T_C is nu (mm^2/s): nu itself without a temperature range,
+ * else Andrade's law through search.viscosity_vtc (fluid_law.h, vtc). A
+ * point of the continuous search (and the knee) is no catalogue fluid, so
+ * it gets the law of the family the search stands for, a silicone oil. */
+double dsg_search_viscosity_at(const dsg_problem *pb, double nu, int k);
 /* Which search bounds the fluid (rho, nu) sits on (within 1e-6 of the
  * range, log scale for nu): names the keys into buf ("" if none); returns
  * the count. */
@@ -85,6 +94,12 @@ double dsg_beta_for(const dsg_problem *pb, double rho, double nu);
 /* Is the point feasible? */
 static inline int dsg_feasible(const dsg_point *p) { return p->infeasible == 0; }
 
+/* The worst of one fluid's points p[0..m) over temperature (m >= 1): the
+ * largest J1, J2 and residual, the largest |positioning error|, infeasible
+ * if any is (no numbers if any failed). Density, viscosity and beta_fl are
+ * p[0]'s: the caller sets the fluid's own. */
+dsg_point dsg_worst_case(const dsg_point *p, int m);
+
 typedef struct dsg_evaluator {
   ab_ctx *ctx;           /* owned */
   ab_design *d;          /* owned copy of pb->base */
@@ -103,6 +118,15 @@ void dsg_evaluator_free(dsg_evaluator *ev); /* NULL-safe, idempotent */
  * not an error: the point comes back with DSG_FAILED and J1, J2 = NAN.
  * Always fills *out and returns AB_OK. */
 int dsg_evaluate(dsg_evaluator *ev, double rho, double nu, dsg_point *out);
+
+/* Evaluate a searched fluid (rho, nu at DSG_CATALOGUE_T_C) as the search
+ * judges it: at each of pb->n_temps temperatures with
+ * dsg_search_viscosity_at, the worst case (dsg_worst_case) into *out with
+ * the fluid's own density, viscosity and beta_fl; one run without a range.
+ * at (NULL, or room for pb->n_temps) gets the point at each temperature.
+ * ev->why keeps the first failure's message. Always returns AB_OK. */
+int dsg_evaluate_over_range(dsg_evaluator *ev, double rho, double nu, dsg_point *out,
+                            dsg_point *at);
 
 /* A run's time series for plots (malloc'd, n each; free with dsg_trace_free). */
 typedef struct dsg_trace {

@@ -10,7 +10,6 @@
 #include <time.h>
 
 #include "core/ctx.h"
-#include "fluid_law.h"
 
 static double now_s(void) {
   struct timespec t;
@@ -75,31 +74,30 @@ static void explain_bound(const dsg_problem *pb, const dsg_point *k, char *why, 
   }
 }
 
-/* The knee at every temperature of the problem's range, as a silicone oil. */
+/* The knee at every temperature of the problem's range, as the search
+ * judged it: a fluid of its 25 degC viscosity following search.viscosity_vtc
+ * (the same runs as its worst case, so the same bits). */
 static int knee_over_temperature(ab_ctx *ctx, dsg_study_front *f, int n_threads) {
   const dsg_point *k = &f->search.archive[f->search.front[f->search.knee]];
-  dsg_visc_law law = {.kind = DSG_LAW_VTC, .vtc = DSG_KNEE_VTC};
   int m = f->problem.n_temps;
-  double rho[33], nu[33];
-  for (int j = 0; j < m; j++) {
-    rho[j] = k->density_kg_m3;
-    nu[j] = dsg_law_viscosity(&law, k->viscosity_mm2_s, dsg_problem_temp(&f->problem, j));
-  }
+  double rho[DSG_MAX_TEMPS], nu[DSG_MAX_TEMPS];
+  for (int j = 0; j < m; j++)
+    rho[j] = k->density_kg_m3, nu[j] = dsg_search_viscosity_at(&f->problem, k->viscosity_mm2_s, j);
   int status = dsg_evaluate_batch(ctx, &f->problem, n_threads, (size_t)m, rho, nu, f->knee_temps);
   if (status != AB_OK) return status;
   f->n_knee_temps = m;
-  double j1 = 0, j2 = 0;
-  int feasible = 1;
-  for (int j = 0; j < m; j++) {
-    j1 = fmax(j1, f->knee_temps[j].peak_amplitude_m), j2 = fmax(j2, f->knee_temps[j].sync_delay_s);
-    feasible &= dsg_feasible(&f->knee_temps[j]);
-  }
+  int hot = 0; /* where the worst peak is */
+  for (int j = 1; j < m; j++)
+    if (f->knee_temps[j].peak_amplitude_m > f->knee_temps[hot].peak_amplitude_m) hot = j;
   size_t len = strlen(f->knee_why);
   snprintf(f->knee_why + len, sizeof f->knee_why - len,
-           " Taken as a silicone oil of its viscosity (coefficient %.2f), between %g and %g degC "
-           "the knee's worst peak is %.3g mm and its worst delay %.3g s%s.",
-           DSG_KNEE_VTC, f->problem.t_min_c, f->problem.t_max_c, 1e3 * j1, j2,
-           feasible ? "" : "; at some temperature it is infeasible");
+           " The search judged every fluid by its worst case between %g and %g degC, each taken "
+           "as a silicone-oil-like fluid of its 25 degC viscosity (viscosity temperature "
+           "coefficient %.2f, search.viscosity_vtc): the knee's peak is worst at %g degC "
+           "(%.3g mm), its worst delay %.3g s.",
+           f->problem.t_min_c, f->problem.t_max_c, f->problem.search_vtc,
+           dsg_problem_temp(&f->problem, hot), 1e3 * f->knee_temps[hot].peak_amplitude_m,
+           k->sync_delay_s);
   return AB_OK;
 }
 
@@ -131,7 +129,7 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
     out->n = i + 1;
     status = dsg_search_run(ctx, &f->problem, &o, &f->search);
     if (status != AB_OK) break;
-    out->evaluations += f->search.evaluations;
+    out->evaluations += f->search.simulations;
     dsg_knee_explain(&f->search, f->knee_why, sizeof f->knee_why);
     if (f->search.knee >= 0) {
       const dsg_point *k = &f->search.archive[f->search.front[f->search.knee]];
@@ -139,15 +137,16 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
       double r2[2] = {k->density_kg_m3, k->density_kg_m3};
       double n2[2] = {0.9 * k->viscosity_mm2_s, 1.1 * k->viscosity_mm2_s};
       dsg_point p2[2];
-      status = dsg_evaluate_batch(ctx, &f->problem, o.n_threads, 2, r2, n2, p2);
+      status = dsg_evaluate_search_batch(ctx, &f->problem, o.n_threads, 2, r2, n2, p2);
       if (status != AB_OK) break;
       f->knee_lo = p2[0], f->knee_hi = p2[1];
-      out->evaluations += 2;
+      out->evaluations += 2 * f->search.n_temps;
       size_t len = strlen(f->knee_why);
       snprintf(f->knee_why + len, sizeof f->knee_why - len,
                "%sWith the viscosity 10 %% lower or higher (about 5 K on a silicone oil) the peak "
-               "would be %.3g or %.3g mm%s.",
+               "would be %.3g or %.3g mm%s%s.",
                len ? " " : "", 1e3 * p2[0].peak_amplitude_m, 1e3 * p2[1].peak_amplitude_m,
+               f->problem.has_temps ? " (worst cases over the temperature range)" : "",
                fmax(p2[0].peak_amplitude_m, p2[1].peak_amplitude_m) > 1.5 * k->peak_amplitude_m
                    ? ": the knee sits on a narrow minimum, check the fluid's temperature range"
                    : "");

@@ -20,16 +20,13 @@ typedef struct dsg_study_front {
   dsg_sweep sweep;      /* the catalogue at this acceleration (have_sweep) */
   char knee_why[1024];  /* a few sentences: why the knee, what it trades, how robust */
   dsg_point knee_lo, knee_hi; /* the knee's density at 0.9 and 1.1 times its viscosity */
-  /* with a temperature range: the knee as a silicone oil of its viscosity
-   * (DSG_KNEE_VTC) at each of problem.n_temps temperatures */
+  /* with a temperature range: the knee at each of problem.n_temps
+   * temperatures, as the search judged it (a fluid following
+   * search.viscosity_vtc, dsg_search_viscosity_at); its worst case is the
+   * knee's J1 and J2 */
   int n_knee_temps;
-  dsg_point knee_temps[33];
+  dsg_point knee_temps[DSG_MAX_TEMPS];
 } dsg_study_front;
-
-/* The knee is a fluid no catalogue holds; over temperature it is taken as
- * a silicone oil of its viscosity, whose datasheet coefficient above 20 cSt
- * is about this (fluid_law.h, vtc). */
-#define DSG_KNEE_VTC 0.59
 
 typedef struct dsg_study {
   int n;                /* accelerations */
@@ -41,8 +38,10 @@ typedef struct dsg_study {
 /* Run the search at each of accels[0..n) (NAN: the design's acceleration),
  * n <= DSG_MAX_ACCELS. With a catalogue (may be NULL) its fluids are
  * evaluated at every acceleration and those inside the bounds seed the
- * search (so the front is never worse than the catalogue). The knee is
- * also run at 0.9 and 1.1 times its viscosity, to show how sharp a
+ * search (so the front is never worse than the catalogue; in the search a
+ * seed is judged as any searched fluid, by search.viscosity_vtc, in the
+ * catalogue table by its own law). The knee is also run at 0.9 and 1.1
+ * times its viscosity (judged as the search judges), to show how sharp a
  * minimum it sits on. *out owns everything (dsg_study_free), also after a
  * failure. */
 int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,

@@ -98,7 +98,7 @@ int dsg_front_rows_run(ab_ctx *ctx, const dsg_search *r, const dsg_problem *pb, 
     rho[2 * j] = rho[2 * j + 1] = q->density_kg_m3;
     nu[2 * j] = 0.9 * q->viscosity_mm2_s, nu[2 * j + 1] = 1.1 * q->viscosity_mm2_s;
   }
-  int status = dsg_evaluate_batch(ctx, pb, n_threads, 2 * out->n, rho, nu, pts);
+  int status = dsg_evaluate_search_batch(ctx, pb, n_threads, 2 * out->n, rho, nu, pts);
   for (size_t j = 0; status == AB_OK && j < out->n; j++) out->lo[j] = pts[2 * j], out->hi[j] = pts[2 * j + 1];
   return status;
 }

@@ -48,8 +48,9 @@ void dsg_traces_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_point *pts, co
 void dsg_traces_free(dsg_traces *t);
 /* The trace of a role, or NULL. */
 const dsg_trace *dsg_traces_find(const dsg_traces *t, int role);
-/* Thin the search's front and evaluate each row at 0.9 and 1.1 nu
- * (n_threads as dsg_evaluate_batch). */
+/* Thin the search's front and evaluate each row at 0.9 and 1.1 nu, judged
+ * as the search judges (dsg_evaluate_search_batch: worst case over the
+ * temperature range; n_threads as dsg_evaluate_batch). */
 int dsg_front_rows_run(ab_ctx *ctx, const dsg_search *r, const dsg_problem *pb, int n_threads,
                        dsg_front_rows *out);
 /* All of it for a study; free with dsg_study_shown_free (also on failure). */

@@ -90,22 +90,38 @@ static int make_evaluators(ab_ctx *ctx, const dsg_problem *pb, int n, dsg_evalua
   return AB_OK;
 }
 
-static void batch(dsg_evaluator *evs, int n_threads, size_t n, const double *rho,
+/* over_range: judge each fluid as the search does (worst case over the
+ * temperature range), else one run at exactly (rho, nu). */
+static void batch(dsg_evaluator *evs, int n_threads, int over_range, size_t n, const double *rho,
                   const double *nu, dsg_point *pts) {
   long count = (long)n;
 #pragma omp parallel for num_threads(n_threads) schedule(dynamic, 1)
-  for (long i = 0; i < count; i++) dsg_evaluate(&evs[omp_get_thread_num()], rho[i], nu[i], &pts[i]);
+  for (long i = 0; i < count; i++) {
+    dsg_evaluator *ev = &evs[omp_get_thread_num()];
+    if (over_range) dsg_evaluate_over_range(ev, rho[i], nu[i], &pts[i], NULL);
+    else dsg_evaluate(ev, rho[i], nu[i], &pts[i]);
+  }
 }
 
-int dsg_evaluate_batch(ab_ctx *ctx, const dsg_problem *pb, int n_threads, size_t n,
-                       const double *rho, const double *nu, dsg_point *pts) {
+static int batch_with_new(ab_ctx *ctx, const dsg_problem *pb, int n_threads, int over_range,
+                          size_t n, const double *rho, const double *nu, dsg_point *pts) {
   n_threads = threads_of(n_threads);
   dsg_evaluator *evs = NULL;
   int status = make_evaluators(ctx, pb, n_threads, &evs);
   if (status != AB_OK) return status;
-  batch(evs, n_threads, n, rho, nu, pts);
+  batch(evs, n_threads, over_range, n, rho, nu, pts);
   free_evaluators(evs, n_threads);
   return AB_OK;
+}
+
+int dsg_evaluate_batch(ab_ctx *ctx, const dsg_problem *pb, int n_threads, size_t n,
+                       const double *rho, const double *nu, dsg_point *pts) {
+  return batch_with_new(ctx, pb, n_threads, 0, n, rho, nu, pts);
+}
+
+int dsg_evaluate_search_batch(ab_ctx *ctx, const dsg_problem *pb, int n_threads, size_t n,
+                              const double *rho, const double *nu, dsg_point *pts) {
+  return batch_with_new(ctx, pb, n_threads, 1, n, rho, nu, pts);
 }
 
 /* ---- one epsilon problem ---------------------------------------------- */
@@ -137,7 +153,7 @@ static const dsg_point *eval_at(task *t, const double *x) {
   }
   double rho, nu;
   to_fluid(t->pb, x, &rho, &nu);
-  dsg_evaluate(t->ev, rho, nu, &t->pts[t->n++]);
+  dsg_evaluate_over_range(t->ev, rho, nu, &t->pts[t->n++], NULL);
   t->last_x[0] = x[0], t->last_x[1] = x[1], t->has_last = 1;
   return &t->pts[t->n - 1];
 }
@@ -353,6 +369,7 @@ static int assemble(ab_ctx *ctx, dsg_search *s, const dsg_point *pool, size_t n_
   }
   s->n_archive = n;
   s->evaluations = (long)n;
+  s->simulations = s->evaluations * s->n_temps;
   for (size_t i = 0; i < n; i++)
     if (s->archive[i].infeasible & DSG_FAILED) s->failed++;
   s->n_front = dsg_front_filter(s->archive, n, s->front);
@@ -374,6 +391,7 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
   s->accel_rad_s2 = pb->accel_rad_s2;
   s->ref_peak_m = pb->ref_peak_m, s->ref_delay_s = pb->ref_delay_s;
   s->knee = -1;
+  s->n_temps = pb->n_temps > 0 ? pb->n_temps : 1;
   dsg_plan_for_budget(opts->budget > 0 ? opts->budget : DSG_DEFAULT_BUDGET, &s->plan);
   const dsg_plan *plan = &s->plan;
   int n_threads = threads_of(opts->n_threads);
@@ -392,7 +410,7 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
     n_pool = pool_fluids(pb, opts, plan, rho, nu, &s->n_seeds);
     s->n_grid = n_pool - s->n_seeds;
     progress(opts, "a = %g rad/s^2: grid of %zu fluids", pb->accel_rad_s2, n_pool);
-    batch(evs, n_threads, n_pool, rho, nu, pool);
+    batch(evs, n_threads, 1, n_pool, rho, nu, pool);
     eps = malloc((size_t)plan->n_eps * sizeof *eps);
     if (!eps) status = ab_fail(ctx, AB_ERR_NOMEM, "fluid design: search");
     else if (epsilon_grid(pb, pool, n_pool, plan->n_eps, eps) != AB_OK)

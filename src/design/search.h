@@ -13,6 +13,15 @@
  *      points are the front, measured by the hypervolume against the
  *      problem's reference point (dsg_problem.ref_peak_m, ref_delay_s).
  *
+ * Over temperature (the design states fluid.temperature_min_c .. _max_c):
+ * an evaluation is a fluid of that density and 25 degC viscosity whose
+ * viscosity follows search.viscosity_vtc (dsg_search_viscosity_at), run at
+ * each of the problem's n_temps temperatures and judged by its worst case,
+ * as the catalogue sweep judges a catalogue fluid (dsg_evaluate_over_range).
+ * J1 is a sawtooth in the viscosity, not monotone in temperature, so the
+ * ends alone would not bound it: every temperature of the sweep is run. The
+ * budget counts fluids; each costs n_temps simulations.
+ *
  * Determinism: each batch item and each epsilon problem writes only its own
  * slots, evaluations depend only on the fluid, and the archive is assembled
  * in index order (seeds, grid, epsilon 0, 1, ...), so the result is the
@@ -29,7 +38,7 @@
 #define DSG_MIN_BUDGET 40
 
 typedef struct dsg_search_options {
-  int budget;            /* evaluations to spend, about (default DSG_DEFAULT_BUDGET) */
+  int budget;            /* fluids to judge, about (default DSG_DEFAULT_BUDGET); n_temps simulations each */
   int n_threads;         /* 0: OpenMP's default */
   size_t n_seeds;        /* extra fluids evaluated first and archived (e.g. a catalogue) */
   const double *seed_rho, *seed_nu; /* kg/m^3, mm^2/s; out-of-bounds ones are skipped */
@@ -70,7 +79,9 @@ typedef struct dsg_search {
   double ref_peak_m, ref_delay_s;
   dsg_plan plan;
   dsg_eps_result *eps;  /* plan.n_eps */
-  long evaluations, failed;
+  long evaluations, failed; /* fluids judged (= n_archive), of which failed */
+  int n_temps;          /* temperatures each is run at (1 without a range) */
+  long simulations;     /* evaluations * n_temps */
   double wall_time_s;
 } dsg_search;
 
@@ -87,5 +98,10 @@ void dsg_search_free(dsg_search *s); /* NULL-safe */
  * errors; errors are AB_ERR_NOMEM or a design the simulation refuses. */
 int dsg_evaluate_batch(ab_ctx *ctx, const dsg_problem *pb, int n_threads, size_t n,
                        const double *rho, const double *nu, dsg_point *pts);
+/* The same, each fluid judged as the search judges it (worst case over the
+ * temperature range, dsg_evaluate_over_range; as dsg_evaluate_batch
+ * without a range). */
+int dsg_evaluate_search_batch(ab_ctx *ctx, const dsg_problem *pb, int n_threads, size_t n,
+                              const double *rho, const double *nu, dsg_point *pts);
 
 #endif

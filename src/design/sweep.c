@@ -291,21 +291,9 @@ double dsg_fluid_viscosity_at(const dsg_problem *pb, const dsg_fluid *f, int k) 
   return dsg_law_viscosity(&f->law, f->viscosity_mm2_s, dsg_problem_temp(pb, k));
 }
 
-/* The worst of a fluid's points over temperature: the largest J1, J2 and
- * residual, the largest |positioning error|; infeasible if any is. */
+/* A fluid's worst case with its own density and 25 degC viscosity. */
 static dsg_point worst_case(const dsg_fluid *f, const dsg_point *p, int m) {
-  dsg_point w = p[0];
-  for (int k = 1; k < m; k++) {
-    w.infeasible |= p[k].infeasible;
-    w.synchronised &= p[k].synchronised;
-    w.peak_amplitude_m = fmax(w.peak_amplitude_m, p[k].peak_amplitude_m);
-    w.sync_delay_s = fmax(w.sync_delay_s, p[k].sync_delay_s);
-    w.residual_amplitude_m = fmax(w.residual_amplitude_m, p[k].residual_amplitude_m);
-    if (fabs(p[k].positioning_error_rad) > fabs(w.positioning_error_rad))
-      w.positioning_error_rad = p[k].positioning_error_rad;
-  }
-  if (w.infeasible & DSG_FAILED) /* one temperature without numbers: none for the fluid */
-    w.peak_amplitude_m = w.sync_delay_s = w.residual_amplitude_m = w.positioning_error_rad = NAN;
+  dsg_point w = dsg_worst_case(p, m);
   w.density_kg_m3 = f->density_kg_m3, w.viscosity_mm2_s = f->viscosity_mm2_s;
   return w;
 }

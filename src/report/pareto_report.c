@@ -84,15 +84,20 @@ int rp_pareto_optimise_html(ab_ctx *ctx, const char *design_path, const char *co
     const dsg_search *r = &f->search;
     snprintf(buf, sizeof buf, "a = %g rad/s\xc2\xb2", r->accel_rad_s2);
     chk(&pg, rp_html_heading(pg.h, 3, buf));
-    char caption[600], failed[96] = "";
+    char caption[800], failed[96] = "", worst[200] = "";
     if (r->failed)
       snprintf(failed, sizeof failed, " %ld run%s failed in the solver and %s left out.", r->failed,
                r->failed == 1 ? "" : "s", r->failed == 1 ? "is" : "are");
+    if (f->problem.has_temps)
+      snprintf(worst, sizeof worst, " Each point is a fluid's worst case over %g .. %g \xc2\xb0" "C "
+               "(%d temperatures, %ld simulations).", f->problem.t_min_c, f->problem.t_max_c,
+               r->n_temps, r->simulations);
     snprintf(caption, sizeof caption,
-             "Objective space at %g rad/s\xc2\xb2: %ld simulations, %zu on the front (the line is "
-             "the edge of what it dominates), hypervolume %.4g m s (%.3f of the reference box)%s.%s",
+             "Objective space at %g rad/s\xc2\xb2: %ld fluids, %zu on the front (the line is "
+             "the edge of what it dominates), hypervolume %.4g m s (%.3f of the reference box)%s.%s%s",
              r->accel_rad_s2, r->evaluations, r->n_front, r->hypervolume_m_s, r->hypervolume_normalised,
-             f->have_sweep ? "; catalogue fluids in orange, the non-dominated ones named" : "", failed);
+             f->have_sweep ? "; catalogue fluids in orange, the non-dominated ones named" : "", worst,
+             failed);
     const dsg_trace *own = dsg_traces_find(&shown->traces[i], DSG_TRACE_DESIGN);
     figure(&pg,
            rpp_objective_plot(NULL, r->archive, r->n_archive, r->front, r->n_front, r->knee,

@@ -173,9 +173,22 @@ void rpp_method_text(page *pg, const dsg_problem *pb, const dsg_search *r) {
            "parameters: both methods are derivative-free. Every evaluation is kept; the "
            "non-dominated feasible ones form the front. Constraints: residual vibration %s, "
            "positioning error %s; a run that never synchronises is infeasible.",
-           r->evaluations, r->plan.n_rho, r->plan.n_nu, r->plan.n_eps, r->plan.global_evals,
+           r->simulations, r->plan.n_rho, r->plan.n_nu, r->plan.n_eps, r->plan.global_evals,
            r->plan.local_evals, c1, c2);
   chk(pg, rp_html_paragraph(pg->h, p));
+  if (pb->has_temps) {
+    snprintf(p, sizeof p,
+             "Over temperature: the search is worst-case over the design's range %g .. %g "
+             "\xc2\xb0" "C. A searched viscosity is the fluid's at 25 \xc2\xb0" "C; over the range it "
+             "follows Andrade's law (ln \xce\xbd linear in 1/T) through the viscosity temperature "
+             "coefficient %.2f (search.viscosity_vtc; 1 \xe2\x88\x92 \xce\xbd(98.9 \xc2\xb0" "C) / "
+             "\xce\xbd(37.8 \xc2\xb0" "C)), as a silicone oil. Every point, the knee and its 0.9\xce\xbd "
+             "/ 1.1\xce\xbd neighbours are run at %d temperatures and judged by the largest J1 and J2 "
+             "(infeasible if any temperature is), as each catalogue fluid is by its own law. The "
+             "run-up plots show the fluids at 25 \xc2\xb0" "C.",
+             pb->t_min_c, pb->t_max_c, pb->search_vtc, pb->n_temps);
+    chk(pg, rp_html_paragraph(pg->h, p));
+  }
   snprintf(p, sizeof p,
            "Hypervolume: the area of objective space the front dominates, up to the reference point "
            "J1 = %.3g mm (the steady resonance amplitude with the balls' whole capacity on the heavy "
@@ -194,7 +207,7 @@ void rpp_temperature_table(page *pg, const dsg_problem *pb, const dsg_point *kne
   table t = {.ncols = 6};
   char why[256];
   for (int k = 0; knee && k < n_knee; k++) {
-    cell(&t, "%s", k ? "" : "knee (as a silicone oil)");
+    cell(&t, "%s", k ? "" : "knee (as a silicone oil, search.viscosity_vtc)");
     cell(&t, "%g", dsg_problem_temp(pb, k));
     cell(&t, "%.4g", knee[k].viscosity_mm2_s);
     cell(&t, "%.3f", 1e3 * knee[k].peak_amplitude_m);

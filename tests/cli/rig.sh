@@ -70,7 +70,10 @@ grep -q 'Over the design' "$TMP/swt/index.html" || fail "sweep report lacks the 
 "$AUTOBAL" optimise "$D" --budget 40 --accel 2 --fluids "$SRC/data/fluids.csv" --set fluid.temperature_min_c=15 \
   --set fluid.temperature_max_c=45 --set search.temperature_points=3 --json --report "$TMP/opt" > "$TMP/opt.json" || fail "optimise over temperature failed"
 grep -q '"at_bound": \[' "$TMP/opt.json" || fail "optimise JSON lacks at_bound"
-grep -q 'knee (as a silicone oil)' "$TMP/opt/index.html" || fail "optimise report lacks the knee over temperature"
+grep -q 'knee (as a silicone oil' "$TMP/opt/index.html" || fail "optimise report lacks the knee over temperature"
+grep -q '"worst_case_over_temperature": true' "$TMP/opt.json" || fail "optimise JSON does not say the search is worst-case"
+grep -q '"viscosity_vtc": 0.59' "$TMP/opt.json" || fail "optimise JSON lacks the searched fluids' law"
+grep -q 'the search is worst-case over' "$TMP/opt/index.html" || fail "optimise report does not say the search is worst-case"
 expect_error temperature-half "fluid.temperature_min_c" "needs both" -- "$AUTOBAL" simulate "$D" --set fluid.temperature_min_c=10
 expect_error temperature-order "temperature lower bound" -- "$AUTOBAL" simulate "$D" --set fluid.temperature_min_c=50 --set fluid.temperature_max_c=10
 
