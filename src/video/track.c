@@ -35,15 +35,6 @@ void vid_track_opts_default(vid_track_opts *o) {
                         .marker_r_px = NAN, .debug_frames = 8};
 }
 
-void vid_ring_sample(const vid_tracker *tr, const vid_image *im, vid_ring *g) {
-  vid_circle_profile(im, tr->rim.c.cx, tr->rim.c.cy, g->r_px, g->band_px, g->m, g->p);
-}
-
-double vid_ring_angle(const vid_ring *g, double pos) {
-  double a = fmod(pos * TWO_PI / (double)g->m, TWO_PI);
-  return a < 0 ? a + TWO_PI : a;
-}
-
 /* ---- prediction and claiming -------------------------------------------- */
 
 static double predict(const vid_follower *f, double t) { return f->angle + f->speed * (t - f->t); }
@@ -231,8 +222,8 @@ static int track_frame(vid_tracker *tr, const vid_image *im, const vid_frame *f,
     r->rim = tr->rim.c;
   } else {
     if (!tr->rim_fixed && vid_refine_rim(im, fmax(3.0, 0.03 * tr->rim.c.r), &tr->rim) != 0) r->rim_lost++;
-    vid_ring_sample(tr, im, &tr->marker);
-    vid_ring_sample(tr, im, &tr->race);
+    vid_ring_sample(&tr->marker, im, &tr->rim.c);
+    vid_ring_sample(&tr->race, im, &tr->rim.c);
     r->rotor[i] = track_marker(tr, f->t_s);
     track_balls(tr, f->t_s, balls);
   }

@@ -1,8 +1,11 @@
-/* track_impl.h -- the tracker's state, shared by track.c (every frame) and
- * track_setup.c (the first frame: circles, sizes, contrasts, ball count). */
+/* track_impl.h -- the tracker's state and its first-frame setup: defined
+ * in track_setup.c (circles, sizes, contrasts, ball count), used by track.c
+ * (every frame). The includes go one way: track.c -> track_impl.h ->
+ * track_ring.h; nothing here is defined in track.c. */
 #ifndef AB_VIDEO_TRACK_IMPL_H
 #define AB_VIDEO_TRACK_IMPL_H
 
+#include "track_ring.h"
 #include "video/profile.h"
 #include "video/track.h"
 
@@ -13,17 +16,6 @@ typedef struct vid_follower {
   double t;       /* when it was found, s */
   long n_found;
 } vid_follower;
-
-/* One circle the tracker samples, with what stands out on it. */
-typedef struct vid_ring {
-  double r_px;        /* radius about the rim's centre */
-  double band_px;     /* also sampled at r +- band (averaged) */
-  size_t m;           /* samples per turn (0.5 px apart) */
-  double *p;          /* this frame's profile */
-  double contrast;    /* an object's peak above the background, grey levels */
-  double width;       /* one object's half-height width, samples */
-  double size_px;     /* its radial size (ball or marker diameter), px */
-} vid_ring;
 
 typedef struct vid_tracker {
   ab_ctx *ctx;
@@ -40,11 +32,5 @@ typedef struct vid_tracker {
 /* First frame: rim, circles, sizes, contrasts, initial angles. Errors name
  * the file and frame 0. */
 int vid_track_setup(vid_tracker *tr, const vid_image *im, double t_s, double *rotor, double *balls);
-
-/* Sample ring g on this frame around the rim's centre. */
-void vid_ring_sample(const vid_tracker *tr, const vid_image *im, vid_ring *g);
-
-/* Angle (rad, [0, 2 pi)) of sample position pos on ring g. */
-double vid_ring_angle(const vid_ring *g, double pos);
 
 #endif

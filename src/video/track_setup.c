@@ -96,15 +96,6 @@ static int pick_run(const run *runs, int n, double r, int not) {
   return best;
 }
 
-static void ring_init(vid_ring *g, double r_px, double size_px, double contrast) {
-  g->r_px = r_px;
-  g->size_px = size_px;
-  g->band_px = 0.2 * size_px;
-  g->m = (size_t)lrint(4.0 * M_PI * r_px);
-  g->contrast = contrast;
-  g->width = 2.0 * size_px; /* samples are 0.5 px apart; refined on the first frame */
-}
-
 static int find_rings(vid_tracker *tr, const vid_image *im) {
   const vid_track_opts *o = &tr->o;
   double cx = tr->rim.c.cx, cy = tr->rim.c.cy, r_max = tr->rim.c.r;
@@ -126,14 +117,14 @@ static int find_rings(vid_tracker *tr, const vid_image *im) {
                    "another circle; give --marker-radius",
                    tr->path, 0.5 * (runs[ir].r_lo + runs[ir].r_hi));
   const run *rr = &runs[ir];
-  ring_init(&tr->race, isnan(o->race_r_px) ? 0.5 * (rr->r_lo + rr->r_hi) : o->race_r_px,
+  vid_ring_init(&tr->race, isnan(o->race_r_px) ? 0.5 * (rr->r_lo + rr->r_hi) : o->race_r_px,
             rr->r_hi - rr->r_lo, rr->peak);
   if (im_ >= 0) {
     const run *mr = &runs[im_];
-    ring_init(&tr->marker, isnan(o->marker_r_px) ? 0.5 * (mr->r_lo + mr->r_hi) : o->marker_r_px,
+    vid_ring_init(&tr->marker, isnan(o->marker_r_px) ? 0.5 * (mr->r_lo + mr->r_hi) : o->marker_r_px,
               mr->r_hi - mr->r_lo, mr->peak);
   } else { /* given radius with no run there: assume a marker half a ball wide */
-    ring_init(&tr->marker, o->marker_r_px, 0.5 * tr->race.size_px, rr->peak);
+    vid_ring_init(&tr->marker, o->marker_r_px, 0.5 * tr->race.size_px, rr->peak);
   }
   tr->race.p = malloc(tr->race.m * sizeof *tr->race.p);
   tr->marker.p = malloc(tr->marker.m * sizeof *tr->marker.p);
@@ -199,7 +190,7 @@ int vid_track_setup(vid_tracker *tr, const vid_image *im, double t_s, double *ro
   if (status) return status;
   vid_segment seg[VID_MAX_SEGMENTS];
   vid_levels lv;
-  vid_ring_sample(tr, im, &tr->marker);
+  vid_ring_sample(&tr->marker, im, &tr->rim.c);
   vid_profile_levels(tr->marker.p, tr->marker.m, tr->marker.contrast, 0.25, &lv);
   int ns = vid_profile_segments(tr->marker.p, tr->marker.m, &lv, 0, seg, VID_MAX_SEGMENTS);
   if (ns < 1)
@@ -211,7 +202,7 @@ int vid_track_setup(vid_tracker *tr, const vid_image *im, double t_s, double *ro
   tr->marker.width = seg[best].trail - seg[best].lead;
   *rotor = vid_ring_angle(&tr->marker, seg[best].centroid);
 
-  vid_ring_sample(tr, im, &tr->race);
+  vid_ring_sample(&tr->race, im, &tr->rim.c);
   vid_profile_levels(tr->race.p, tr->race.m, tr->race.contrast, 0.25, &lv);
   ns = vid_profile_segments(tr->race.p, tr->race.m, &lv, 0, seg, VID_MAX_SEGMENTS);
   double centres[AB_MAX_BALLS + 1];
