@@ -17,7 +17,6 @@
  * drive bootstrap, and the finish (fitted run, series).
  */
 #include <omp.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +25,7 @@
 
 #include "core/ctx.h"
 #include "core/design.h"
+#include "core/progress.h"
 #include "fit_impl.h"
 
 #define FIT_BEAM_MAX 8
@@ -71,17 +71,6 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
   REQUIRE(o->n_no_spread >= 0 && o->n_no_spread <= 4, "n_no_spread %d is not 0 to 4", o->n_no_spread);
 #undef REQUIRE
   return AB_OK;
-}
-
-static void progress(const ab_fit_options *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void progress(const ab_fit_options *o, const char *fmt, ...) {
-  if (!o->progress) return;
-  char text[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(text, sizeof text, fmt, ap);
-  va_end(ap);
-  o->progress(o->progress_user, text);
 }
 
 static int is_periodic(int key) { return (ab_keys[key].flags & AB_KF_PERIODIC) != 0; }
@@ -268,7 +257,8 @@ static void choose_beam(fit_job *job, const stage_result *starts) {
 static int job_first_stage(fit_job *job) {
   stage_result starts[FIT_STARTS_MAX];
   memset(starts, 0, sizeof starts);
-  progress(job->o, "stage 1: %d starts on t <= %.1f s", job->n_starts, job->horizon);
+  ab_progressf(job->o->progress, job->o->progress_user, "stage 1: %d starts on t <= %.1f s",
+               job->n_starts, job->horizon);
   int spread[AB_FIT_MAX_PARAMS];
   for (int j = 0; j < job->np; j++) {
     spread[j] = 1;
@@ -321,7 +311,8 @@ static int job_continue(fit_job *job) {
   job->f->summary.n_stages = stages;
   job->f->summary.cost_final = job->best.outcome.cost_final;
   job->f->summary.converged = job->best.outcome.converged;
-  progress(job->o, "best of %d continued starts: cost %.4g", n_beam, job->best.outcome.cost_final);
+  ab_progressf(job->o->progress, job->o->progress_user, "best of %d continued starts: cost %.4g",
+               n_beam, job->best.outcome.cost_final);
   if (!job->best.outcome.covariance_ok)
     return ab_fail(job->ctx, AB_ERR_FIT, "fit converged but its covariance is singular: "
                    "the parameters are not identifiable from this recording");
@@ -336,7 +327,8 @@ static int job_covariance(fit_job *job) {
   ab_fit *f = job->f;
   double cov[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS], cov_drive[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
   memcpy(cov, job->best.outcome.covariance, (size_t)(np * np) * sizeof *cov);
-  progress(job->o, "drive bootstrap: %d replicates", job->o->drive_bootstrap);
+  ab_progressf(job->o->progress, job->o->progress_user, "drive bootstrap: %d replicates",
+               job->o->drive_bootstrap);
   fit_drive_setup setup = {.n_params = np, .names = (const char *const *)f->name, .scale = job->scale,
                            .x = job->best.x, .cov_x = cov, .start_psi = job->start_psi,
                            .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads};

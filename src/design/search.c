@@ -11,13 +11,13 @@
 #include <math.h>
 #include <nlopt.h>
 #include <omp.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "core/ctx.h"
+#include "core/progress.h"
 #include "front.h"
 
 #define FAILED_OBJECTIVE 10.0 /* COBYLA needs a number; J1 / ref is about 1 at worst */
@@ -314,17 +314,6 @@ static int epsilon_grid(const dsg_problem *pb, const dsg_point *pool, size_t n, 
 
 /* ---- the whole search -------------------------------------------------- */
 
-static void progress(const dsg_search_options *o, const char *fmt, ...) AB_PRINTF(2, 3);
-static void progress(const dsg_search_options *o, const char *fmt, ...) {
-  if (!o->progress) return;
-  char msg[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(msg, sizeof msg, fmt, ap);
-  va_end(ap);
-  o->progress(o->progress_user, msg);
-}
-
 /* Seeds inside the bounds, then the grid: the pool every epsilon problem
  * may start from. Fills rho, nu (room for n_seeds + grid). */
 static size_t pool_fluids(const dsg_problem *pb, const dsg_search_options *o, const dsg_plan *plan,
@@ -409,7 +398,8 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
   if (status == AB_OK) {
     n_pool = pool_fluids(pb, opts, plan, rho, nu, &s->n_seeds);
     s->n_grid = n_pool - s->n_seeds;
-    progress(opts, "a = %g rad/s^2: grid of %zu fluids", pb->accel_rad_s2, n_pool);
+    ab_progressf(opts->progress, opts->progress_user, "a = %g rad/s^2: grid of %zu fluids",
+                 pb->accel_rad_s2, n_pool);
     batch(evs, n_threads, 1, n_pool, rho, nu, pool);
     eps = malloc((size_t)plan->n_eps * sizeof *eps);
     if (!eps) status = ab_fail(ctx, AB_ERR_NOMEM, "fluid design: search");
@@ -429,8 +419,9 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
       run_task(&tasks[k], plan, pool, n_pool);
       tasks[k].ev = NULL;
 #pragma omp critical(dsg_progress)
-      progress(opts, "a = %g rad/s^2: epsilon-constraint problems %d/%d", pb->accel_rad_s2, ++done,
-               plan->n_eps);
+      ab_progressf(opts->progress, opts->progress_user,
+                   "a = %g rad/s^2: epsilon-constraint problems %d/%d", pb->accel_rad_s2, ++done,
+                   plan->n_eps);
     }
     /* report the first failure in epsilon order, whatever thread saw it */
     for (int k = 0; k < plan->n_eps && status == AB_OK; k++) {

@@ -14,7 +14,6 @@
  */
 #include <gsl/gsl_cdf.h>
 #include <omp.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +22,7 @@
 
 #include "core/ctx.h"
 #include "core/design.h"
+#include "core/progress.h"
 #include "diagnose.h"
 #include "model/correction.h"
 
@@ -67,17 +67,10 @@ typedef struct dx_state {
   int n_threads;
 } dx_state;
 
-static void progress(const dx_state *st, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void progress(const dx_state *st, const char *fmt, ...) {
-  const ab_fit_options *o = &st->env.o->fit;
-  if (!o->progress) return;
-  char text[256];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(text, sizeof text, fmt, ap);
-  va_end(ap);
-  o->progress(o->progress_user, text);
-}
+/* Progress lines go to the fit options' callback, as the fits' own do (a
+ * macro: the arguments are passed on to the shared printf-style helper). */
+#define progress(st, ...) \
+  ab_progressf((st)->env.o->fit.progress, (st)->env.o->fit.progress_user, __VA_ARGS__)
 
 /* Fit n changes of the current model in parallel. */
 static void fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, ab_fit **fits) {
@@ -433,7 +426,7 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
   ab_measurement *m = NULL;
   int status = ab_fit_options_check(ctx, &o->fit);
   if (status == AB_OK) {
-    if (o->fit.progress) o->fit.progress(o->fit.progress_user, "preparing the recording");
+    ab_progressf(o->fit.progress, o->fit.progress_user, "preparing the recording");
     status = ab_measurement_prepare(ctx, rec, o->fit.knot_dt_s, o->fit.drive_bootstrap, &m);
   }
   if (status != AB_OK) return status;
