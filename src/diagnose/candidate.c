@@ -166,7 +166,7 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
      * families that did not fit extrapolated each window's optimum and
      * ended turns off (RMS psi 2-3 rad, from 0.04). */
     fo.first_horizon_s = 0;
-    fo.max_iterations = 8;
+    fo.max_iterations = 12; /* 8 left a slip law (its five laws of very different reach) at 78 % */
     fo.drive_bootstrap = 0;
     fo.abandon_cost = 0;
   }

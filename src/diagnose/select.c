@@ -53,7 +53,7 @@ static ab_fit_options with_nuisance(const dx_options *o) {
   return fo;
 }
 
-#define DX_GENERIC_FULL_FITS 2 /* correction families fitted in full after screening */
+#define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
 #define DX_GENERIC_SCREENS 8      /* screened at most after the linear ranking */
 #define DX_GENERIC_SCREENS_MIN 4  /* and at least */
 #define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
