@@ -159,14 +159,17 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
     fo.abandon_cost = 0;
   }
   if (ch->screen) {
-    /* Ranking only: a few Levenberg-Marquardt steps from the current
-     * model (the correction starts at 0, where the model is the current
-     * one), no bootstrap, on the whole recording at once, where LM only
-     * goes down: on windows doubling from 8 s the screened fits of the
-     * families that did not fit extrapolated each window's optimum and
-     * ended turns off (RMS psi 2-3 rad, from 0.04). */
-    fo.first_horizon_s = 0;
-    fo.max_iterations = 12; /* 8 left a slip law (its five laws of very different reach) at 78 % */
+    /* Ranking only: a few Levenberg-Marquardt steps per window on windows
+     * doubling to the whole recording, from the current model (the
+     * correction starts at 0, where the model is the current one), no
+     * bootstrap. The windows matter: a support 15 % stiffer in x moves the
+     * critical-speed passage so far that LM on the whole recording at once
+     * made no progress from 0 in 12 steps (RMS psi 0.448 rad), while a
+     * family whose windows' optima extrapolate badly ends worse than it
+     * started and is refitted on the whole recording (dx_fit_change). */
+    fo.first_horizon_s = 8;
+    fo.horizon_growth = 2;
+    fo.max_iterations = 10;
     fo.drive_bootstrap = 0;
     fo.abandon_cost = 0;
   }
@@ -291,13 +294,13 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
     if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, 0, &f);
     if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), 0, &f);
-    /* A law fitted afresh can end in a valley worse than the model it
-     * extends, and such a candidate is not tried again: then it is also
-     * fitted on the whole recording from that model's optimum with the
-     * effect switched on (the design built above), and the better fit kept. */
-    if (!ch->screen && ch->kind == DX_NAMED && ch->add >= 0 && dx_effects[ch->add].fresh &&
-        final_cost(f) > final_cost(from->fit))
-      refit_from(ctx, env, &p, &fo, d, 1, &f);
+    /* A fit on growing windows can end worse than the model it extends (a
+     * law fitted afresh in another valley; a correction whose windows'
+     * optima extrapolate turns off), and such a candidate is not tried
+     * again: then it is also fitted on the whole recording from that
+     * model's optimum with the change made (the design built above, where
+     * LM only goes down), and the better fit kept. */
+    if (ch->add >= 0 && final_cost(f) > final_cost(from->fit)) refit_from(ctx, env, &p, &fo, d, 1, &f);
     dx_describe(current, ch, f, c);
     c->screened = ch->screen;
     *out = f;
