@@ -30,6 +30,7 @@ typedef struct dx_case {
   const char *generic;
   double dropout;
   int geometry_off; /* record with ball volume and track radius 0.1 % off the design's */
+  int must_explain; /* out of the library: the family must be found and reach the floor */
   const char *design; /* design file under the source folder (NULL: the reference rig) */
 } dx_case;
 
@@ -154,6 +155,10 @@ static inline int run_case(const dx_case *c) {
     if (r.verdict_class != DX_EXPLAINED && (r.verdict_class == DX_ADEQUATE || r.final_mismatch.adequate))
       printf("FAIL %s: class %s\n", c->name, dx_verdict_class_name(r.verdict_class)), failures++;
     if (r.verdict_class != DX_EXPLAINED) printf("    (a mismatch remains: %d windows located)\n", r.final_mismatch.n_windows);
+    if (c->must_explain && r.verdict_class != DX_EXPLAINED)
+      printf("FAIL %s: class %s, the %s family does not reach the floor\n", c->name,
+             dx_verdict_class_name(r.verdict_class), c->generic), failures++;
+    if (c->must_explain && r.n_added) printf("FAIL %s: library effect %s kept\n", c->name, found), failures++;
   } else {
     if (!r.final_mismatch.adequate)
       printf("FAIL %s: final model not adequate (%.2fx the floor)\n", c->name, r.final_mismatch.excess), failures++;
