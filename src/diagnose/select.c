@@ -65,6 +65,7 @@ typedef struct dx_state {
   dx_model cur;
   int retired[DX_N_EFFECTS];        /* added, or replaced by an alternative */
   double previous_delta[DX_N_EFFECTS];
+  int retried[DX_N_EFFECTS];        /* a fresh law that made the fit worse, given its second chance */
   dx_mismatch located;              /* of the current model */
   int n_threads;
 } dx_state;
@@ -225,10 +226,17 @@ static int forward_named(dx_state *st, int *status) {
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   /* Next round, a candidate that made the fit worse is not tried again
-   * (adding an effect does not rescue it); one whose fit failed or was
-   * abandoned is: the model it competes with has changed. */
-  for (int i = 0; i < n; i++)
-    st->previous_delta[ch[i].add] = round->candidate[i].fitted ? round->candidate[i].delta_bic : -INFINITY;
+   * (adding an effect does not rescue it), except a law fitted afresh, once:
+   * with another effect missing it can land in a valley far worse than
+   * the model (the wall drag law beside an unmodelled eccentricity: BIC
+   * +3e5) and fit once that effect is in. One whose fit failed or was
+   * abandoned is tried again: the model it competes with has changed. */
+  for (int i = 0; i < n; i++) {
+    int e = ch[i].add;
+    double delta = round->candidate[i].fitted ? round->candidate[i].delta_bic : -INFINITY;
+    if (!(delta < 0) && dx_effects[e].fresh && !st->retried[e]) st->retried[e] = 1, delta = -INFINITY;
+    st->previous_delta[e] = delta;
+  }
   int best = *status == AB_OK ? choose(st, round) : -1;
   if (best >= 0) {
     round->chosen = best;
