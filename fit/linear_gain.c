@@ -6,11 +6,9 @@
  * the residual r and its Jacobian J; the linear least-squares problem
  * min |r + J dx|^2 predicts the chi^2 after one step. That is one run
  * where a short fit is tens: the diagnosis ranks every correction family
- * this way and fits only the most promising in full. A model that slips a
- * turn late in the run is linear only early on, so the prediction is read
- * for several horizons off the same run (the first rows of r and J). The
- * step is solved by truncated SVD (GSL), because a family's terms can be
- * nearly collinear with the base parameters on a short window.
+ * this way and fits only the most promising in full. The step is solved
+ * by truncated SVD (GSL), because a family's terms can be nearly collinear
+ * with the base parameters.
  */
 #include <gsl/gsl_multifit.h>
 #include <stdlib.h>
@@ -23,7 +21,7 @@
 
 #define LINEAR_GAIN_SVD_TOL 1e-10 /* relative singular value below which a direction is dropped */
 
-/* chi^2 now and after the Gauss-Newton step, on the first k residuals. */
+/* chi^2 now and after the Gauss-Newton step, on k residuals. */
 static int step_chi2(double *jac, const double *r, size_t k, int np, double *now, double *after) {
   *now = 0;
   for (size_t i = 0; i < k; i++) *now += r[i] * r[i];
@@ -49,19 +47,11 @@ static int step_chi2(double *jac, const double *r, size_t k, int np, double *now
   return AB_OK;
 }
 
-/* The residuals of frames with t <= horizon (each frame's rows). */
-static size_t rows_until(const fit_eval *e, double horizon) {
-  size_t k = 0;
-  while (k < e->n_frames && e->data->t[k] <= horizon + 1e-9) k++;
-  return k * (size_t)fit_per_frame(e->data);
-}
-
-int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, int n_params,
-                       const char *const *names, int n_horizons, const double *horizon_s, double *chi2_now,
-                       double *chi2_step) {
-  if (n_params < 1 || n_params > AB_FIT_MAX_PARAMS || n_horizons < 1)
-    return ab_fail(ctx, AB_ERR_ARG, "ab_fit_linear_gain: %d parameters, %d horizons", n_params, n_horizons);
-  double scale[AB_FIT_MAX_PARAMS], x[AB_FIT_MAX_PARAMS], last = horizon_s[0];
+int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, double horizon_s, int n_params,
+                       const char *const *names, double *chi2_now, double *chi2_step) {
+  if (n_params < 1 || n_params > AB_FIT_MAX_PARAMS)
+    return ab_fail(ctx, AB_ERR_ARG, "ab_fit_linear_gain: %d parameters", n_params);
+  double scale[AB_FIT_MAX_PARAMS], x[AB_FIT_MAX_PARAMS];
   for (int j = 0; j < n_params; j++) {
     int key = des_key_id(names[j]);
     if (key < 0) return des_fail_unknown(ctx, "ab_fit_linear_gain", names[j]);
@@ -69,25 +59,21 @@ int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m,
     scale[j] = v != 0 && isfinite(v) ? fabs(v) : 1.0;
     x[j] = v / scale[j];
   }
-  for (int h = 1; h < n_horizons; h++) last = fmax(last, horizon_s[h]);
   fit_data data;
   fit_eval e;
   memset(&e, 0, sizeof e);
   int status = fit_data_view_default(ctx, d, m, &data);
   if (status != AB_OK) return status;
   status = fit_eval_init(&e, d, &data, n_params, names, scale);
-  if (status == AB_OK) status = fit_eval_set_horizon(&e, last);
+  if (status == AB_OK) status = fit_eval_set_horizon(&e, horizon_s);
   if (status != AB_OK) ab_fail(ctx, status, "%s", ab_ctx_errmsg(e.ctx));
   size_t nr = status == AB_OK ? fit_eval_n_residuals(&e) : 0;
   double *r = nr ? malloc(nr * sizeof *r) : NULL, *jac = nr ? malloc(nr * (size_t)n_params * sizeof *jac) : NULL;
   if (status == AB_OK && (!r || !jac)) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: linear gain");
   if (status == AB_OK && fit_eval_residuals(&e, x, r, jac) != 0)
     status = ab_fail(ctx, AB_ERR_SOLVER, "%s", ab_ctx_errmsg(e.ctx));
-  /* the first rows of the row-major Jacobian are the shorter horizon's block */
-  for (int h = 0; status == AB_OK && h < n_horizons; h++) {
-    status = step_chi2(jac, r, rows_until(&e, horizon_s[h]), n_params, &chi2_now[h], &chi2_step[h]);
-    if (status != AB_OK) ab_fail(ctx, status, "out of memory: linear gain");
-  }
+  if (status == AB_OK && (status = step_chi2(jac, r, nr, n_params, chi2_now, chi2_step)) != AB_OK)
+    ab_fail(ctx, status, "out of memory: linear gain");
   free(r);
   free(jac);
   fit_eval_free(&e);

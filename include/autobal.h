@@ -440,12 +440,11 @@ int ab_fit_cost_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *
 int ab_fit_cost_points(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, double horizon_s, int n_keys,
                        const char *const *keys, size_t n_points, const double *points, double *costs);
 /* What freeing names[] (at their values in d; new terms at 0) would take
- * off the chi^2: one simulation with sensitivities, then the Gauss-Newton
- * step. For each horizon_s[h], chi2_now[h] and the predicted chi2_step[h]
- * over t <= horizon_s[h] (the score test's question, without a fit). */
-int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, int n_params,
-                       const char *const *names, int n_horizons, const double *horizon_s, double *chi2_now,
-                       double *chi2_step);
+ * off the chi^2 over t <= horizon_s: one simulation with sensitivities,
+ * then the Gauss-Newton step; *chi2_now and the predicted *chi2_step (the
+ * score test's question, without a fit). */
+int ab_fit_linear_gain(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, double horizon_s, int n_params,
+                       const char *const *names, double *chi2_now, double *chi2_step);
 /* Drag law of a sim's design at Reynolds numbers re[i]. */
 int ab_sim_drag_cd(const ab_sim *sim, size_t n, const double *re, double *cd);
 

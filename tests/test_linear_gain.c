@@ -45,8 +45,7 @@ static void release(fixture *f) {
 }
 
 static void gain(fixture *f, int n, const char *const *names, double *now, double *step) {
-  double horizon = INFINITY;
-  assert_int_equal(ab_fit_linear_gain(f->ctx, f->d, f->m, n, names, 1, &horizon, now, step), AB_OK);
+  assert_int_equal(ab_fit_linear_gain(f->ctx, f->d, f->m, INFINITY, n, names, now, step), AB_OK);
   assert_true(*step <= *now);
 }
 

@@ -319,18 +319,16 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
   plist p = {0};
   dx_candidate scratch;
   memset(&scratch, 0, sizeof scratch);
-  dx_change plain = *ch;
-  plain.start = NULL;
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, from, &plain, d, &p, &scratch);
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch);
   /* Ranked by what the step leaves on the whole recording. An average over
    * the screening's windows (8 s, 16 s, all) was tried: a model that is
    * fine until the critical speed and far off after it then ranked its
    * families by the first window, where there is nothing to explain. */
-  double horizon = INFINITY, now, step;
+  double now, step;
   const char *names[AB_FIT_MAX_PARAMS];
   for (int j = 0; j < p.n; j++) names[j] = p.name[j];
-  if (status == AB_OK && ab_fit_linear_gain(ctx, d, env->m, p.n, names, 1, &horizon, &now, &step) == AB_OK) {
+  if (status == AB_OK && ab_fit_linear_gain(ctx, d, env->m, INFINITY, p.n, names, &now, &step) == AB_OK) {
     c->linear_gain = now > 0 ? 1 - step / now : 0;
     c->linear_rank = log(fmax(step, 1e-300));
   }
