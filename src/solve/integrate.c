@@ -92,21 +92,6 @@ static void error_handler(int code, const char *module, const char *function, ch
   snprintf(sim->solver_msg, sizeof sim->solver_msg, "%s/%s: %s", module, function, msg);
 }
 
-int sim_cv_fail(ab_sim *sim, int flag, const char *call, double t) {
-  char *name = CVodeGetReturnFlagName(flag);
-  int code = ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: %s failed at t = %.6g s: %s%s%s%s",
-                     sim->design_path, call, t, name ? name : "?",
-                     sim->solver_msg[0] ? " (" : "", sim->solver_msg,
-                     sim->solver_msg[0] ? ")" : "");
-  if (sim->solver.err[0]) {
-    char first[AB_ERRMSG_LEN];
-    snprintf(first, sizeof first, "%s", sim->ctx->errmsg);
-    ab_fail(sim->ctx, code, "%s; model: %s", first, sim->solver.err);
-  }
-  free(name);
-  return code;
-}
-
 /* Everything but the context, which lives as long as the handle. */
 static void free_memory(sim_solver *s) {
   if (s->yS) N_VDestroyVectorArray(s->yS, s->n_sens_alloc);
