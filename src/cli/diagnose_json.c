@@ -156,6 +156,7 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
   json_string(&w, "verdict", r->verdict);
   json_number(&w, "wall_time_s", r->wall_time_s);
   json_int(&w, "fits", r->n_fits);
+  json_bool(&w, "stopped_at_floor", r->stopped_at_floor);
   json_end_object(&w);
   int rc = b.p ? cli_write(ctx, cmd, "-", b.p, b.len) : CLI_FAILED;
   ab_buf_free(&b);

@@ -153,6 +153,7 @@ typedef struct dx_result {
   ab_fit *base_fit, *final_fit; /* owned */
   double wall_time_s;
   long n_fits;
+  int stopped_at_floor; /* the search ended because the model's chi^2 was at its floor */
 } dx_result;
 
 typedef struct dx_options {

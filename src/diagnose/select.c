@@ -196,10 +196,23 @@ static dx_round *new_round(dx_state *st, int kind) {
 }
 
 /* One forward round over the named effects; returns 1 if one was added. */
+/* A model whose chi^2 is at its floor has no misfit for an effect to
+ * explain a share of (dx_share_explained is NaN), so dx_significant would
+ * refuse every candidate: the round is not fitted at all. On the bundled
+ * recording this is the whole diagnosis after the base fit. */
+static int misfit_left(dx_state *st) {
+  if (!isnan(dx_share_explained(&st->cur, 0))) return 1;
+  st->r->stopped_at_floor = 1;
+  progress(st, "chi^2 is at the noise floor (%.4g of %.4g): no effect has a misfit to explain", st->cur.stats.chi2,
+           st->cur.floor_chi2);
+  return 0;
+}
+
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
   const ab_design *d = ab_fit_design(st->cur.fit);
   int n = 0;
+  if (!misfit_left(st)) return 0;
   dx_round *round = new_round(st, DX_NAMED);
   if (!round) return 0;
   for (int e = 0; e < DX_N_EFFECTS; e++) {
@@ -445,7 +458,8 @@ static int search(dx_state *st) {
     int keep = st->r->added[st->r->n_added - 1].index;
     while (status == AB_OK && backward(st, keep, &status)) {}
   }
-  if (status == AB_OK && st->env.o->generic && !st->located.adequate && forward_generic(st, &status))
+  if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
+      forward_generic(st, &status))
     while (status == AB_OK && backward(st, -1, &status)) {}
   return status;
 }

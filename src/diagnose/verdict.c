@@ -68,9 +68,10 @@ void dx_write_verdict(dx_result *r) {
   double share = excess0 > 0 ? fmin(100 * gain / excess0, 100) : 0;
   switch (r->verdict_class) {
   case DX_ADEQUATE:
-    append(v, n, "The base model is adequate: its residual is at the noise floor (RMS psi %.4g rad, floor %.4g rad) "
-           "and no candidate effect improves the fit significantly, so nothing was added.",
+    append(v, n, "The base model is adequate: its residual is at the noise floor (RMS psi %.4g rad, floor %.4g rad) ",
            r->base.rms_angle_rad, floor_rms(&r->mismatch));
+    append(v, n, r->n_rounds ? "and no candidate effect improves the fit significantly, so nothing was added."
+                             : "and its chi^2 leaves no misfit above the floor for an effect to explain, so none was fitted.");
     break;
   case DX_UNEXPLAINED:
     remaining(&r->mismatch, where, sizeof where);
