@@ -44,20 +44,28 @@ static int replicate_residuals(const ab_design *d, const fit_data *base, const f
   return status;
 }
 
-/* One Gauss-Newton step per replicate; their second moment. */
+/* One Gauss-Newton step per replicate; their second moment. Each
+ * replicate's residual is then moved by its step, rb += J dx: what is left
+ * is the change a fit at its optimum cannot absorb, which is the floor a
+ * fitted model is judged against (the parameters take up part of the
+ * drive's bend: with beta_fl and mu fitted, the true model left RMS psi
+ * at 1.0-1.07 times sigma_psi on the reference rig, where the unabsorbed
+ * change predicted 1.2-1.3). */
 static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, const double *r0,
-                      const double *rb, const int *failed, double *cov_drive) {
+                      double *rb, const int *failed, double *cov_drive) {
   int np = s->n_params, used = 0;
   for (int b = 0; b < s->n_boot; b++) {
     if (failed[b]) continue;
     double g[FIT_MAX_PARAMS] = {0}, dx[FIT_MAX_PARAMS] = {0};
-    const double *r = rb + (size_t)b * nr;
+    double *r = rb + (size_t)b * nr;
     for (size_t i = 0; i < nr; i++)
       for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * (r[i] - r0[i]);
     for (int i = 0; i < np; i++)
       for (int j = 0; j < np; j++) dx[i] -= s->cov_x[i * np + j] * g[j];
     for (int i = 0; i < np; i++)
       for (int j = 0; j < np; j++) cov_drive[i * np + j] += dx[i] * dx[j];
+    for (size_t i = 0; i < nr; i++)
+      for (int j = 0; j < np; j++) r[i] += J[i * (size_t)np + j] * dx[j];
     used++;
   }
   for (int k = 0; used > 0 && k < np * np; k++) cov_drive[k] /= used;

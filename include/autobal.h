@@ -163,6 +163,11 @@ int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
 typedef struct ab_drive ab_drive;
 int ab_drive_from_samples(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                           double knot_dt_s, ab_drive **out);
+/* The same spline on the breaks of another (like, NULL: as above): the
+ * drive bootstrap's replicates keep the recording's knots, so that they
+ * vary by the rotor angle's noise alone, not by where a refinement fell. */
+int ab_drive_from_samples_like(ab_ctx *ctx, size_t n, const double *t, const double *phi, double knot_dt_s,
+                               const ab_drive *like, ab_drive **out);
 void ab_drive_destroy(ab_drive *d);
 /* Angle, speed and acceleration of the drive at t (any may be NULL). */
 int ab_drive_eval(const ab_drive *d, double t, double *phi, double *omega, double *alpha);

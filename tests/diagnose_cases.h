@@ -113,6 +113,7 @@ static inline int run_case(const dx_case *c) {
   dx_options o;
   dx_options_default(&o);
   if (getenv("AUTOBAL_TEST_VERBOSE")) o.fit.progress = case_progress;
+  if (getenv("AUTOBAL_TEST_KNOT")) o.fit.knot_dt_s = atof(getenv("AUTOBAL_TEST_KNOT"));
   dx_result r;
   if (dx_diagnose(ctx, d, rec, &o, &r) != AB_OK) {
     fprintf(stderr, "diagnose: %s\n", ab_ctx_errmsg(ctx));

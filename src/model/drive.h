@@ -1,7 +1,7 @@
 /* drive.h -- the prescribed rotor motion phi_R(t), Omega(t), alpha(t).
  *
  * Either the design's ramp (0 -> nominal at constant acceleration, then
- * constant speed) or a piecewise cubic on uniform breaks, which is how a
+ * constant speed) or a piecewise cubic on increasing breaks, which is how a
  * smoothed recorded rotor angle reaches the model (the fitting of that
  * spline lives in the solver layer; the model only evaluates it).
  */

@@ -1,15 +1,16 @@
 /* drive_spline.c -- the recorded rotor angle, smoothed, as the drive.
  *
- * A least-squares cubic B-spline (GSL's basis, banded QR) through the valid frames, on breaks
- * every knot_dt seconds at first: that averages the camera noise over
- * several frames. A motor that stops accelerating puts a kink in the speed,
- * which a cubic on uniform breaks smears over a break interval, and the
- * smeared drive then biases a fit of the ball. So intervals whose residual
- * is systematic (mean square above 3 sigma^2, sigma robustly from all
- * residuals) are halved, with their neighbours, down to 2.5 frame
- * intervals, until none is. The spline is then stored piecewise (Taylor
- * coefficients at each interval's midpoint), so the right-hand side
- * evaluates it by bisection and one Horner step.
+ * A least-squares cubic B-spline (GSL's basis, banded QR) through the valid
+ * frames, on breaks every knot_dt seconds at first: that averages the
+ * camera noise over several frames. A motor that stops accelerating puts a
+ * kink in the speed; a double knot is placed there by a scan (find_kinks),
+ * so the spline's acceleration can jump as the motor's does. Intervals
+ * whose residual is still systematic (mean square above 3 sigma^2, sigma
+ * robustly from all residuals) are then halved, with their neighbours,
+ * down to 2.5 frame intervals, until none is. The spline is stored
+ * piecewise (Taylor coefficients at each interval's midpoint), so the
+ * right-hand side evaluates it by bisection and one Horner step. A fit can
+ * be repeated on another fit's breaks (the drive bootstrap's replicates).
  */
 #include <gsl/gsl_bspline.h>
 #include <gsl/gsl_multifit.h>
@@ -212,9 +213,187 @@ done:
   return out;
 }
 
+/* Where a motor reaches its speed (or starts from rest inside the
+ * recording) the rotor's acceleration jumps. A cubic on uniform breaks
+ * smears the jump over a break interval and leaves a bend in the drive's
+ * speed that the ball answers for seconds (on the reference rig: the window
+ * at the ramp's end 2.6 times its floor under the true model); halving the
+ * interval (refine) only narrows it. A double knot lets the spline's
+ * acceleration jump (continuity C1), and its place is found by a scan:
+ * every candidate time is fitted and the one with the least residual kept,
+ * if it lowers the residual sum of squares by more than KINK_MIN_DROP
+ * sigma^2 (two coefficients and a place bought). The scan fits a thinned
+ * copy of a long recording, so that its cost stays bounded. */
+#define MAX_KINKS 4
+#define KINK_CANDIDATES 400    /* evenly spread, then every frame around the best */
+#define KINK_SEARCH_FRAMES 4000
+#define KINK_MIN_DROP 30.0
+
+static double sum_sq(const double *r, size_t n) {
+  double sum = 0;
+  for (size_t i = 0; i < n; i++) sum += r[i] * r[i];
+  return sum;
+}
+
+static double robust_sigma2(const double *residual, size_t n) {
+  double *a = malloc(n * sizeof *a);
+  if (!a) return NAN;
+  for (size_t i = 0; i < n; i++) a[i] = fabs(residual[i]);
+  double sigma = 1.4826 * gsl_stats_median(a, 1, n);
+  free(a);
+  return sigma * sigma;
+}
+
+/* breaks with a double knot at tk (into out, at most nb + 2 entries): an
+ * inner single break closer than min_width moves there, so that no sliver
+ * of an interval is left. */
+static int single_inner(const double *b, int nb, int k) {
+  return k > 0 && k < nb - 1 && b[k - 1] != b[k] && b[k + 1] != b[k];
+}
+
+static int with_kink(const double *breaks, int nb, double tk, double min_width, double *out) {
+  int m = 0, placed = 0;
+  for (int k = 0; k < nb; k++) {
+    if (!placed && breaks[k] >= tk) {
+      if (m > 0 && tk - out[m - 1] < min_width && single_inner(breaks, nb, k - 1)) m--;
+      out[m++] = tk, out[m++] = tk, placed = 1;
+      if (breaks[k] - tk < min_width && single_inner(breaks, nb, k)) continue;
+    }
+    out[m++] = breaks[k];
+  }
+  return m;
+}
+
+static int is_kink(const double *breaks, int nb, double tk, double min_width) {
+  for (int k = 1; k < nb; k++)
+    if (breaks[k] == breaks[k - 1] && fabs(breaks[k] - tk) < 2 * min_width) return 1;
+  return 0;
+}
+
+typedef struct kink_scan {
+  const samples *s;
+  const double *breaks;
+  int nb;
+  double min_width, *trial, *coef, *residual;
+} kink_scan;
+
+static double rss_at(kink_scan *k, double tk) {
+  if (is_kink(k->breaks, k->nb, tk, k->min_width)) return INFINITY;
+  int m = with_kink(k->breaks, k->nb, tk, k->min_width, k->trial);
+  if (fit_on_breaks(k->s, k->trial, m, k->coef, k->residual) != AB_OK) return INFINITY;
+  return sum_sq(k->residual, k->s->n);
+}
+
+/* The best place for one more kink and its residual sum of squares. */
+static double best_kink(kink_scan *k, double *tk_best) {
+  const samples *s = k->s;
+  double best = INFINITY;
+  size_t stride = s->n > KINK_CANDIDATES ? s->n / KINK_CANDIDATES : 1, at = 0;
+  for (size_t i = 2; i + 2 < s->n; i += stride) {
+    double rss = rss_at(k, s->t[i]);
+    if (rss < best) best = rss, at = i;
+  }
+  size_t lo = at > stride ? at - stride : 2, hi = at + stride < s->n - 2 ? at + stride : s->n - 2;
+  for (size_t i = lo; stride > 1 && i < hi; i++) {
+    double rss = rss_at(k, s->t[i]);
+    if (rss < best) best = rss, at = i;
+  }
+  /* the motor's kink falls between frames: golden section between the
+   * best frame's neighbours (a frame off is 0.04 s of 6 rad/s^2 at 25 fps) */
+  double a = s->t[at - 1], b = s->t[at + 1], g = 0.5 * (sqrt(5.0) - 1);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = rss_at(k, x1), f2 = rss_at(k, x2);
+  for (int it = 0; it < 16; it++) {
+    if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = rss_at(k, x1);
+    else a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = rss_at(k, x2);
+  }
+  double tk = f1 < f2 ? x1 : x2, f = fmin(f1, f2);
+  *tk_best = f < best ? tk : s->t[at];
+  return fmin(f, best);
+}
+
+/* Double knots where the acceleration jumps; returns the new break count. */
+static int find_kinks(const samples *all, double *breaks, int nb, int cap, double min_width) {
+  samples s = *all;
+  size_t thin = all->n > KINK_SEARCH_FRAMES ? all->n / KINK_SEARCH_FRAMES + 1 : 1;
+  size_t room = all->n / thin + 1;
+  double *buf = malloc((3 * room + 5 * (size_t)cap) * sizeof *buf);
+  if (!buf) return nb;
+  s.t = buf, s.y = buf + room, s.n = 0;
+  for (size_t i = 0; i < all->n; i += thin) s.t[s.n] = all->t[i], s.y[s.n] = all->y[i], s.n++;
+  double *trial = s.y + room, *coef = trial + cap, *residual = coef + 4 * (size_t)cap;
+  kink_scan k = {.s = &s, .breaks = breaks, .min_width = min_width * (double)thin, .trial = trial,
+                 .coef = coef, .residual = residual};
+  if (fit_on_breaks(&s, breaks, nb, coef, residual) == AB_OK) {
+    double rss = sum_sq(residual, s.n), sigma2 = robust_sigma2(residual, s.n);
+    for (int found = 0; found < MAX_KINKS && nb + 2 <= cap && sigma2 > 0; found++) {
+      k.nb = nb;
+      double tk, rss_kink = best_kink(&k, &tk);
+      if (!((rss - rss_kink) > KINK_MIN_DROP * sigma2)) break;
+      nb = with_kink(breaks, nb, tk, k.min_width, trial);
+      memcpy(breaks, trial, (size_t)nb * sizeof *breaks);
+      rss = rss_kink;
+    }
+  }
+  free(buf);
+  return nb;
+}
+
+/* The stored form has strictly increasing breaks: a double knot's empty
+ * interval goes (its neighbours' Taylor coefficients are the spline's on
+ * either side of the jump). */
+static int drop_empty(double *breaks, double *coef, int nb) {
+  int m = 1;
+  for (int k = 1; k < nb; k++) {
+    if (breaks[k] == breaks[m - 1]) continue;
+    memmove(coef + 4 * (m - 1), coef + 4 * (k - 1), 4 * sizeof *coef);
+    breaks[m++] = breaks[k];
+  }
+  return m;
+}
+
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef_out) {
-  if (!(knot_dt > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive spline: knot spacing must be positive");
+  sim_spline_opts o = {.knot_dt = knot_dt, .kinks = 1};
+  return sim_fit_spline(ctx, n, t, phi, &o, drive, coef_out);
+}
+
+/* The breaks to start from: the given ones, or uniform then kinks. */
+static int first_breaks(const samples *s, const sim_spline_opts *o, double min_width, double *breaks,
+                        int intervals, int cap) {
+  if (o->breaks) {
+    memcpy(breaks, o->breaks, (size_t)o->n_breaks * sizeof *breaks);
+    return o->n_breaks;
+  }
+  double t_lo = s->t[0], t_hi = s->t[s->n - 1];
+  int nb = intervals + 1;
+  for (int k = 0; k < nb; k++) breaks[k] = t_lo + (t_hi - t_lo) * k / intervals;
+  return o->kinks ? find_kinks(s, breaks, nb, cap, min_width) : nb;
+}
+
+/* Fit, refine where systematic (not on given breaks); the breaks used. */
+static int fit_refined(ab_ctx *ctx, const samples *s, const sim_spline_opts *o, double min_width, double *breaks,
+                       int *nb, int cap, double *coef, double *residual) {
+  for (int pass = 0; pass <= (o->breaks ? 0 : MAX_REFINEMENTS); pass++) {
+    int status = fit_on_breaks(s, breaks, *nb, coef, residual);
+    if (status != AB_OK)
+      return ab_fail(ctx, status, "drive spline: least-squares fit on %d intervals failed (%zu frames)", *nb - 1,
+                     s->n);
+    int grown = pass < MAX_REFINEMENTS && !o->breaks ? refine(s, residual, min_width, breaks, *nb, cap) : *nb;
+    if (grown == *nb) break;
+    *nb = grown;
+  }
+  if (o->breaks_used && (*o->breaks_used = malloc((size_t)*nb * sizeof(double)))) {
+    memcpy(*o->breaks_used, breaks, (size_t)*nb * sizeof(double));
+    *o->n_breaks_used = *nb;
+  } else if (o->breaks_used) {
+    return ab_fail(ctx, AB_ERR_NOMEM, "drive spline: out of memory");
+  }
+  return AB_OK;
+}
+
+int sim_fit_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi, const sim_spline_opts *o,
+                   mdl_drive *drive, double **coef_out) {
+  if (!(o->knot_dt > 0)) return ab_fail(ctx, AB_ERR_ARG, "drive spline: knot spacing must be positive");
   samples s = {0, malloc(n * sizeof(double)), malloc(n * sizeof(double))};
   double *residual = malloc(n * sizeof(double));
   if (!s.t || !s.y || !residual) {
@@ -233,17 +412,17 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
   double min_width = 2.5 * (t_hi - t_lo) / (double)(s.n - 1);
   /* The knot count is computed in double and bounded before it becomes an
    * int: a time column with a huge gap would otherwise overflow 8 * n. */
-  double span_knots = ceil((t_hi - t_lo) / knot_dt - 1e-9);
+  double span_knots = ceil((t_hi - t_lo) / o->knot_dt - 1e-9);
   if (!(span_knots <= MAX_INTERVALS)) {
     status = ab_fail(ctx, AB_ERR_RECORDING,
                      "drive spline: %g s of rotor frames at %g s knot spacing would need %.3g "
                      "intervals, more than %d",
-                     t_hi - t_lo, knot_dt, span_knots, MAX_INTERVALS);
+                     t_hi - t_lo, o->knot_dt, span_knots, MAX_INTERVALS);
     goto done;
   }
-  int intervals = span_knots < 1 ? 1 : (int)span_knots;
+  int intervals = o->breaks ? o->n_breaks - 1 : span_knots < 1 ? 1 : (int)span_knots;
   /* one allocation: breaks (cap) then coefficients (4 per interval) */
-  size_t cap_n = 8 * (size_t)intervals + 8;
+  size_t cap_n = 8 * (size_t)intervals + 8 + 2 * MAX_KINKS;
   int cap = (int)cap_n;
   block = malloc(5 * cap_n * sizeof *block);
   if (!block) {
@@ -251,19 +430,10 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
     goto done;
   }
   double *breaks = block, *coef = block + cap;
-  int nb = intervals + 1;
-  for (int k = 0; k < nb; k++) breaks[k] = t_lo + (t_hi - t_lo) * k / intervals;
-  for (int pass = 0; pass <= MAX_REFINEMENTS; pass++) {
-    status = fit_on_breaks(&s, breaks, nb, coef, residual);
-    if (status != AB_OK) {
-      status = ab_fail(ctx, status, "drive spline: least-squares fit on %d intervals failed (%zu frames)",
-                       nb - 1, s.n);
-      goto done;
-    }
-    int grown = pass < MAX_REFINEMENTS ? refine(&s, residual, min_width, breaks, nb, cap) : nb;
-    if (grown == nb) break;
-    nb = grown;
-  }
+  int nb = first_breaks(&s, o, min_width, breaks, intervals, cap);
+  status = fit_refined(ctx, &s, o, min_width, breaks, &nb, cap, coef, residual);
+  if (status != AB_OK) goto done;
+  nb = drop_empty(breaks, coef, nb);
   /* coefficients follow the final breaks directly */
   memmove(breaks + nb, coef, (size_t)(4 * (nb - 1)) * sizeof *coef);
   drive->kind = MDL_DRIVE_PIECEWISE;
@@ -282,7 +452,8 @@ int sim_smooth_angle(ab_ctx *ctx, size_t n, const double *t, const double *angle
                      double knot_dt, double *smooth, double *speed, double *accel) {
   mdl_drive spline;
   double *coef = NULL;
-  int status = sim_fit_drive_spline(ctx, n, t, angle, knot_dt, &spline, &coef);
+  sim_spline_opts o = {.knot_dt = knot_dt}; /* a ball's angle: no kinks sought */
+  int status = sim_fit_spline(ctx, n, t, angle, &o, &spline, &coef);
   if (status != AB_OK) return status;
   for (size_t i = 0; i < n; i++) {
     double phi, omega, alpha;
