@@ -16,7 +16,9 @@ add_compile_options(-Wall -Wextra)
 # POSIX and BSD names (clock_gettime, strdup, mkstemp, M_PI) on glibc.
 add_compile_definitions(_DEFAULT_SOURCE)
 if(AUTOBAL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1, as AddressSanitizer's documentation advises: the same checks, and
+  # the sanitizer run of the suite in a fraction of -O0's time
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(AUTOBAL_FUZZ)
