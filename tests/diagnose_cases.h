@@ -87,7 +87,7 @@ static inline int run_case(const dx_case *c) {
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = case_design(ctx, c);
   apply_all(ctx, d, c->record, 6);
-  if (c->geometry_off) offset_geometry(ctx, d);
+  if (c->geometry_off && !getenv("AUTOBAL_TEST_EXACT_GEOMETRY")) offset_geometry(ctx, d);
   char dir[] = "/tmp/autobal-dx-XXXXXX", path[512];
   if (!mkdtemp(dir)) return 1;
   snprintf(path, sizeof path, "%s/rec.csv", dir);
@@ -99,7 +99,10 @@ static inline int run_case(const dx_case *c) {
     return 1;
   }
   /* AUTOBAL_TEST_KEEP=DIR (on the same file system as /tmp) keeps the
-   * recording as DIR/<case name>.csv, to study a case with the CLI */
+   * recording as DIR/<case name>.csv, to study a case with the CLI;
+   * AUTOBAL_TEST_EXACT_GEOMETRY records with the design's geometry and
+   * AUTOBAL_TEST_KNOT=S diagnoses on drive knots every S seconds, to tell
+   * a geometry's or a drive's part in a case's result from the search's */
   const char *keep = getenv("AUTOBAL_TEST_KEEP");
   char kept[600];
   snprintf(kept, sizeof kept, "%s/%s.csv", keep ? keep : ".", c->name);
