@@ -125,12 +125,19 @@ typedef struct fit_drive_setup {
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
                          const fit_drive_setup *s, double *cov_drive, double *drive_var);
 
+/* Covariance of x caused by the geometry's tolerance (rel_tol of each
+ * geometry key not fitted, as one-sigma errors; geometry_tolerance.c);
+ * *applied is rel_tol, or 0 where none was applied (several balls). */
+int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
+                            double rel_tol, double *cov_geom, double *applied);
+
 /* The result handle (identify.c fills it, fit_result.c reads it). */
 struct ab_fit {
   int n;
   char *name[AB_FIT_MAX_PARAMS];
   double initial[AB_FIT_MAX_PARAMS], value[AB_FIT_MAX_PARAMS], stderr_[AB_FIT_MAX_PARAMS];
   double stderr_ls[AB_FIT_MAX_PARAMS]; /* least-squares part only, without the drive's */
+  double stderr_geom[AB_FIT_MAX_PARAMS]; /* the geometry tolerance's part alone */
   double lower[AB_FIT_MAX_PARAMS], upper[AB_FIT_MAX_PARAMS]; /* search box, in p */
   int at_bound[AB_FIT_MAX_PARAMS];
   double corr[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];

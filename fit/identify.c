@@ -40,6 +40,7 @@ void ab_fit_options_default(ab_fit_options *o) {
   o->loss_scale = 3.0;
   o->knot_dt_s = 1.0;
   o->drive_bootstrap = 24;
+  o->geometry_tolerance = 1e-3;
   o->max_iterations = 40;
   o->beam = 3;
   o->first_horizon_s = 8.0;
@@ -57,6 +58,8 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
   for (int j = 0; j < o->n_params; j++) REQUIRE(o->params[j] && *o->params[j], "params[%d] is empty", j);
   REQUIRE(o->loss >= AB_LOSS_NONE && o->loss <= AB_LOSS_CAUCHY, "loss %d is not an ab_loss", o->loss);
   REQUIRE(o->loss_scale > 0, "loss_scale %g must be positive", o->loss_scale);
+  REQUIRE(o->geometry_tolerance >= 0 && o->geometry_tolerance < 0.5, "geometry_tolerance %g is not in [0, 0.5)",
+          o->geometry_tolerance);
   REQUIRE(o->knot_dt_s > 0, "knot_dt_s %g must be positive", o->knot_dt_s);
   REQUIRE(o->drive_bootstrap == 0 || o->drive_bootstrap >= 2, "drive_bootstrap %d: 0 (off) or at least 2",
           o->drive_bootstrap);
@@ -325,7 +328,8 @@ static int near_bound(double x, double b) { return fabs(x - b) <= 1e-3 * fmax(fa
 static int job_covariance(fit_job *job) {
   int np = job->np;
   ab_fit *f = job->f;
-  double cov[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS], cov_drive[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
+  double cov[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS], cov_drive[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS],
+      cov_geom[AB_FIT_MAX_PARAMS * AB_FIT_MAX_PARAMS];
   memcpy(cov, job->best.outcome.covariance, (size_t)(np * np) * sizeof *cov);
   ab_progressf(job->o->progress, job->o->progress_user, "drive bootstrap: %d replicates",
                job->o->drive_bootstrap);
@@ -333,14 +337,18 @@ static int job_covariance(fit_job *job) {
                            .x = job->best.x, .cov_x = cov, .start_psi = job->start_psi,
                            .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads};
   int status = fit_drive_covariance(job->ctx, f->fitted, &job->data, &job->evals[0], &setup, cov_drive, job->drive_var);
+  if (status == AB_OK)
+    status = fit_geometry_covariance(job->ctx, f->fitted, &job->data, &setup, job->o->geometry_tolerance, cov_geom,
+                                     &f->summary.geometry_tolerance);
   if (status != AB_OK) return status;
-  for (int k = 0; k < np * np; k++) cov[k] += cov_drive[k];
+  for (int k = 0; k < np * np; k++) cov[k] += cov_drive[k] + cov_geom[k];
   for (int j = 0; j < np; j++) {
     double x = job->best.x[j];
     f->value[j] = x * job->scale[j];
     f->at_bound[j] = near_bound(x, job->lower[j]) || near_bound(x, job->upper[j]);
     f->stderr_[j] = f->at_bound[j] ? NAN : sqrt(cov[j * np + j]) * job->scale[j];
     f->stderr_ls[j] = f->at_bound[j] ? NAN : sqrt(job->best.outcome.covariance[j * np + j]) * job->scale[j];
+    f->stderr_geom[j] = f->at_bound[j] ? NAN : sqrt(cov_geom[j * np + j]) * job->scale[j];
   }
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) {

@@ -163,11 +163,6 @@ int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
 typedef struct ab_drive ab_drive;
 int ab_drive_from_samples(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                           double knot_dt_s, ab_drive **out);
-/* The same spline on the breaks of another (like, NULL: as above): the
- * drive bootstrap's replicates keep the recording's knots, so that they
- * vary by the rotor angle's noise alone, not by where a refinement fell. */
-int ab_drive_from_samples_like(ab_ctx *ctx, size_t n, const double *t, const double *phi, double knot_dt_s,
-                               const ab_drive *like, ab_drive **out);
 void ab_drive_destroy(ab_drive *d);
 /* Angle, speed and acceleration of the drive at t (any may be NULL). */
 int ab_drive_eval(const ab_drive *d, double t, double *phi, double *omega, double *alpha);
@@ -327,6 +322,9 @@ typedef struct ab_fit_options {
   double loss_scale;      /* in noise sigmas */
   double knot_dt_s;       /* drive spline knot spacing before refinement (default 1 s) */
   int drive_bootstrap;    /* replicates for the drive's share of the covariance (24; 0 off) */
+  double geometry_tolerance; /* relative one-sigma error of the geometry keys not fitted (track
+                                radius, ball diameter and mass), added to the covariance (1e-3; 0 off;
+                                one ball per design only, see the summary) */
   int max_iterations;     /* Levenberg-Marquardt iterations per stage (default 40) */
   int beam;               /* best distinct first-stage optima carried to the end (default 3) */
   double abandon_cost;    /* stop with AB_ERR_FIT if the first stage's best cost is above (0: never) */
@@ -354,6 +352,8 @@ typedef struct ab_fit_summary {
   long n_frames;                   /* frames with the rotor and at least one ball */
   long n_residuals;                /* finite residuals: every ball's psi (and speed with use_speed) */
   int n_balls;                     /* balls fitted */
+  double geometry_tolerance;       /* the relative geometry tolerance in the standard errors (0: none;
+                                      not applied to several balls, see geometry_tolerance.c) */
   int iterations;                  /* Levenberg-Marquardt iterations, all stages */
   int converged;
   long n_simulations;
@@ -391,9 +391,12 @@ int ab_fit_n_params(const ab_fit *f);
 const char *ab_fit_param_name(const ab_fit *f, int i);
 double ab_fit_value(const ab_fit *f, int i);
 double ab_fit_initial_value(const ab_fit *f, int i);
-/* Standard error: least squares plus the drive's share (drive_bootstrap). */
+/* Standard error: least squares plus the drive's share (drive_bootstrap)
+ * and the geometry's (geometry_tolerance). */
 double ab_fit_stderr(const ab_fit *f, int i);
 double ab_fit_stderr_least_squares(const ab_fit *f, int i);
+/* The part of the standard error the geometry tolerance alone gives. */
+double ab_fit_stderr_geometry(const ab_fit *f, int i);
 /* 1 if parameter i ended on a bound of its search box (its standard error
  * is then NAN: the curvature there says nothing about the uncertainty). */
 int ab_fit_at_bound(const ab_fit *f, int i);

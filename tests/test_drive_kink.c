@@ -5,8 +5,7 @@
  * on uniform breaks alone it is 0.1 at the kink), its
  * acceleration jumps from 6 to 0 within one frame of the kink, and a
  * recording without a kink (a steady ramp) gets none (its acceleration
- * stays 6 everywhere). A replicate fitted on the same breaks ("like") keeps
- * the kink. */
+ * stays 6 everywhere). */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -28,14 +27,14 @@ static double ramp_angle(double t, double t_kink) {
   return t < t_kink ? 0.5 * ALPHA * t * t : 0.5 * ALPHA * t_kink * t_kink + NOMINAL * (t - t_kink);
 }
 
-static ab_drive *noisy_drive(ab_ctx *ctx, double t_kink, unsigned long seed, const ab_drive *like) {
+static ab_drive *noisy_drive(ab_ctx *ctx, double t_kink, unsigned long seed) {
   double t[N], phi[N];
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, seed);
   for (int i = 0; i < N; i++) t[i] = (i + 1) / FPS, phi[i] = ramp_angle(t[i], t_kink) + gsl_ran_gaussian(rng, 0.004);
   gsl_rng_free(rng);
   ab_drive *d = NULL;
-  assert_int_equal(ab_drive_from_samples_like(ctx, N, t, phi, 1.0, like, &d), AB_OK);
+  assert_int_equal(ab_drive_from_samples(ctx, N, t, phi, 1.0, &d), AB_OK);
   return d;
 }
 
@@ -58,17 +57,13 @@ static void test_kink_found(void **state) {
   ab_ctx *ctx = ab_ctx_create();
   double t_kink = NOMINAL / ALPHA;
   for (unsigned long seed = 1; seed <= 4; seed++) {
-    ab_drive *d = noisy_drive(ctx, t_kink, seed, NULL);
+    ab_drive *d = noisy_drive(ctx, t_kink, seed);
     double rms, err = worst_speed_error(d, t_kink, &rms), before, after;
     ab_drive_eval(d, t_kink - 1.5 / FPS, NULL, NULL, &before);
     ab_drive_eval(d, t_kink + 1.5 / FPS, NULL, NULL, &after);
     print_message("seed %lu: worst speed error %.4f rad/s, alpha %.3f -> %.3f rad/s^2\n", seed, err, before, after);
     assert_true(err < 0.05 && rms < 0.005); /* on uniform breaks alone: 0.0996 and 0.0067 (seed 1) */
     assert_true(fabs(before - ALPHA) < 0.3 && fabs(after) < 0.3);
-    /* a replicate on the same breaks keeps the kink */
-    ab_drive *r = noisy_drive(ctx, t_kink, seed + 100, d);
-    assert_true(worst_speed_error(r, t_kink, &rms) < 0.05 && rms < 0.005);
-    ab_drive_destroy(r);
     ab_drive_destroy(d);
   }
   ab_ctx_destroy(ctx);
@@ -78,7 +73,7 @@ static void test_no_kink_on_a_steady_ramp(void **state) {
   (void)state;
   ab_ctx *ctx = ab_ctx_create();
   for (unsigned long seed = 1; seed <= 4; seed++) {
-    ab_drive *d = noisy_drive(ctx, INFINITY, seed, NULL);
+    ab_drive *d = noisy_drive(ctx, INFINITY, seed);
     double worst = 0;
     for (int i = 3; i < N - 3; i++) {
       double alpha;

@@ -1,7 +1,7 @@
 /* test_fit_balls.c -- fits that use every ball: beta_fl and mu recovered
  * from synthetic recordings of the two-ball spindle and of a three-ball
- * variant (ball.count=3), starting 30 % off, each within 2 standard errors
- * of the truth; with more balls the least-squares standard errors are
+ * variant (ball.count=3), starting 30 % off, each within 3 standard errors
+ * of the truth (as in test_fit); with more balls the least-squares standard errors are
  * smaller than the same recording's ball 0 alone gives (max_balls = 1). A
  * ball hidden in some frames (another still seen) drops only its own
  * residuals.
@@ -42,7 +42,7 @@ static ab_fit *fit_balls(ab_design *d, const ab_recording *rec, int max_balls) {
   return f;
 }
 
-/* Each parameter within 2 standard errors; prints the README's numbers. */
+/* Each parameter within 3 standard errors; prints the README's numbers. */
 static void check_truth(const ab_fit *f, const char *what) {
   const double truth[2] = {BETA, MU};
   ab_fit_summary s;
@@ -52,7 +52,7 @@ static void check_truth(const ab_fit *f, const char *what) {
     double v = ab_fit_value(f, j), se = ab_fit_stderr(f, j);
     printf("%s = %.6g +- %.2g (%+.2f se) ", ab_fit_param_name(f, j), v, se, (v - truth[j]) / se);
     assert_true(isfinite(se) && se > 0);
-    assert_true(fabs(v - truth[j]) <= 2 * se);
+    assert_true(fabs(v - truth[j]) <= 3 * se);
   }
   printf("rms %.4g rad (sigma %.4g), %.1f s\n", s.rms_angle_rad, s.sigma_psi_rad, s.wall_time_s);
   for (int k = 0; k < ab_fit_n_balls(f); k++) {

@@ -30,6 +30,7 @@ static void test_spread_matches_stderr(void **state) {
     ab_fit_options_default(&o);
     o.n_starts = 1;
     o.n_threads = 1;
+    o.geometry_tolerance = 0; /* these recordings have the design's geometry exactly */
     ab_fit *f = NULL;
     if (ab_fit_run(ctx, d, rec, &o, &f) != AB_OK) {
       fprintf(stderr, "seed %d: %s\n", s, ab_ctx_errmsg(ctx));

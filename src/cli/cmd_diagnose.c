@@ -10,8 +10,8 @@
 
 static const char *help =
     "usage: autobal diagnose DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--json]\n"
-    "                        [--report DIR] [--bic-threshold 10] [--no-generic] [--threads N]\n"
-    "                        [--columns OLD=NEW,...]\n"
+    "                        [--report DIR] [--bic-threshold 10] [--no-generic] [--no-nuisance]\n"
+    "                        [--geometry-tol R] [--threads N] [--columns OLD=NEW,...]\n"
     "\n"
     "1. fit DESIGN's model to the recording (parameters as in `autobal fit`, default\n"
     "   fluid.beta_fl,friction.mu);\n"
@@ -42,7 +42,9 @@ static const char *help =
     "--no-generic skips step 6; --no-nuisance fits the base parameters alone (by default\n"
     "rotor.unbalance_g_mm and ball.mass_g are fitted alongside in every model: a real rig's\n"
     "geometry is never the design's, and the capacity ratio decides where the ball settles);\n"
-    "--threads N runs the candidates on N threads; --columns maps a\n"
+    "--geometry-tol R is the relative one-sigma tolerance of the geometry that is not fitted\n"
+    "(track radius, ball diameter; default 1e-3, 0 off), added to every standard error as in\n"
+    "`autobal fit`; --threads N runs the candidates on N threads; --columns maps a\n"
     "camera tool's column names as in `autobal fit`. See docs/diagnosis.md.\n";
 
 int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const char *design, const char *recording);
@@ -108,6 +110,11 @@ static int on_option(void *user, int val, const char *arg) {
   case 'b': return cli_number(a->cmd, "--bic-threshold", arg, &a->o.bic_threshold);
   case 'g': a->o.generic = 0; return CLI_OK;
   case 'n': a->o.n_nuisance = 0; return CLI_OK;
+  case 'G':
+    if (cli_number(a->cmd, "--geometry-tol", arg, &a->o.fit.geometry_tolerance)) return CLI_USAGE;
+    return a->o.fit.geometry_tolerance >= 0 && a->o.fit.geometry_tolerance < 0.5
+               ? CLI_OK
+               : cli_usage(a->cmd, "--geometry-tol must be in [0, 0.5)");
   default: a->columns = arg; return CLI_OK;
   }
 }
@@ -154,6 +161,7 @@ int cmd_diagnose(int argc, char **argv) {
                                       {"columns", required_argument, 0, 'c'},
                                       {"no-generic", no_argument, 0, 'g'},
                                       {"no-nuisance", no_argument, 0, 'n'},
+                                      {"geometry-tol", required_argument, 0, 'G'},
                                       {0, 0, 0, 0}};
   cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,
                    on_option, &a, 2, "DESIGN and REC.csv"};

@@ -13,7 +13,8 @@
 
 static const char *help =
     "usage: autobal fit DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--speed]\n"
-    "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--threads N]\n"
+    "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--geometry-tol R]\n"
+    "                   [--threads N]\n"
     "                   [--columns OLD=NEW,...] [--json] [--report DIR]\n"
     "\n"
     "Identify parameters of DESIGN from a recording REC.csv (docs/recording-format.md: rotor and ball angles\n"
@@ -39,12 +40,16 @@ static const char *help =
     "  --loss-scale S   where the robust loss starts, in noise sigmas (default 3)\n"
     "  --starts N       starting points of the first stage (default 5): the design's values and\n"
     "                   points spread over a factor 0.5..2 of them\n"
+    "  --geometry-tol R relative one-sigma tolerance of the rig's geometry (track radius, ball\n"
+    "                   diameter and mass, those not fitted; default 1e-3, 0 off): what it moves\n"
+    "                   the fitted values by is added to their standard errors\n"
     "  --threads N      starts run in parallel on N threads (default: OpenMP's choice)\n"
     "  --columns MAP    read a camera tool's own column names: OLD=NEW pairs, comma-separated,\n"
     "                   e.g. --columns time=t_s,disc=rotor_angle_rad,ball=ball_angle_rad\n"
     "  --json           print one JSON object: design, recording, params (name, value, stderr,\n"
-    "                   initial), correlation (matrix), cost_initial, cost_final (1/2 chi^2),\n"
-    "                   rms_angle_rad, rms_speed_rad_s, sigma_psi_rad, sigma_speed_rad_s\n"
+    "                   initial, stderr_geometry: the geometry tolerance's part), correlation\n"
+    "                   (matrix), cost_initial, cost_final (1/2 chi^2), rms_angle_rad,\n"
+    "                   rms_speed_rad_s, sigma_psi_rad, geometry_tolerance, sigma_speed_rad_s\n"
     "                   (every ball's, pooled), n_frames, n_residuals, balls (one object a\n"
     "                   ball: rms_psi_rad, sigma_psi_rad, rms_speed_rad_s, n_frames),\n"
     "                   iterations, converged, stages, n_simulations, cvodes_time_s\n"
@@ -99,6 +104,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
     json_number(&w, "value", ab_fit_value(fit, i));
     json_number(&w, "stderr", ab_fit_stderr(fit, i));
     json_number(&w, "initial", ab_fit_initial_value(fit, i));
+    json_number(&w, "stderr_geometry", ab_fit_stderr_geometry(fit, i));
     json_end_object(&w);
   }
   json_end_array(&w);
@@ -114,6 +120,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
   json_number(&w, "rms_angle_rad", s->rms_angle_rad);
   json_number(&w, "rms_speed_rad_s", s->rms_speed_rad_s);
   json_number(&w, "sigma_psi_rad", s->sigma_psi_rad);
+  json_number(&w, "geometry_tolerance", s->geometry_tolerance);
   json_number(&w, "sigma_speed_rad_s", s->sigma_speed_rad_s);
   json_int(&w, "n_frames", s->n_frames);
   json_int(&w, "n_residuals", s->n_residuals);
@@ -166,6 +173,10 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
     snprintf(start, sizeof start, sx ? "%se%d" : "%s", st, sx);
     printf("  %-*s  %25s  %9s  %12s\n", w, ab_fit_param_name(fit, i), ve, rel, start);
   }
+  if (s->geometry_tolerance > 0)
+    printf("\n  the standard errors include a %.3g %% tolerance of the rig's geometry (--geometry-tol);\n"
+           "  without it %s's would be %.2g\n", 100 * s->geometry_tolerance, ab_fit_param_name(fit, 0),
+           sqrt(fmax(0, pow(ab_fit_stderr(fit, 0), 2) - pow(ab_fit_stderr_geometry(fit, 0), 2))));
   if (np == 2) {
     printf("\n  correlation %s / %s: %+.3f\n", ab_fit_param_name(fit, 0), ab_fit_param_name(fit, 1),
            ab_fit_correlation(fit, 0, 1));
@@ -221,6 +232,11 @@ static int on_option(void *user, int val, const char *arg) {
     if (cli_number(cmd, "--loss-scale", arg, &o->loss_scale)) return CLI_USAGE;
     return o->loss_scale > 0 ? CLI_OK : cli_usage(cmd, "--loss-scale must be positive");
   case 'n': return cli_parse_count(cmd, "--starts", arg, 1, 100000, &o->n_starts);
+  case 'G':
+    if (cli_number(cmd, "--geometry-tol", arg, &o->geometry_tolerance)) return CLI_USAGE;
+    return o->geometry_tolerance >= 0 && o->geometry_tolerance < 0.5
+               ? CLI_OK
+               : cli_usage(cmd, "--geometry-tol must be in [0, 0.5)");
   default: a->columns = arg; return CLI_OK;
   }
 }
@@ -275,6 +291,7 @@ int cmd_fit(int argc, char **argv) {
                                       {"loss", required_argument, 0, 'l'},
                                       {"loss-scale", required_argument, 0, 'L'},
                                       {"starts", required_argument, 0, 'n'},
+                                      {"geometry-tol", required_argument, 0, 'G'},
                                       {"columns", required_argument, 0, 'c'},
                                       {0, 0, 0, 0}};
   cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,

@@ -15,26 +15,15 @@
 struct ab_drive {
   mdl_drive drive; /* breaks and coef point into block */
   double *block;
-  double *fit_breaks; /* the breaks of the fit, a double knot at each kink */
-  int n_fit_breaks;
 };
 
 int ab_drive_from_samples(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                           double knot_dt_s, ab_drive **out) {
-  return ab_drive_from_samples_like(ctx, n, t, phi, knot_dt_s, NULL, out);
-}
-
-int ab_drive_from_samples_like(ab_ctx *ctx, size_t n, const double *t, const double *phi, double knot_dt_s,
-                               const ab_drive *like, ab_drive **out) {
   *out = NULL;
   ab_drive *d = calloc(1, sizeof *d);
   if (!d) return ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive of %zu samples", n);
-  sim_spline_opts o = {.knot_dt = knot_dt_s, .kinks = 1, .breaks = like ? like->fit_breaks : NULL,
-                       .n_breaks = like ? like->n_fit_breaks : 0, .breaks_used = &d->fit_breaks,
-                       .n_breaks_used = &d->n_fit_breaks};
-  int status = sim_fit_spline(ctx, n, t, phi, &o, &d->drive, &d->block);
+  int status = sim_fit_drive_spline(ctx, n, t, phi, knot_dt_s, &d->drive, &d->block);
   if (status != AB_OK) {
-    free(d->fit_breaks);
     free(d);
     return status;
   }
@@ -45,7 +34,6 @@ int ab_drive_from_samples_like(ab_ctx *ctx, size_t n, const double *t, const dou
 void ab_drive_destroy(ab_drive *d) {
   if (!d) return;
   free(d->block);
-  free(d->fit_breaks);
   free(d);
 }
 

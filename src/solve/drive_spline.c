@@ -9,8 +9,7 @@
  * robustly from all residuals) are then halved, with their neighbours,
  * down to 2.5 frame intervals, until none is. The spline is stored
  * piecewise (Taylor coefficients at each interval's midpoint), so the
- * right-hand side evaluates it by bisection and one Horner step. A fit can
- * be repeated on another fit's breaks (the drive bootstrap's replicates).
+ * right-hand side evaluates it by bisection and one Horner step.
  */
 #include <gsl/gsl_bspline.h>
 #include <gsl/gsl_multifit.h>
@@ -357,36 +356,26 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
   return sim_fit_spline(ctx, n, t, phi, &o, drive, coef_out);
 }
 
-/* The breaks to start from: the given ones, or uniform then kinks. */
+/* The breaks to start from: uniform, then kinks. */
 static int first_breaks(const samples *s, const sim_spline_opts *o, double min_width, double *breaks,
                         int intervals, int cap) {
-  if (o->breaks) {
-    memcpy(breaks, o->breaks, (size_t)o->n_breaks * sizeof *breaks);
-    return o->n_breaks;
-  }
   double t_lo = s->t[0], t_hi = s->t[s->n - 1];
   int nb = intervals + 1;
   for (int k = 0; k < nb; k++) breaks[k] = t_lo + (t_hi - t_lo) * k / intervals;
   return o->kinks ? find_kinks(s, breaks, nb, cap, min_width) : nb;
 }
 
-/* Fit, refine where systematic (not on given breaks); the breaks used. */
-static int fit_refined(ab_ctx *ctx, const samples *s, const sim_spline_opts *o, double min_width, double *breaks,
-                       int *nb, int cap, double *coef, double *residual) {
-  for (int pass = 0; pass <= (o->breaks ? 0 : MAX_REFINEMENTS); pass++) {
+/* Fit, and refine where systematic. */
+static int fit_refined(ab_ctx *ctx, const samples *s, double min_width, double *breaks, int *nb, int cap,
+                       double *coef, double *residual) {
+  for (int pass = 0; pass <= MAX_REFINEMENTS; pass++) {
     int status = fit_on_breaks(s, breaks, *nb, coef, residual);
     if (status != AB_OK)
       return ab_fail(ctx, status, "drive spline: least-squares fit on %d intervals failed (%zu frames)", *nb - 1,
                      s->n);
-    int grown = pass < MAX_REFINEMENTS && !o->breaks ? refine(s, residual, min_width, breaks, *nb, cap) : *nb;
+    int grown = pass < MAX_REFINEMENTS ? refine(s, residual, min_width, breaks, *nb, cap) : *nb;
     if (grown == *nb) break;
     *nb = grown;
-  }
-  if (o->breaks_used && (*o->breaks_used = malloc((size_t)*nb * sizeof(double)))) {
-    memcpy(*o->breaks_used, breaks, (size_t)*nb * sizeof(double));
-    *o->n_breaks_used = *nb;
-  } else if (o->breaks_used) {
-    return ab_fail(ctx, AB_ERR_NOMEM, "drive spline: out of memory");
   }
   return AB_OK;
 }
@@ -420,7 +409,7 @@ int sim_fit_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi, co
                      t_hi - t_lo, o->knot_dt, span_knots, MAX_INTERVALS);
     goto done;
   }
-  int intervals = o->breaks ? o->n_breaks - 1 : span_knots < 1 ? 1 : (int)span_knots;
+  int intervals = span_knots < 1 ? 1 : (int)span_knots;
   /* one allocation: breaks (cap) then coefficients (4 per interval) */
   size_t cap_n = 8 * (size_t)intervals + 8 + 2 * MAX_KINKS;
   int cap = (int)cap_n;
@@ -431,7 +420,7 @@ int sim_fit_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi, co
   }
   double *breaks = block, *coef = block + cap;
   int nb = first_breaks(&s, o, min_width, breaks, intervals, cap);
-  status = fit_refined(ctx, &s, o, min_width, breaks, &nb, cap, coef, residual);
+  status = fit_refined(ctx, &s, min_width, breaks, &nb, cap, coef, residual);
   if (status != AB_OK) goto done;
   nb = drop_empty(breaks, coef, nb);
   /* coefficients follow the final breaks directly */

@@ -111,18 +111,12 @@ void sim_compute_metrics(ab_sim *sim, double t_nominal);
 /* Least-squares cubic B-spline of phi(t) -> piecewise cubic coefficients. */
 int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                          double knot_dt, mdl_drive *drive, double **coef);
-/* The spline in full: on given breaks (a double knot where the
- * acceleration jumps; no search, no refinement), or on uniform breaks every
- * knot_dt with kinks sought (drives) and refined where the residual is
- * systematic. breaks_used, if given, receives a malloc'd copy of the
- * breaks the fit ended on, for another fit on the same ones. */
+/* The spline in full: on uniform breaks every knot_dt, with kinks sought
+ * (drives: a double knot where the acceleration jumps) and intervals
+ * refined where the residual is systematic. */
 typedef struct sim_spline_opts {
   double knot_dt;
   int kinks;
-  const double *breaks;
-  int n_breaks;
-  double **breaks_used;
-  int *n_breaks_used;
 } sim_spline_opts;
 int sim_fit_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi, const sim_spline_opts *o,
                    mdl_drive *drive, double **coef);
