@@ -27,7 +27,10 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d)
   int axes = n_axes(e);
   if (axes == 0) return NAN;
   size_t points = 1;
-  for (int a = 0; a < axes; a++) points *= (size_t)e->scan[a].n;
+  for (int a = 0; a < axes; a++) {
+    if (e->scan[a].n <= 0) return NAN; /* an empty axis: nothing to scan */
+    points *= (size_t)e->scan[a].n;
+  }
   double *grid = malloc(points * (size_t)axes * sizeof *grid), *cost = malloc(points * sizeof *cost);
   const char *keys[3];
   for (int a = 0; a < axes; a++) keys[a] = e->scan[a].key;
