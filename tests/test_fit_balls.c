@@ -64,6 +64,27 @@ static void check_truth(const ab_fit *f, const char *what) {
   }
 }
 
+/* Ball 0 alone at the parameters of another fit: one Levenberg-Marquardt
+ * step on the whole recording, so that its covariance is taken (nearly) at
+ * the same point. On the two-ball spindle psi moves by 80 rad per unit of
+ * ln beta_fl where the balls part, so two optima 0.3 % apart in mu have
+ * Jacobians different enough that their own covariances do not compare:
+ * ball 0 alone at its own optimum gave 4.25e-8 for beta_fl's least-squares
+ * error, every ball at theirs 4.83e-8. */
+static ab_fit *ball0_at(ab_design *d, const ab_recording *rec, const ab_fit *at) {
+  for (int j = 0; j < ab_fit_n_params(at); j++) set_number(ctx, d, ab_fit_param_name(at, j), ab_fit_value(at, j));
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  o.max_balls = 1;
+  o.n_starts = 1;
+  o.max_iterations = 1;
+  o.first_horizon_s = 1e9;
+  o.drive_bootstrap = 0;
+  ab_fit *f = NULL;
+  if (ab_fit_run(ctx, d, rec, &o, &f) != AB_OK) fail_msg("fit: %s", ab_ctx_errmsg(ctx));
+  return f;
+}
+
 /* All balls against ball 0 alone of the same recording. */
 static void more_balls_than_one(const char *set, int n_balls, unsigned long seed) {
   ab_design *d = spindle(set);
@@ -75,15 +96,20 @@ static void more_balls_than_one(const char *set, int n_balls, unsigned long seed
   check_truth(all, "every ball");
   check_truth(one, "ball 0 alone");
   /* The camera's noise is each ball's own, so more balls shrink the
-   * least-squares part; the drive's share (the bootstrap) comes from the one
-   * rotor angle that drives every ball and is not expected to shrink. */
+   * least-squares part at the same parameters; the drive's share (the
+   * bootstrap) comes from the one rotor angle that drives every ball and is
+   * not expected to shrink. */
+  ab_fit *same = ball0_at(d, rec, all);
   for (int j = 0; j < 2; j++) {
     double ls_all = ab_fit_stderr_least_squares(all, j), ls_one = ab_fit_stderr_least_squares(one, j);
+    double ls_same = ab_fit_stderr_least_squares(same, j);
     printf("  %s: standard error %.3g (least squares %.3g) with every ball, %.3g (%.3g) with ball 0 alone; "
            "ratio %.2f (%.2f)\n", ab_fit_param_name(all, j), ab_fit_stderr(all, j), ls_all, ab_fit_stderr(one, j),
            ls_one, ab_fit_stderr(all, j) / ab_fit_stderr(one, j), ls_all / ls_one);
-    assert_true(ls_all < ls_one);
+    printf("    least squares of ball 0 alone at every ball's optimum: %.3g, ratio %.2f\n", ls_same, ls_all / ls_same);
+    assert_true(ls_all < ls_same);
   }
+  ab_fit_destroy(same);
   ab_fit_destroy(all);
   ab_fit_destroy(one);
   ab_recording_destroy(rec);
