@@ -197,7 +197,7 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
   snprintf(text, sizeof text, "%s (\u03c7\u00b2 %.2f\u00d7 the floor)", r->final_mismatch.adequate ? "adequate" : "not adequate",
            r->final_mismatch.excess);
   rp_html_keyvalue(h, "final model", text);
-  snprintf(text, sizeof text, "%.1f s, %ld fits", r->wall_time_s, r->n_fits);
+  snprintf(text, sizeof text, "%.1f s, %ld fit%s", r->wall_time_s, r->n_fits, r->n_fits == 1 ? "" : "s");
   rp_html_keyvalue(h, "diagnosis", text);
 
   rp_html_heading(h, 1, "Diagnosis");
