@@ -224,7 +224,7 @@ done:
  * sigma^2 (two coefficients and a place bought). The scan fits a thinned
  * copy of a long recording, so that its cost stays bounded. */
 #define MAX_KINKS 4
-#define KINK_CANDIDATES 400    /* evenly spread, then every frame around the best */
+#define KINK_CANDIDATES 100    /* evenly spread, then every frame around the best */
 #define KINK_SEARCH_FRAMES 4000
 #define KINK_MIN_DROP 30.0
 
@@ -301,7 +301,7 @@ static double best_kink(kink_scan *k, double *tk_best) {
    * best frame's neighbours (a frame off is 0.04 s of 6 rad/s^2 at 25 fps) */
   double a = s->t[at - 1], b = s->t[at + 1], g = 0.5 * (sqrt(5.0) - 1);
   double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = rss_at(k, x1), f2 = rss_at(k, x2);
-  for (int it = 0; it < 16; it++) {
+  for (int it = 0; it < 10; it++) { /* the bracket of 2 frames to 1 % of a frame */
     if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = rss_at(k, x1);
     else a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = rss_at(k, x2);
   }
