@@ -44,6 +44,13 @@ static int replicate_residuals(const ab_design *d, const fit_data *base, const f
   return status;
 }
 
+void fit_gauss_newton_step(int np, const double *cov_x, const double *g, double *dx) {
+  for (int i = 0; i < np; i++) {
+    dx[i] = 0;
+    for (int j = 0; j < np; j++) dx[i] -= cov_x[i * np + j] * g[j];
+  }
+}
+
 /* One Gauss-Newton step per replicate; their second moment. Each
  * replicate's residual is then moved by its step, rb += J dx: what is left
  * is the change a fit at its optimum cannot absorb, which is the floor a
@@ -60,8 +67,7 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
     double *r = rb + (size_t)b * nr;
     for (size_t i = 0; i < nr; i++)
       for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * (r[i] - r0[i]);
-    for (int i = 0; i < np; i++)
-      for (int j = 0; j < np; j++) dx[i] -= s->cov_x[i * np + j] * g[j];
+    fit_gauss_newton_step(np, s->cov_x, g, dx);
     for (int i = 0; i < np; i++)
       for (int j = 0; j < np; j++) cov_drive[i * np + j] += dx[i] * dx[j];
     for (size_t i = 0; i < nr; i++)

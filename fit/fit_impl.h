@@ -117,6 +117,10 @@ typedef struct fit_drive_setup {
   int n_boot, n_threads;
 } fit_drive_setup;
 
+/* dx = -cov_x g: the Gauss-Newton step of a residual change whose
+ * gradient J^T dr is g (cov_x = (J^T J)^-1, np x np). */
+void fit_gauss_newton_step(int np, const double *cov_x, const double *g, double *dx);
+
 /* Covariance of x caused by the rotor angle's noise through the drive
  * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if
  * not NULL (n_balls x n), receives per ball and frame the mean square

@@ -60,8 +60,7 @@ static void accumulate(const fit_drive_setup *s, size_t nr, const double *J, con
   double g[AB_FIT_MAX_PARAMS] = {0}, dx[AB_FIT_MAX_PARAMS] = {0};
   for (size_t i = 0; i < nr; i++)
     for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * dr[i];
-  for (int i = 0; i < np; i++)
-    for (int j = 0; j < np; j++) dx[i] -= s->cov_x[i * np + j] * g[j];
+  fit_gauss_newton_step(np, s->cov_x, g, dx);
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) cov_geom[i * np + j] += dx[i] * dx[j];
 }

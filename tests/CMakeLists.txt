@@ -25,7 +25,7 @@ endforeach()
 
 # Statistical checks that fit the same rig many times: too slow under the
 # sanitizers, which the ASan run skips with -LE slow.
-set_tests_properties(test_fit_covariance test_fit PROPERTIES LABELS slow)
+set_tests_properties(test_fit_covariance test_fit test_geometry_tolerance PROPERTIES LABELS slow)
 
 # The diagnosis proof: one CTest per case (the executable runs the cases
 # whose indices it is given), so the cases spread over the cores and each
