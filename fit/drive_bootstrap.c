@@ -44,7 +44,11 @@ static int replicate_residuals(const ab_design *d, const fit_data *base, const f
   return status;
 }
 
-void fit_gauss_newton_step(int np, const double *cov_x, const double *g, double *dx) {
+void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, const double *r0,
+                           const double *cov_x, double *dx) {
+  double g[FIT_MAX_PARAMS] = {0};
+  for (size_t i = 0; i < nr; i++)
+    for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * (r0 ? r[i] - r0[i] : r[i]);
   for (int i = 0; i < np; i++) {
     dx[i] = 0;
     for (int j = 0; j < np; j++) dx[i] -= cov_x[i * np + j] * g[j];
@@ -63,11 +67,9 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
   int np = s->n_params, used = 0;
   for (int b = 0; b < s->n_boot; b++) {
     if (failed[b]) continue;
-    double g[FIT_MAX_PARAMS] = {0}, dx[FIT_MAX_PARAMS] = {0};
+    double dx[FIT_MAX_PARAMS];
     double *r = rb + (size_t)b * nr;
-    for (size_t i = 0; i < nr; i++)
-      for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * (r[i] - r0[i]);
-    fit_gauss_newton_step(np, s->cov_x, g, dx);
+    fit_gauss_newton_step(np, nr, J, r, r0, s->cov_x, dx);
     for (int i = 0; i < np; i++)
       for (int j = 0; j < np; j++) cov_drive[i * np + j] += dx[i] * dx[j];
     for (size_t i = 0; i < nr; i++)

@@ -117,9 +117,10 @@ typedef struct fit_drive_setup {
   int n_boot, n_threads;
 } fit_drive_setup;
 
-/* dx = -cov_x g: the Gauss-Newton step of a residual change whose
- * gradient J^T dr is g (cov_x = (J^T J)^-1, np x np). */
-void fit_gauss_newton_step(int np, const double *cov_x, const double *g, double *dx);
+/* dx = -cov_x J^T (r - r0): the Gauss-Newton step of a residual change
+ * (r0 NULL: r is the change; J nr x np row-major, cov_x = (J^T J)^-1). */
+void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, const double *r0,
+                           const double *cov_x, double *dx);
 
 /* Covariance of x caused by the rotor angle's noise through the drive
  * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if

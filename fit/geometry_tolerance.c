@@ -57,10 +57,8 @@ static int geometry_of(const ab_design *d, const fit_drive_setup *s, const char 
 /* cov_geom += dx dx^T for the residual change dr of one key. */
 static void accumulate(const fit_drive_setup *s, size_t nr, const double *J, const double *dr, double *cov_geom) {
   int np = s->n_params;
-  double g[AB_FIT_MAX_PARAMS] = {0}, dx[AB_FIT_MAX_PARAMS] = {0};
-  for (size_t i = 0; i < nr; i++)
-    for (int j = 0; j < np; j++) g[j] += J[i * (size_t)np + j] * dr[i];
-  fit_gauss_newton_step(np, s->cov_x, g, dx);
+  double dx[AB_FIT_MAX_PARAMS];
+  fit_gauss_newton_step(np, nr, J, dr, NULL, s->cov_x, dx);
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) cov_geom[i * np + j] += dx[i] * dx[j];
 }

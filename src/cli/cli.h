@@ -73,6 +73,8 @@ int cli_parse_list(const char *cmd, const char *option, const char *text, int ma
 int cli_parse_names(const char *cmd, const char *option, char *buf, int max, const char **names, int *n);
 /* Parse a number option; prints a usage error on failure. */
 int cli_number(const char *cmd, const char *option, const char *text, double *out);
+/* --geometry-tol of fit and diagnose: a relative tolerance in [0, 0.5). */
+int cli_geometry_tol(const char *cmd, const char *text, double *out);
 /* Seconds on the monotonic clock. */
 double cli_now_s(void);
 

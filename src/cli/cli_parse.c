@@ -84,6 +84,11 @@ int cli_number(const char *cmd, const char *option, const char *text, double *ou
   return CLI_OK;
 }
 
+int cli_geometry_tol(const char *cmd, const char *text, double *out) {
+  if (cli_number(cmd, "--geometry-tol", text, out) != CLI_OK) return CLI_USAGE;
+  return *out >= 0 && *out < 0.5 ? CLI_OK : cli_usage(cmd, "--geometry-tol must be in [0, 0.5)");
+}
+
 int cli_parse_count(const char *cmd, const char *option, const char *text, int lo, int hi, int *out) {
   double v = NAN;
   if (cli_number(cmd, option, text, &v) != CLI_OK) return CLI_USAGE;

@@ -110,11 +110,7 @@ static int on_option(void *user, int val, const char *arg) {
   case 'b': return cli_number(a->cmd, "--bic-threshold", arg, &a->o.bic_threshold);
   case 'g': a->o.generic = 0; return CLI_OK;
   case 'n': a->o.n_nuisance = 0; return CLI_OK;
-  case 'G':
-    if (cli_number(a->cmd, "--geometry-tol", arg, &a->o.fit.geometry_tolerance)) return CLI_USAGE;
-    return a->o.fit.geometry_tolerance >= 0 && a->o.fit.geometry_tolerance < 0.5
-               ? CLI_OK
-               : cli_usage(a->cmd, "--geometry-tol must be in [0, 0.5)");
+  case 'G': return cli_geometry_tol(a->cmd, arg, &a->o.fit.geometry_tolerance);
   default: a->columns = arg; return CLI_OK;
   }
 }

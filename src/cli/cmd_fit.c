@@ -232,11 +232,7 @@ static int on_option(void *user, int val, const char *arg) {
     if (cli_number(cmd, "--loss-scale", arg, &o->loss_scale)) return CLI_USAGE;
     return o->loss_scale > 0 ? CLI_OK : cli_usage(cmd, "--loss-scale must be positive");
   case 'n': return cli_parse_count(cmd, "--starts", arg, 1, 100000, &o->n_starts);
-  case 'G':
-    if (cli_number(cmd, "--geometry-tol", arg, &o->geometry_tolerance)) return CLI_USAGE;
-    return o->geometry_tolerance >= 0 && o->geometry_tolerance < 0.5
-               ? CLI_OK
-               : cli_usage(cmd, "--geometry-tol must be in [0, 0.5)");
+  case 'G': return cli_geometry_tol(cmd, arg, &o->geometry_tolerance);
   default: a->columns = arg; return CLI_OK;
   }
 }

@@ -195,7 +195,6 @@ static dx_round *new_round(dx_state *st, int kind) {
   return round;
 }
 
-/* One forward round over the named effects; returns 1 if one was added. */
 /* A model whose chi^2 is at its floor has no misfit for an effect to
  * explain a share of (dx_share_explained is NaN), so dx_significant would
  * refuse every candidate: the round is not fitted at all. On the bundled
@@ -208,6 +207,7 @@ static int misfit_left(dx_state *st) {
   return 0;
 }
 
+/* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
   const ab_design *d = ab_fit_design(st->cur.fit);

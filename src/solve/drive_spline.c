@@ -174,20 +174,27 @@ static int fit_on_breaks(const samples *s, const double *breaks, int nb, double 
   return status;
 }
 
+/* sigma^2 of a residual from its median absolute value (GSL's
+ * quickselect, not a sort: the sort was 7 % of a 60 000-frame fit). */
+static double robust_sigma2(const double *residual, size_t n) {
+  double *a = malloc(n * sizeof *a);
+  if (!a) return NAN;
+  for (size_t i = 0; i < n; i++) a[i] = fabs(residual[i]);
+  double sigma = 1.4826 * gsl_stats_median(a, 1, n);
+  free(a);
+  return sigma * sigma;
+}
+
 /* Halve every interval (and its neighbours) whose residual is systematic;
  * returns the new number of breaks (nb if none was split). */
 static int refine(const samples *s, const double *residual, double min_width, double *breaks,
                   int nb, int cap) {
   int intervals = nb - 1;
-  double *abs_res = malloc(s->n * sizeof *abs_res);
   double *sum = calloc((size_t)intervals, sizeof *sum);
   int *count = calloc((size_t)intervals, sizeof *count), *split = calloc((size_t)intervals, sizeof *split);
   int out = nb;
-  if (!abs_res || !sum || !count || !split) goto done;
-  for (size_t i = 0; i < s->n; i++) abs_res[i] = fabs(residual[i]);
-  /* the median by selection (GSL's quickselect, reorders abs_res), not a
-   * sort: the sort was 7 % of a 60 000-frame fit */
-  double sigma = 1.4826 * gsl_stats_median(abs_res, 1, s->n);
+  if (!sum || !count || !split) goto done;
+  double sigma2 = robust_sigma2(residual, s->n);
   int k = 0;
   for (size_t i = 0; i < s->n; i++) {
     while (k < intervals - 1 && s->t[i] >= breaks[k + 1]) k++;
@@ -195,7 +202,7 @@ static int refine(const samples *s, const double *residual, double min_width, do
     count[k]++;
   }
   for (k = 0; k < intervals; k++)
-    if (count[k] >= 3 && sum[k] / count[k] > 3 * sigma * sigma)
+    if (count[k] >= 3 && sum[k] / count[k] > 3 * sigma2)
       for (int q = k - 1; q <= k + 1; q++)
         if (q >= 0 && q < intervals && breaks[q + 1] - breaks[q] >= 2 * min_width) split[q] = 1;
   int extra = 0;
@@ -208,7 +215,7 @@ static int refine(const samples *s, const double *residual, double min_width, do
     out++;
   }
 done:
-  free(abs_res), free(sum), free(count), free(split);
+  free(sum), free(count), free(split);
   return out;
 }
 
@@ -232,15 +239,6 @@ static double sum_sq(const double *r, size_t n) {
   double sum = 0;
   for (size_t i = 0; i < n; i++) sum += r[i] * r[i];
   return sum;
-}
-
-static double robust_sigma2(const double *residual, size_t n) {
-  double *a = malloc(n * sizeof *a);
-  if (!a) return NAN;
-  for (size_t i = 0; i < n; i++) a[i] = fabs(residual[i]);
-  double sigma = 1.4826 * gsl_stats_median(a, 1, n);
-  free(a);
-  return sigma * sigma;
 }
 
 /* breaks with a double knot at tk (into out, at most nb + 2 entries): an
