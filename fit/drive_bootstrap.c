@@ -81,9 +81,10 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
 }
 
 /* Mean square residual change per ball and frame (psi rows only), in that
- * ball's sigma^2. */
+ * ball's sigma^2; and, into rep (n_used x n, if not NULL), each replicate's
+ * squared change per frame summed over the balls. */
 static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
-                        const int *failed, int n_boot, double *drive_var) {
+                        const int *failed, int n_boot, double *drive_var, double *rep) {
   for (int k = 0; k < base->n_balls; k++)
     for (size_t i = 0; i < base->n; i++) {
       size_t row = fit_row(base, i, k, 0);
@@ -92,17 +93,21 @@ static void drive_floor(const fit_data *base, size_t nr, const double *r0, const
       for (int b = 0; b < n_boot; b++) {
         if (failed[b]) continue;
         double dr = rb[(size_t)b * nr + row] - r0[row];
+        if (!isfinite(dr)) dr = 0;
+        if (rep) rep[(size_t)used * base->n + i] += dr * dr;
         sum += dr * dr, used++;
       }
-      drive_var[(size_t)k * base->n + i] = used ? sum / used : 0;
+      if (drive_var) drive_var[(size_t)k * base->n + i] = used ? sum / used : 0;
     }
 }
 
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
-                         const fit_drive_setup *s, double *cov_drive, double *drive_var) {
+                         const fit_drive_setup *s, double *cov_drive, double *drive_var, double **drive_rep,
+                         int *n_rep) {
   int np = s->n_params, n_boot = s->n_boot < base->m->n_boot ? s->n_boot : base->m->n_boot;
   memset(cov_drive, 0, (size_t)(np * np) * sizeof *cov_drive);
   if (drive_var) memset(drive_var, 0, base->n * (size_t)base->n_balls * sizeof *drive_var);
+  if (drive_rep) *drive_rep = NULL, *n_rep = 0;
   if (n_boot < 2) return AB_OK;
   if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
     return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));
@@ -122,9 +127,12 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
 #pragma omp parallel for num_threads(s->n_threads) schedule(dynamic, 1)
   for (int b = 0; b < n_boot; b++)
     failed[b] = status != AB_OK || replicate_residuals(d, base, s, b, rb + (size_t)b * nr) != AB_OK;
-  if (status == AB_OK && accumulate(&sb, nr, J, r0, rb, failed, cov_drive) < 2)
-    status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
-  if (status == AB_OK && drive_var) drive_floor(base, nr, r0, rb, failed, n_boot, drive_var);
+  int used = status == AB_OK ? accumulate(&sb, nr, J, r0, rb, failed, cov_drive) : 0;
+  if (status == AB_OK && used < 2) status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
+  double *rep = status == AB_OK && drive_rep ? calloc((size_t)used * base->n, sizeof *rep) : NULL;
+  if (status == AB_OK && drive_rep && !rep) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive replicates");
+  if (status == AB_OK) drive_floor(base, nr, r0, rb, failed, n_boot, drive_var, rep);
+  if (rep) *drive_rep = rep, *n_rep = used;
   free(r0), free(J), free(rb), free(failed);
   return status;
 }

@@ -126,9 +126,13 @@ void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, 
  * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if
  * not NULL (n_balls x n), receives per ball and frame the mean square
  * change of the psi residual (in that ball's sigma^2) across replicates:
- * the floor the drive's noise adds. */
+ * the floor the drive's noise adds; drive_rep, if not NULL, receives a
+ * malloc'd n_rep x n matrix (caller frees): replicate b's squared change at
+ * each frame, summed over the balls, in sigma^2 (the floor's spread: the
+ * drive's share is correlated over seconds and heavy-tailed). */
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
-                         const fit_drive_setup *s, double *cov_drive, double *drive_var);
+                         const fit_drive_setup *s, double *cov_drive, double *drive_var, double **drive_rep,
+                         int *n_rep);
 
 /* Covariance of x caused by the geometry's tolerance (rel_tol of each
  * geometry key not fitted, as one-sigma errors; geometry_tolerance.c);
@@ -154,6 +158,8 @@ struct ab_fit {
   /* series[k]: ball k's; the series that are not per ball (fit_series_per_ball)
    * exist for k = 0 only */
   double *series[AB_MAX_BALLS][AB_N_FIT_SERIES];
+  double *drive_rep; /* n_drive_rep x n_series (fit_drive_covariance), owned */
+  int n_drive_rep;
 };
 
 /* Fill the series of f from the evaluator e at the fitted values (its

@@ -136,6 +136,7 @@ void ab_fit_destroy(ab_fit *f) {
   for (int j = 0; j < f->n; j++) free(f->name[j]);
   for (int k = 0; k < AB_MAX_BALLS; k++)
     for (int s = 0; s < AB_N_FIT_SERIES; s++) free(f->series[k][s]);
+  free(f->drive_rep);
   ab_design_destroy(f->fitted);
   free(f);
 }
@@ -164,6 +165,10 @@ int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s) {
 const ab_design *ab_fit_design(const ab_fit *f) { return f ? f->fitted : NULL; }
 size_t ab_fit_n_series(const ab_fit *f) { return f ? f->n_series : 0; }
 const double *ab_fit_series(const ab_fit *f, int which) { return ab_fit_ball_series(f, 0, which); }
+const double *ab_fit_drive_replicates(const ab_fit *f, int *n_replicates) {
+  if (n_replicates) *n_replicates = f ? f->n_drive_rep : 0;
+  return f ? f->drive_rep : NULL;
+}
 int ab_fit_n_balls(const ab_fit *f) { return f ? f->n_balls : 0; }
 int ab_fit_get_ball(const ab_fit *f, int ball, ab_fit_ball *out) {
   if (!f || !out || ball < 0 || ball >= f->n_balls) return AB_ERR_ARG;

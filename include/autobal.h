@@ -425,6 +425,12 @@ enum ab_fit_series {
 };
 size_t ab_fit_n_series(const ab_fit *f);
 const double *ab_fit_series(const ab_fit *f, int which);
+/* The drive bootstrap's replicates, row b of n_replicates (0 without the
+ * bootstrap), n = ab_fit_n_series each: replicate b's squared change of the
+ * psi residual at each frame, summed over the balls, in sigma^2. Their mean
+ * is PSI_FLOOR - PSI_COUNT; their spread says how far a correct model's
+ * chi^2 over a stretch may stray above it. Owned by the fit. */
+const double *ab_fit_drive_replicates(const ab_fit *f, int *n_replicates);
 /* Balls fitted, and what the fit says of ball b: its residual RMS, its
  * noise estimated from the data, its frames. */
 typedef struct ab_fit_ball {

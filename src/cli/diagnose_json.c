@@ -25,6 +25,7 @@ static void json_model(json_writer *w, const char *key, const dx_model_stats *s,
   json_number(w, "chi2_per_frame", m->chi2_per_frame);
   json_number(w, "floor_chi2_per_frame", m->floor_per_frame);
   json_number(w, "excess", m->excess);
+  json_number(w, "p_value", m->p_value);
   json_number(w, "noise_sigma_rad", m->sigma_psi);
   json_end_object(w);
 }
@@ -40,6 +41,7 @@ static void json_windows(json_writer *w, const char *key, const dx_mismatch *m) 
     json_number(w, "share", win->share);
     json_number(w, "chi2_per_frame", win->chi2_per_frame);
     json_number(w, "excess", win->excess);
+    json_number(w, "p_value", win->p_value);
     json_end_object(w);
   }
   json_end_array(w);
@@ -58,6 +60,7 @@ static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
     json_number(w, "floor_chi2_per_frame", s->floor_per_frame);
     json_number(w, "excess", s->excess);
     json_number(w, "runs_z", s->runs_z);
+    json_number(w, "p_value", s->p_value);
     json_bool(w, "systematic", s->systematic);
     json_end_object(w);
   }

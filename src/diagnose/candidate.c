@@ -129,7 +129,9 @@ static int generic_off(ab_ctx *ctx, ab_design *d, plist *p) {
 static ab_fit_options change_options(const dx_env *env, const dx_change *ch, const dx_model *current) {
   ab_fit_options fo = env->o->fit;
   fo.progress = NULL;
-  fo.drive_bootstrap = 12; /* the chosen effect's errors, not a paper's */
+  /* every replicate of the base: the adopted candidate's floor and its
+   * spread judge the final model (on rolling friction the 1-4 s window's
+   * largest drive share lay in replicates 18-22) */
   fo.n_threads = 1;        /* candidates run in parallel, one a thread */
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   if (e && e->fresh) {

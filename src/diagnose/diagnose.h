@@ -53,6 +53,7 @@ typedef struct dx_window {
   double share;  /* its share of the whole sum of squared residuals */
   double chi2_per_frame, runs_z;
   double excess; /* chi^2 over what an adequate model leaves (the floor) */
+  double p_value; /* of chi^2 under the floor's distribution (noise and drive), smallest merged */
 } dx_window;
 
 typedef struct dx_phase_stats {
@@ -63,6 +64,7 @@ typedef struct dx_phase_stats {
   double floor_per_frame;/* what an adequate model leaves: 1 + the drive's share */
   double excess;         /* chi2_per_frame / floor_per_frame */
   double runs_z;         /* Wald-Wolfowitz runs test on residual signs; << 0: systematic */
+  double p_value;        /* of its chi^2 under the floor's distribution (noise and drive) */
   double lag1;           /* autocorrelation of the residual at one frame */
   double harmonic[6];    /* amplitude of the residual on sin/cos(n psi), n = 1..6, rad */
   int systematic;        /* above the floor by a chi-square test and in size */
@@ -76,6 +78,7 @@ typedef struct dx_mismatch {
   double chi2_per_frame;  /* whole recording */
   double floor_per_frame; /* expected of an adequate model */
   double excess;          /* chi2_per_frame / floor_per_frame */
+  double p_value;         /* of the whole chi^2 under the floor's distribution */
   int adequate;           /* no systematic phase or window, excess within its tolerance */
 } dx_mismatch;
 

@@ -23,6 +23,7 @@
 #define WINDOW_S 1.0
 #define CHI2_P 1e-4     /* a window is systematic below this chi-square p-value */
 #define RUNS_Z (-4.0)   /* or with a runs-test z below this */
+#define RUNS_CHI2_P 0.01 /* ... and a chi-square p-value below this */
 
 const char *dx_phase_name(int phase) {
   static const char *const names[DX_N_PHASES] = {"acceleration", "critical-speed passage",
@@ -59,6 +60,8 @@ typedef struct frames {
   const double *psi[AB_MAX_BALLS]; /* fitted psi of ball k, rad */
   double *r[AB_MAX_BALLS];         /* residual of ball k in its sigmas, owned */
   double sigma[AB_MAX_BALLS];
+  const double *drive_rep; /* the drive bootstrap's replicates (ab_fit_drive_replicates) */
+  int n_rep;
 } frames;
 
 static void frames_free(frames *f) {
@@ -73,6 +76,7 @@ static int frames_of(const ab_fit *fit, frames *f) {
   f->chi2 = ab_fit_series(fit, AB_FS_PSI_CHI2);
   f->floor = ab_fit_series(fit, AB_FS_PSI_FLOOR);
   f->count = ab_fit_series(fit, AB_FS_PSI_COUNT);
+  f->drive_rep = ab_fit_drive_replicates(fit, &f->n_rep);
   for (int k = 0; k < f->n_balls; k++) {
     ab_fit_ball b;
     ab_fit_get_ball(fit, k, &b);
@@ -86,11 +90,28 @@ static int frames_of(const ab_fit *fit, frames *f) {
 }
 
 /* Statistics over frames [lo, hi): chi2 and floor of every residual
- * (count), the frames with any. */
+ * (count), the frames with any; floor_var the variance of chi2 for a
+ * correct model: the noise's 2 count plus the spread of the drive's share
+ * across the bootstrap's replicates. */
 typedef struct stretch {
-  double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor;
+  double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor, floor_var, p_value;
   long count, frames;
 } stretch;
+
+/* Variance across replicates of the drive's share of chi2 over [lo, hi). */
+static double drive_spread(const frames *f, size_t lo, size_t hi) {
+  if (f->n_rep < 2) return 0;
+  double sum = 0, sum2 = 0;
+  for (int b = 0; b < f->n_rep; b++) {
+    const double *rep = f->drive_rep + (size_t)b * f->n;
+    double d = 0;
+    for (size_t i = lo; i < hi; i++)
+      if (f->count[i] > 0) d += rep[i];
+    sum += d, sum2 += d * d;
+  }
+  double mean = sum / f->n_rep;
+  return fmax(sum2 / f->n_rep - mean * mean, 0) * f->n_rep / (f->n_rep - 1);
+}
 
 /* Wald-Wolfowitz runs test on the signs of r over [lo, hi): z, and through
  * *used whether it says anything (more than 10 values, both signs). */
@@ -147,19 +168,33 @@ static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, do
   }
   st->chi2_per_frame = st->count ? st->chi2 / (double)st->count : NAN;
   st->floor_per_frame = st->count ? st->floor / (double)st->count : NAN;
+  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi);
+  /* chi2 as a scaled chi-square with the floor's mean and variance
+   * (Satterthwaite: g chi2_h, g = V / 2 mu, h = 2 mu^2 / V) */
+  double g = st->floor_var / (2 * st->floor), h = 2 * st->floor * st->floor / st->floor_var;
+  st->p_value = st->floor > 0 ? gsl_cdf_chisq_Q(st->chi2 / g, h) : NAN;
   stretch_form(f, lo, hi, st, harmonic);
 }
 
-/* Systematic: far above the floor by a chi-square test on the residual
- * scaled to the floor, or with far too few sign changes, AND above it in
- * size (the drive's share is correlated over seconds, so significance
- * alone would call a correct model's slow wander systematic). */
+/* Systematic: above the floor in size AND far above it by a test, since
+ * the drive's share is correlated over seconds and significance alone
+ * would call a correct model's slow wander systematic. The test takes
+ * chi2 as a scaled chi-square with the floor's mean and variance
+ * (stretch_stats): where the drive's share is large it has few degrees of
+ * freedom and a long tail (on rolling
+ * friction at 0.004 rad, replicates of one recording spread its RMS share
+ * over 0.16-0.94 sigma; the recording itself drew 0.91), so a stretch must
+ * stand out of that tail, not merely out of white noise. Far too few sign
+ * changes tell a misfit from white noise, not from a drive's bend, which
+ * has few too: they count only where the drive's spread is below the
+ * noise's, and with some chi-square excess. */
 static int is_systematic(const stretch *st, double tolerance) {
   if (st->count < 5 || !(st->floor > 0)) return 0;
   double excess = st->chi2 / st->floor;
   if (!(excess > tolerance)) return 0;
-  double p = gsl_cdf_chisq_Q(excess * (double)st->count, (double)st->count);
-  return p < CHI2_P || st->runs_z < RUNS_Z;
+  double p = st->p_value;
+  int runs_tell = st->floor_var < 4 * (double)st->count; /* the drive's spread below the noise's */
+  return p < CHI2_P || (runs_tell && st->runs_z < RUNS_Z && p < RUNS_CHI2_P);
 }
 
 /* Phase of every frame. */
@@ -198,12 +233,14 @@ static void add_window(dx_mismatch *out, const stretch *st, double t0, double t1
     w->chi2_per_frame = fmax(w->chi2_per_frame, st->chi2_per_frame);
     w->excess = fmax(w->excess, st->chi2 / st->floor);
     w->runs_z = fmin(w->runs_z, st->runs_z);
+    w->p_value = fmin(w->p_value, st->p_value);
   } else if (out->n_windows < DX_MAX_WINDOWS) {
     dx_window *nw = &out->window[out->n_windows++];
     nw->t_start_s = t0, nw->t_end_s = t1, nw->phase = ph;
     nw->share = part;
     nw->chi2_per_frame = st->chi2_per_frame, nw->runs_z = st->runs_z;
     nw->excess = st->chi2 / st->floor;
+    nw->p_value = st->p_value;
   }
 }
 
@@ -239,7 +276,7 @@ static int locate_phases(dx_mismatch *out, const frames *f, const int *phase, do
     s->n_frames = st.frames;
     s->chi2_per_frame = st.chi2_per_frame, s->floor_per_frame = st.floor_per_frame;
     s->excess = st.floor > 0 ? st.chi2 / st.floor : NAN;
-    s->runs_z = st.runs_z, s->lag1 = st.lag1;
+    s->runs_z = st.runs_z, s->lag1 = st.lag1, s->p_value = st.p_value;
     s->share = total > 0 ? st.chi2 / total : 0;
     s->systematic = is_systematic(&st, tolerance);
     any |= s->systematic;
@@ -264,10 +301,11 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
   out->chi2_per_frame = whole.chi2_per_frame;
   out->floor_per_frame = whole.floor_per_frame;
   out->excess = whole.floor > 0 ? whole.chi2 / whole.floor : NAN;
+  out->p_value = whole.p_value;
   phase_of_frames(fit, phase);
   int any = locate_phases(out, &f, phase, total, tolerance);
   locate_windows(out, &f, phase, total, tolerance);
-  out->adequate = !any && out->n_windows == 0 && out->excess <= tolerance;
+  out->adequate = !any && out->n_windows == 0 && !is_systematic(&whole, tolerance);
   frames_free(&f), free(phase);
   return AB_OK;
 }

@@ -452,12 +452,29 @@ static int base_fit(dx_state *st, const ab_design *d) {
   return status;
 }
 
+/* Why the model is judged not adequate, on the progress line. */
+static void progress_inadequate(dx_state *st) {
+  const dx_mismatch *m = &st->located;
+  char what[256] = "";
+  size_t len = 0;
+  for (int ph = 0; ph < DX_N_PHASES; ph++)
+    if (m->phase[ph].systematic && len < sizeof what)
+      len += (size_t)snprintf(what + len, sizeof what - len, " %s (%.2fx, p %.2g, runs z %.1f);",
+                              dx_phase_name(ph), m->phase[ph].excess, m->phase[ph].p_value, m->phase[ph].runs_z);
+  for (int w = 0; w < m->n_windows && len < sizeof what; w++)
+    len += (size_t)snprintf(what + len, sizeof what - len, " %.0f-%.0f s (%.2fx, p %.2g, runs z %.1f);",
+                            m->window[w].t_start_s, m->window[w].t_end_s, m->window[w].excess, m->window[w].p_value,
+                            m->window[w].runs_z);
+  progress(st, "not adequate: chi^2 %.3fx its floor (p %.2g);%s", m->excess, m->p_value, what);
+}
+
 static int search(dx_state *st) {
   int status = AB_OK;
   while (status == AB_OK && st->r->n_added < DX_MAX_ADDED && forward_named(st, &status)) {
     int keep = st->r->added[st->r->n_added - 1].index;
     while (status == AB_OK && backward(st, keep, &status)) {}
   }
+  if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
       forward_generic(st, &status))
     while (status == AB_OK && backward(st, -1, &status)) {}
