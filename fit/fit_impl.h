@@ -136,9 +136,12 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
 
 /* Covariance of x caused by the geometry's tolerance (rel_tol of each
  * geometry key not fitted, as one-sigma errors; geometry_tolerance.c);
- * *applied is rel_tol, or 0 where none was applied (several balls). */
+ * *applied is rel_tol, or 0 where none was applied (several balls).
+ * *geom_dev (malloc'd, n_geom x n, caller frees; NULL when none) receives
+ * each key's change of ball 0's psi residual at each frame, in sigma, left
+ * after the step: what a fit cannot absorb of a one-sigma geometry error. */
 int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
-                            double rel_tol, double *cov_geom, double *applied);
+                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom);
 
 /* The result handle (identify.c fills it, fit_result.c reads it). */
 struct ab_fit {
@@ -160,6 +163,8 @@ struct ab_fit {
   double *series[AB_MAX_BALLS][AB_N_FIT_SERIES];
   double *drive_rep; /* n_drive_rep x n_series (fit_drive_covariance), owned */
   int n_drive_rep;
+  double *geom_dev; /* n_geom x n_series (fit_geometry_covariance), owned */
+  int n_geom;
 };
 
 /* Fill the series of f from the evaluator e at the fitted values (its

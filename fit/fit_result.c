@@ -66,6 +66,8 @@ static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k,
     size_t g = i + data->offset;
     double rp = psi_meas[i] - psi[g], rs = speed_meas[i] - speed[g];
     double dv = drive_var ? drive_var[at + i] : 0; /* in sigma^2 */
+    double gv = 0; /* the geometry tolerance's share, ball 0 */
+    for (int g = 0; k == 0 && g < f->n_geom; g++) gv += f->geom_dev[(size_t)g * n + i] * f->geom_dev[(size_t)g * n + i];
     S[AB_FS_PSI_MEAS][i] = psi_meas[i];
     S[AB_FS_PSI_FIT][i] = psi[g];
     S[AB_FS_PSI_RESIDUAL][i] = rp;
@@ -75,7 +77,7 @@ static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k,
     if (isfinite(rp)) {
       sum_psi += rp * rp, n_psi++;
       S0[AB_FS_PSI_CHI2][i] += rp * rp / s2;
-      S0[AB_FS_PSI_FLOOR][i] += 1 + (isfinite(dv) ? dv : 0);
+      S0[AB_FS_PSI_FLOOR][i] += 1 + (isfinite(dv) ? dv : 0) + gv;
       S0[AB_FS_PSI_COUNT][i] += 1;
     }
     if (isfinite(rs)) sum_speed += rs * rs, n_speed++;
@@ -137,6 +139,7 @@ void ab_fit_destroy(ab_fit *f) {
   for (int k = 0; k < AB_MAX_BALLS; k++)
     for (int s = 0; s < AB_N_FIT_SERIES; s++) free(f->series[k][s]);
   free(f->drive_rep);
+  free(f->geom_dev);
   ab_design_destroy(f->fitted);
   free(f);
 }
@@ -165,6 +168,10 @@ int ab_fit_get_summary(const ab_fit *f, ab_fit_summary *s) {
 const ab_design *ab_fit_design(const ab_fit *f) { return f ? f->fitted : NULL; }
 size_t ab_fit_n_series(const ab_fit *f) { return f ? f->n_series : 0; }
 const double *ab_fit_series(const ab_fit *f, int which) { return ab_fit_ball_series(f, 0, which); }
+const double *ab_fit_geometry_deviations(const ab_fit *f, int *n_keys) {
+  if (n_keys) *n_keys = f ? f->n_geom : 0;
+  return f ? f->geom_dev : NULL;
+}
 const double *ab_fit_drive_replicates(const ab_fit *f, int *n_replicates) {
   if (n_replicates) *n_replicates = f ? f->n_drive_rep : 0;
   return f ? f->drive_rep : NULL;

@@ -12,7 +12,11 @@
  * sensitivities of the geometry were far off), and one Gauss-Newton step
  * gives the parameters' change, dx_g = -(J^T J)^-1 J^T (r_g - r). Their
  * outer products, summed (the tolerances taken as independent one-sigma
- * errors), are added to the covariance, as the drive's share is.
+ * errors), are added to the covariance, as the drive's share is; and
+ * what the step leaves of each change is part of a correct model's floor
+ * (a recording of n = 3 lobes from a rig 0.1 % off left one positioning
+ * window at 2.4 times the drive's floor, p 5e-5; from the exact geometry,
+ * none).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -54,13 +58,21 @@ static int geometry_of(const ab_design *d, const fit_drive_setup *s, const char 
   return ng;
 }
 
-/* cov_geom += dx dx^T for the residual change dr of one key. */
-static void accumulate(const fit_drive_setup *s, size_t nr, const double *J, const double *dr, double *cov_geom) {
+/* cov_geom += dx dx^T for the residual change dr of one key; dev = what
+ * the step leaves of dr on ball 0's psi rows. */
+static void accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr, const double *J, const double *dr,
+                       double *cov_geom, double *dev) {
   int np = s->n_params;
   double dx[AB_FIT_MAX_PARAMS];
   fit_gauss_newton_step(np, nr, J, dr, NULL, s->cov_x, dx);
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) cov_geom[i * np + j] += dx[i] * dx[j];
+  for (size_t i = 0; dev && i < data->n; i++) {
+    size_t row = fit_row(data, i, 0, 0);
+    double left = dr[row];
+    for (int j = 0; j < np; j++) left += J[row * (size_t)np + j] * dx[j];
+    dev[i] = isfinite(left) ? left : 0;
+  }
 }
 
 /* An evaluator of the fitted keys and the geometry's, on the whole recording. */
@@ -71,10 +83,11 @@ static int evaluator(fit_eval *e, const ab_design *d, const fit_data *data, int 
 }
 
 int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
-                            double rel_tol, double *cov_geom, double *applied) {
+                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom) {
   int np = s->n_params;
   memset(cov_geom, 0, (size_t)(np * np) * sizeof *cov_geom);
   *applied = 0;
+  *geom_dev = NULL, *n_geom = 0;
   const char *names[AB_FIT_MAX_PARAMS + N_GEOMETRY];
   double scale[AB_FIT_MAX_PARAMS + N_GEOMETRY], x[AB_FIT_MAX_PARAMS + N_GEOMETRY];
   int ng = rel_tol > 0 ? geometry_of(d, s, names + np, scale + np) : 0;
@@ -89,19 +102,21 @@ int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *dat
   size_t nr = status == AB_OK ? fit_eval_n_residuals(&e0) : 0;
   double *r0 = nr ? malloc(nr * sizeof *r0) : NULL, *rg = nr ? malloc(nr * sizeof *rg) : NULL;
   double *J = nr ? malloc(nr * (size_t)np * sizeof *J) : NULL;
-  if (status == AB_OK && (!r0 || !rg || !J)) status = AB_ERR_NOMEM;
+  double *dev = nr ? malloc((size_t)ng * data->n * sizeof *dev) : NULL;
+  if (status == AB_OK && (!r0 || !rg || !J || !dev)) status = AB_ERR_NOMEM;
   if (status == AB_OK && fit_eval_residuals(&e0, x, r0, J) != 0) status = AB_ERR_FIT;
   for (int k = 0; status == AB_OK && k < ng; k++) {
     x[np + k] = 1 + rel_tol;
     if (fit_eval_residuals(&eg, x, rg, NULL) != 0) status = AB_ERR_FIT;
     x[np + k] = 1;
     for (size_t i = 0; status == AB_OK && i < nr; i++) rg[i] -= r0[i];
-    if (status == AB_OK) accumulate(s, nr, J, rg, cov_geom);
+    if (status == AB_OK) accumulate(s, data, nr, J, rg, cov_geom, dev + (size_t)k * data->n);
   }
+  if (status == AB_OK) *geom_dev = dev, *n_geom = ng, dev = NULL;
   if (status != AB_OK)
     status = ab_fail(ctx, status, "geometry tolerance: a run at the fitted values failed: %s",
                      eg.ctx ? ab_ctx_errmsg(eg.ctx) : e0.ctx ? ab_ctx_errmsg(e0.ctx) : "out of memory");
-  free(r0), free(rg), free(J);
+  free(r0), free(rg), free(J), free(dev);
   fit_eval_free(&eg);
   fit_eval_free(&e0);
   return status;

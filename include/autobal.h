@@ -431,6 +431,12 @@ const double *ab_fit_series(const ab_fit *f, int which);
  * is PSI_FLOOR - PSI_COUNT; their spread says how far a correct model's
  * chi^2 over a stretch may stray above it. Owned by the fit. */
 const double *ab_fit_drive_replicates(const ab_fit *f, int *n_replicates);
+/* The geometry tolerance's share (ab_fit_options.geometry_tolerance): row g
+ * of n_keys (0 where none was applied), n = ab_fit_n_series each: ball 0's
+ * psi residual change, in sigma, that a one-sigma error of geometry key g
+ * leaves after the fitted parameters absorb what they can. Their squares
+ * are part of PSI_FLOOR. Owned by the fit. */
+const double *ab_fit_geometry_deviations(const ab_fit *f, int *n_keys);
 /* Balls fitted, and what the fit says of ball b: its residual RMS, its
  * noise estimated from the data, its frames. */
 typedef struct ab_fit_ball {

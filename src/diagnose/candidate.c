@@ -261,7 +261,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
 
 /* The design and parameter list of the change. */
 static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current, const dx_change *ch,
-                        ab_design *d, plist *p, dx_candidate *c) {
+                        ab_design *d, plist *p, dx_candidate *c, ab_design **runner_up) {
   p->n = current->n_params;
   for (int j = 0; j < p->n; j++) snprintf(p->name[j], 64, "%s", current->params[j]);
   int s = AB_OK;
@@ -274,7 +274,7 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
     const dx_effect *e = &dx_effects[ch->add];
     s = switch_on(ctx, d, e, p);
     c->scan_horizon_s = e->scan_horizon_s;
-    if (s == AB_OK) c->scan_cost = dx_scan(env, e, ctx, d);
+    if (s == AB_OK) c->scan_cost = dx_scan(env, e, ctx, d, runner_up);
   }
   return s;
 }
@@ -285,13 +285,23 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = NULL;
   plist p;
+  ab_design *second = NULL;
   const dx_model *from = ch->from ? ch->from : current;
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c);
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, &second);
   ab_fit_options fo = change_options(env, ch, current);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
+  if (status == AB_OK && second) { /* the scan's best on another lobe order */
+    ab_fit *g = NULL;
+    if (run_fit(ctx, env, second, &p, &fo, &g) == AB_OK && final_cost(g) < final_cost(f)) {
+      ab_fit_destroy(f), f = g, g = NULL;
+      ab_design_destroy(d), d = second, second = NULL;
+    }
+    ab_fit_destroy(g);
+    ab_ctx_clear(ctx);
+  }
   if (status == AB_OK) {
     double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
     if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, 0, &f);
@@ -310,6 +320,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");
   }
   ab_design_destroy(d);
+  ab_design_destroy(second);
   ab_ctx_destroy(ctx);
 }
 
@@ -322,7 +333,7 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
   dx_candidate scratch;
   memset(&scratch, 0, sizeof scratch);
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch);
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch, NULL);
   /* Ranked by what the step leaves on the whole recording. An average over
    * the screening's windows (8 s, 16 s, all) was tried: a model that is
    * fine until the critical speed and far off after it then ranked its

@@ -278,8 +278,13 @@ void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);
 double dx_floor_chi2(const ab_fit *fit);
 
 /* Global scan of effect e's parameters on d (scan.c): sets d to the best
- * point, returns its 1/2 chi^2 (NAN: no scan or none simulated). */
-double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d);
+ * point, returns its 1/2 chi^2 (NAN: no scan or none simulated). If the
+ * scan has an axis the fit does not move (a lobe order) and runner_up is
+ * not NULL, *runner_up becomes a copy of d at the best point with another
+ * value on that axis, when its cost is within DX_RUNNER_UP_RATIO of the
+ * best (else NULL; the caller destroys it). */
+double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, ab_design **runner_up);
+#define DX_RUNNER_UP_RATIO 3.0
 
 /* The verdict (verdict.c). */
 void dx_write_verdict(dx_result *r);

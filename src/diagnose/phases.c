@@ -62,6 +62,8 @@ typedef struct frames {
   double sigma[AB_MAX_BALLS];
   const double *drive_rep; /* the drive bootstrap's replicates (ab_fit_drive_replicates) */
   int n_rep;
+  const double *geom_dev; /* the geometry tolerance's (ab_fit_geometry_deviations) */
+  int n_geom;
 } frames;
 
 static void frames_free(frames *f) {
@@ -77,6 +79,7 @@ static int frames_of(const ab_fit *fit, frames *f) {
   f->floor = ab_fit_series(fit, AB_FS_PSI_FLOOR);
   f->count = ab_fit_series(fit, AB_FS_PSI_COUNT);
   f->drive_rep = ab_fit_drive_replicates(fit, &f->n_rep);
+  f->geom_dev = ab_fit_geometry_deviations(fit, &f->n_geom);
   for (int k = 0; k < f->n_balls; k++) {
     ab_fit_ball b;
     ab_fit_get_ball(fit, k, &b);
@@ -92,7 +95,7 @@ static int frames_of(const ab_fit *fit, frames *f) {
 /* Statistics over frames [lo, hi): chi2 and floor of every residual
  * (count), the frames with any; floor_var the variance of chi2 for a
  * correct model: the noise's 2 count plus the spread of the drive's share
- * across the bootstrap's replicates. */
+ * across the bootstrap's replicates and of the geometry tolerance's. */
 typedef struct stretch {
   double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor, floor_var, p_value;
   long count, frames;
@@ -111,6 +114,22 @@ static double drive_spread(const frames *f, size_t lo, size_t hi) {
   }
   double mean = sum / f->n_rep;
   return fmax(sum2 / f->n_rep - mean * mean, 0) * f->n_rep / (f->n_rep - 1);
+}
+
+/* Variance of the geometry's share of chi2 over [lo, hi): with the keys'
+ * errors independent one-sigma normals z, the share is |sum_g z_g d_g|^2,
+ * of variance 2 tr(G^2), G the Gram matrix of the deviations d_g. */
+static double geometry_spread(const frames *f, size_t lo, size_t hi) {
+  double var = 0;
+  for (int a = 0; a < f->n_geom; a++)
+    for (int b = 0; b < f->n_geom; b++) {
+      const double *da = f->geom_dev + (size_t)a * f->n, *db = f->geom_dev + (size_t)b * f->n;
+      double gab = 0;
+      for (size_t i = lo; i < hi; i++)
+        if (f->count[i] > 0) gab += da[i] * db[i];
+      var += 2 * gab * gab;
+    }
+  return var;
 }
 
 /* Wald-Wolfowitz runs test on the signs of r over [lo, hi): z, and through
@@ -168,7 +187,7 @@ static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, do
   }
   st->chi2_per_frame = st->count ? st->chi2 / (double)st->count : NAN;
   st->floor_per_frame = st->count ? st->floor / (double)st->count : NAN;
-  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi);
+  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi) + geometry_spread(f, lo, hi);
   /* chi2 as a scaled chi-square with the floor's mean and variance
    * (Satterthwaite: g chi2_h, g = V / 2 mu, h = 2 mu^2 / V) */
   double g = st->floor_var / (2 * st->floor), h = 2 * st->floor * st->floor / st->floor_var;

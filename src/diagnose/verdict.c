@@ -47,6 +47,15 @@ static void remaining(const dx_mismatch *m, char *out, size_t n) {
 
 static double floor_rms(const dx_mismatch *m) { return m->sigma_psi * sqrt(m->floor_per_frame); }
 
+/* An adequate model's chi^2 may stand above the floor's mean where the
+ * drive's share spreads widely: say so rather than "at the floor". */
+static void at_floor(const dx_mismatch *m, char *out, size_t n) {
+  out[0] = '\0';
+  if (m->excess <= 1.1) append(out, n, "at the noise floor");
+  else append(out, n, "within the spread the noise and the drive allow (chi^2 %.2f times the floor's mean, p = %.2g)",
+              m->excess, m->p_value);
+}
+
 static void generic_sentence(const dx_result *r, char *out, size_t n) {
   if (!r->has_generic) return;
   append(out, n, " A generic correction of the %s family (%s; delta BIC %+.1f) has the form of %s.",
@@ -58,7 +67,7 @@ void dx_write_verdict(dx_result *r) {
   int added = r->n_added > 0 || r->has_generic;
   r->verdict_class = !added ? (r->mismatch.adequate ? DX_ADEQUATE : DX_UNEXPLAINED)
                             : (f->adequate ? DX_EXPLAINED : DX_PARTLY_EXPLAINED);
-  char names[512], where[512];
+  char names[512], where[512], floor_words[160];
   names_of(r, names, sizeof names);
   remaining(f, where, sizeof where);
   char *v = r->verdict;
@@ -68,7 +77,8 @@ void dx_write_verdict(dx_result *r) {
   double share = excess0 > 0 ? fmin(100 * gain / excess0, 100) : 0;
   switch (r->verdict_class) {
   case DX_ADEQUATE:
-    append(v, n, "The base model is adequate: its residual is at the noise floor (RMS psi %.4g rad, floor %.4g rad) ",
+    at_floor(&r->mismatch, floor_words, sizeof floor_words);
+    append(v, n, "The base model is adequate: its residual is %s (RMS psi %.4g rad, floor %.4g rad) ", floor_words,
            r->base.rms_angle_rad, floor_rms(&r->mismatch));
     append(v, n, r->n_rounds ? "and no candidate effect improves the fit significantly, so nothing was added."
                              : "and its chi^2 leaves no misfit above the floor for an effect to explain, so none was fitted.");
@@ -80,10 +90,11 @@ void dx_write_verdict(dx_result *r) {
            "tool knows by name.", r->base.rms_angle_rad, floor_rms(&r->mismatch), where);
     break;
   case DX_EXPLAINED:
+    at_floor(f, floor_words, sizeof floor_words);
     if (r->n_added) append(v, n, "The base model leaves out %s.", names);
     append(v, n, "%sWith %s added, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
-           "the residual is at the noise floor.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
-           r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic);
+           "the residual is %s.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
+           r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic, floor_words);
     generic_sentence(r, v, n);
     if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
     break;
