@@ -54,6 +54,7 @@ static ab_fit_options with_nuisance(const dx_options *o) {
 }
 
 #define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
+#define DX_GENERIC_ON_BASE 2   /* of those, the best on the current model refitted on the base */
 #define DX_GENERIC_SCREENS 8      /* screened at most after the linear ranking */
 #define DX_GENERIC_SCREENS_MIN 4  /* and at least */
 #define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
@@ -336,6 +337,44 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   }
 }
 
+/* The families fitted in full on the current model that did best, fitted
+ * in full on the base model too, from zero on growing windows. A named
+ * effect can take a share of physics it does not have: on a viscous race
+ * film race_eccentricity entered first, and every family on top of it
+ * stopped at 1.5 times the floor, while on the base model the families
+ * ranked too close (85-87 % by the step) for slip_race to be screened
+ * there; started where it ended on the current model, slip_race on the
+ * base stopped at 6 times the floor, from zero it reached it. Replacing
+ * the named effects is then choose()'s decision, by BIC. */
+static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE], k = 0, used[DX_MAX_CANDIDATES] = {0};
+  while (k < DX_GENERIC_ON_BASE) {
+    int best = -1;
+    for (int i = 0; i < n; i++) {
+      const dx_candidate *c = &round->candidate[i];
+      if (used[i] || ch[i].from || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
+      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
+    }
+    if (best < 0) break;
+    used[best] = 1;
+    for (int j = 0; j < n; j++)
+      if (ch[j].from && ch[j].add == ch[best].add && !(round->candidate[j].fitted && !round->candidate[j].screened))
+        pick[k++] = j, ch[j].screen = 0;
+  }
+  if (k == 0) return;
+  dx_change full[DX_GENERIC_ON_BASE];
+  dx_candidate c[DX_GENERIC_ON_BASE];
+  ab_fit *refits[DX_GENERIC_ON_BASE] = {0};
+  for (int i = 0; i < k; i++) full[i] = ch[pick[i]], c[i] = round->candidate[pick[i]], c[i].fitted = 0;
+  progress(st, "fitting the %d best families on the base model too", k);
+  fit_all(st, k, full, c, refits);
+  for (int i = 0; i < k; i++) {
+    round->candidate[pick[i]] = c[i];
+    ab_fit_destroy(fits[pick[i]]);
+    fits[pick[i]] = refits[i];
+  }
+}
+
 /* Index of the best-ranked candidate not yet taken (of one pass, or any
  * with pass < 0), or -1. */
 static int best_ranked(const dx_round *round, const dx_change *ch, const int *taken, int pass) {
@@ -415,6 +454,7 @@ static int forward_generic(dx_state *st, int *status) {
   ab_fit *fits[DX_MAX_CANDIDATES] = {0};
   screen_best_by_gain(st, round, ch, fits);
   refit_best_screened(st, round, ch, fits);
+  if (on_base) refit_on_base(st, round, ch, fits);
   int best = choose(st, round);
   if (best >= 0) {
     round->chosen = best;
@@ -476,8 +516,10 @@ static int search(dx_state *st) {
   }
   if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
-      forward_generic(st, &status))
+      forward_generic(st, &status)) {
     while (status == AB_OK && backward(st, -1, &status)) {}
+    if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
+  }
   return status;
 }
 
