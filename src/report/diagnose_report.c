@@ -113,10 +113,11 @@ static void generic_section(rp_html *h, const dx_result *r) {
 }
 
 static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
-  static const char *header[] = {"phase", "from [s]", "to [s]", "frames", "share of residual",
-                                 "\u03c7\u00b2 per frame", "runs z", "verdict"};
-  char cells[DX_N_PHASES][8][64];
-  const char *ptr[DX_N_PHASES * 8];
+  enum { COLS = 10 };
+  static const char *header[COLS] = {"phase", "from [s]", "to [s]", "frames", "share of residual",
+                                     "\u03c7\u00b2 per frame", "floor per frame", "p", "runs z", "verdict"};
+  char cells[DX_N_PHASES][COLS][64];
+  const char *ptr[DX_N_PHASES * COLS];
   for (int p = 0; p < DX_N_PHASES; p++) {
     const dx_phase_stats *s = &m->phase[p];
     snprintf(cells[p][0], 64, "%s", dx_phase_name(p));
@@ -125,11 +126,13 @@ static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
     snprintf(cells[p][3], 64, "%ld", s->n_frames);
     snprintf(cells[p][4], 64, "%.1f %%", 100 * s->share);
     snprintf(cells[p][5], 64, "%.2f", s->chi2_per_frame);
-    snprintf(cells[p][6], 64, "%.1f", s->runs_z);
-    snprintf(cells[p][7], 64, "%s", s->systematic ? "systematic" : "noise");
-    for (int c = 0; c < 8; c++) ptr[p * 8 + c] = cells[p][c];
+    snprintf(cells[p][6], 64, "%.2f", s->floor_per_frame);
+    snprintf(cells[p][7], 64, "%.2g", s->p_value);
+    snprintf(cells[p][8], 64, "%.1f", s->runs_z);
+    snprintf(cells[p][9], 64, "%s", s->systematic ? "systematic" : "noise");
+    for (int c = 0; c < COLS; c++) ptr[p * COLS + c] = cells[p][c];
   }
-  rp_html_table(h, caption, 8, header, DX_N_PHASES, ptr);
+  rp_html_table(h, caption, COLS, header, DX_N_PHASES, ptr);
 }
 
 static void candidate_table(rp_html *h, const dx_round *round, int k) {
@@ -208,10 +211,12 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
   rp_html_heading(h, 2, "Where the mismatch is");
   add_svg(h, residual_plot(r),
           "The residual of the unwrapped relative angle \u03c8 over the run-up. An adequate model scatters "
-          "inside the \u00b12\u00d7 noise-floor lines (camera noise plus what the rotor angle's noise does "
-          "through the drive); shaded windows are where the base model's residual is systematic (\u03c7\u00b2 "
-          "far above the floor, or too few sign changes, and 1.5\u00d7 the floor in size), red ones where the "
-          "final model's still is. Dashed lines mark the phases.");
+          "about the \u00b12\u00d7 noise-floor lines (camera noise plus what the rotor angle's noise and the "
+          "geometry's tolerance do, as far as the fit cannot absorb them); where the drive's share is large "
+          "(often early in the run-up) a correct model can leave a slow wave of a few floor widths, so a "
+          "stretch counts as systematic only when its \u03c7\u00b2 stands out of the floor's spread (p below "
+          "1e-4 in the tables, and 1.5\u00d7 the floor in size). Shaded windows are where the base model's "
+          "residual is systematic, red ones where the final model's still is. Dashed lines mark the phases.");
   phase_table(h, &r->mismatch, "Base model, by phase of the run-up");
   if (r->final_fit != r->base_fit) phase_table(h, &r->final_mismatch, "Final model, by phase of the run-up");
   if (r->n_removed) {
