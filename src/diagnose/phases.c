@@ -21,7 +21,8 @@
 #include "model/params.h"
 
 #define WINDOW_S 1.0
-#define CHI2_P 1e-4     /* a window is systematic below this chi-square p-value */
+#define CHI2_P 1e-4     /* a phase (or the whole) is systematic below this chi-square p-value */
+#define WINDOWS_P 1e-3  /* the windows together: each below WINDOWS_P / their number */
 #define RUNS_Z (-4.0)   /* or with a runs-test z below this */
 #define RUNS_CHI2_P 0.01 /* ... and a chi-square p-value below this */
 
@@ -207,13 +208,13 @@ static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, do
  * changes tell a misfit from white noise, not from a drive's bend, which
  * has few too: they count only where the drive's spread is below the
  * noise's, and with some chi-square excess. */
-static int is_systematic(const stretch *st, double tolerance) {
+static int is_systematic(const stretch *st, double tolerance, double p_below) {
   if (st->count < 5 || !(st->floor > 0)) return 0;
   double excess = st->chi2 / st->floor;
   if (!(excess > tolerance)) return 0;
   double p = st->p_value;
   int runs_tell = st->floor_var < 4 * (double)st->count; /* the drive's spread below the noise's */
-  return p < CHI2_P || (runs_tell && st->runs_z < RUNS_Z && p < RUNS_CHI2_P);
+  return p < p_below || (runs_tell && st->runs_z < RUNS_Z && p < RUNS_CHI2_P);
 }
 
 /* Phase of every frame. */
@@ -263,16 +264,28 @@ static void add_window(dx_mismatch *out, const stretch *st, double t0, double t1
   }
 }
 
-/* Windows of WINDOW_S, merged where neighbours are both systematic. */
+/* Windows of WINDOW_S, merged where neighbours are both systematic. Each
+ * is tested at WINDOWS_P over their number (Bonferroni), so that a correct
+ * model's chance of a false window does not grow with the recording's
+ * length: at 1e-4 a window, a bushing model fitted to its own recording
+ * kept one window of noise at p 4e-5 (other noise seeds: none), and a
+ * two-minute recording would raise one false window in a hundred. */
 static void locate_windows(dx_mismatch *out, const frames *f, const int *phase, double total, double tolerance) {
   size_t lo = 0, n = f->n;
   const double *t = f->t;
+  double count = 0;
+  for (size_t i = 0; i < n;) { /* the windows there are */
+    size_t hi = i;
+    while (hi < n && t[hi] < t[i] + WINDOW_S) hi++;
+    count++, i = hi;
+  }
+  double p_below = WINDOWS_P / fmax(count, 1);
   while (lo < n) {
     size_t hi = lo;
     while (hi < n && t[hi] < t[lo] + WINDOW_S) hi++;
     stretch st;
     stretch_stats(f, lo, hi, &st, NULL);
-    if (is_systematic(&st, tolerance))
+    if (is_systematic(&st, tolerance, p_below))
       add_window(out, &st, t[lo], t[hi - 1], phase[(lo + hi - 1) / 2], total > 0 ? st.chi2 / total : 0);
     lo = hi;
   }
@@ -297,7 +310,7 @@ static int locate_phases(dx_mismatch *out, const frames *f, const int *phase, do
     s->excess = st.floor > 0 ? st.chi2 / st.floor : NAN;
     s->runs_z = st.runs_z, s->lag1 = st.lag1, s->p_value = st.p_value;
     s->share = total > 0 ? st.chi2 / total : 0;
-    s->systematic = is_systematic(&st, tolerance);
+    s->systematic = is_systematic(&st, tolerance, CHI2_P);
     any |= s->systematic;
   }
   return any;
@@ -324,7 +337,7 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
   phase_of_frames(fit, phase);
   int any = locate_phases(out, &f, phase, total, tolerance);
   locate_windows(out, &f, phase, total, tolerance);
-  out->adequate = !any && out->n_windows == 0 && !is_systematic(&whole, tolerance);
+  out->adequate = !any && out->n_windows == 0 && !is_systematic(&whole, tolerance, CHI2_P);
   frames_free(&f), free(phase);
   return AB_OK;
 }
