@@ -67,7 +67,10 @@ static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k,
     double rp = psi_meas[i] - psi[g], rs = speed_meas[i] - speed[g];
     double dv = drive_var ? drive_var[at + i] : 0; /* in sigma^2 */
     double gv = 0; /* the geometry tolerance's share, ball 0 */
-    for (int g = 0; k == 0 && g < f->n_geom; g++) gv += f->geom_dev[(size_t)g * n + i] * f->geom_dev[(size_t)g * n + i];
+    for (int key = 0; k == 0 && key < f->n_geom; key++) {
+      double dev = f->geom_dev[(size_t)key * n + i];
+      gv += dev * dev;
+    }
     S[AB_FS_PSI_MEAS][i] = psi_meas[i];
     S[AB_FS_PSI_FIT][i] = psi[g];
     S[AB_FS_PSI_RESIDUAL][i] = rp;

@@ -295,7 +295,10 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
   if (status == AB_OK && second) { /* the scan's best on another lobe order */
     ab_fit *g = NULL;
-    if (run_fit(ctx, env, second, &p, &fo, &g) == AB_OK && final_cost(g) < final_cost(f)) ab_fit_destroy(f), f = g, g = NULL;
+    if (run_fit(ctx, env, second, &p, &fo, &g) == AB_OK && final_cost(g) < final_cost(f)) {
+      ab_fit_destroy(f);
+      f = g, g = NULL;
+    }
     ab_fit_destroy(g);
     ab_ctx_clear(ctx);
   }

@@ -264,6 +264,13 @@ static void add_window(dx_mismatch *out, const stretch *st, double t0, double t1
   }
 }
 
+/* The end of the window of WINDOW_S that starts at frame lo. */
+static size_t window_end(const double *t, size_t n, size_t lo) {
+  size_t hi = lo;
+  while (hi < n && t[hi] < t[lo] + WINDOW_S) hi++;
+  return hi;
+}
+
 /* Windows of WINDOW_S, merged where neighbours are both systematic. Each
  * is tested at WINDOWS_P over their number (Bonferroni), so that a correct
  * model's chance of a false window does not grow with the recording's
@@ -274,15 +281,10 @@ static void locate_windows(dx_mismatch *out, const frames *f, const int *phase, 
   size_t lo = 0, n = f->n;
   const double *t = f->t;
   double count = 0;
-  for (size_t i = 0; i < n;) { /* the windows there are */
-    size_t hi = i;
-    while (hi < n && t[hi] < t[i] + WINDOW_S) hi++;
-    count++, i = hi;
-  }
+  for (size_t i = 0; i < n; i = window_end(t, n, i)) count++;
   double p_below = WINDOWS_P / fmax(count, 1);
   while (lo < n) {
-    size_t hi = lo;
-    while (hi < n && t[hi] < t[lo] + WINDOW_S) hi++;
+    size_t hi = window_end(t, n, lo);
     stretch st;
     stretch_stats(f, lo, hi, &st, NULL);
     if (is_systematic(&st, tolerance, p_below))

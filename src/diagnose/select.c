@@ -359,13 +359,16 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
     used[best] = 1;
     for (int j = 0; j < n; j++)
       if (ch[j].from && ch[j].add == ch[best].add && !(round->candidate[j].fitted && !round->candidate[j].screened))
-        pick[k++] = j, ch[j].screen = 0;
+        pick[k++] = j;
   }
   if (k == 0) return;
   dx_change full[DX_GENERIC_ON_BASE];
   dx_candidate c[DX_GENERIC_ON_BASE];
   ab_fit *refits[DX_GENERIC_ON_BASE] = {0};
-  for (int i = 0; i < k; i++) full[i] = ch[pick[i]], c[i] = round->candidate[pick[i]], c[i].fitted = 0;
+  for (int i = 0; i < k; i++) {
+    full[i] = ch[pick[i]], full[i].screen = 0;
+    c[i] = round->candidate[pick[i]], c[i].fitted = 0;
+  }
   progress(st, "fitting the %d best families on the base model too", k);
   fit_all(st, k, full, c, refits);
   for (int i = 0; i < k; i++) {
