@@ -110,7 +110,8 @@ static double start_value(int s, int j, int key, double x0) {
 typedef struct stage_result {
   double x[AB_FIT_MAX_PARAMS];
   fit_outcome outcome;
-  int status; /* 0 ran, -1 failed */
+  int status; /* 0 ran, -1 failed, -2 stopped by stage_check */
+  double stopped_at_s; /* the horizon of the stage that stopped it */
 } stage_result;
 
 /* Everything the stages of one fit share. */
@@ -145,7 +146,18 @@ static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result 
     snprintf(res->outcome.message, sizeof res->outcome.message, "%s", ab_ctx_errmsg(e->ctx));
 }
 
+/* The caller's stage check (options): -2 into res if it says stop. */
+static void check_stage(fit_job *job, double horizon, stage_result *res) {
+  const ab_fit_options *o = job->o;
+  if (res->status == 0 && o->stage_check &&
+      o->stage_check(o->stage_check_user, res->outcome.cost_final, horizon, res->outcome.converged))
+    res->status = -2, res->stopped_at_s = horizon;
+}
+
 static int fail_stage(fit_job *job, const stage_result *r, double horizon) {
+  if (r->status == -2)
+    return ab_fail(job->ctx, AB_ERR_FIT, "abandoned: cost %.4g on t <= %.1f s cannot win (stage check)",
+                   r->outcome.cost_final, r->stopped_at_s);
   return ab_fail(job->ctx, AB_ERR_FIT, "fit on t <= %.2f s failed: %s", horizon, r->outcome.message);
 }
 
@@ -281,6 +293,8 @@ static int job_first_stage(fit_job *job) {
   if (abandon > 0 && job->beam[0].outcome.cost_final > abandon)
     return ab_fail(job->ctx, AB_ERR_FIT, "abandoned: cost %.4g on t <= %.1f s, worse than %.4g",
                    job->beam[0].outcome.cost_final, job->horizon, abandon);
+  check_stage(job, job->horizon, &job->beam[0]); /* the beam's best: the others are worse */
+  if (job->beam[0].status != 0) return fail_stage(job, &job->beam[0], job->horizon);
   job->f->summary.n_stages = 1;
   return AB_OK;
 }
@@ -298,6 +312,7 @@ static int job_continue(fit_job *job) {
       h = fmin(h * job->o->horizon_growth, job->t_end);
       if (job->t_end - h < 1.0) h = job->t_end; /* no sliver of a last stage */
       solve_stage(job, e, h, &job->beam[k]);
+      if (h < job->t_end) check_stage(job, h, &job->beam[k]); /* at the end it is finished anyway */
       its[k] += job->beam[k].outcome.iterations;
       count++;
     }

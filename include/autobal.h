@@ -328,6 +328,14 @@ typedef struct ab_fit_options {
   int max_iterations;     /* Levenberg-Marquardt iterations per stage (default 40) */
   int beam;               /* best distinct first-stage optima carried to the end (default 3) */
   double abandon_cost;    /* stop with AB_ERR_FIT if the first stage's best cost is above (0: never) */
+  /* Called at the end of every stage with the cost (1/2 chi^2) it reached
+   * on t <= horizon_s and whether Levenberg-Marquardt converged there;
+   * nonzero stops that start with AB_ERR_FIT. A window's optimum bounds the
+   * whole recording's cost from below (a stage that ran out of iterations
+   * is no optimum), so a race of fits can stop those that can no longer
+   * win. Called from the fit's threads (NULL: never). */
+  int (*stage_check)(void *user, double cost, double horizon_s, int converged);
+  void *stage_check_user;
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */

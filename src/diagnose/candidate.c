@@ -205,22 +205,73 @@ static double final_cost(const ab_fit *f) {
   return ab_fit_get_summary(f, &s) == AB_OK ? s.cost_final : NAN;
 }
 
+/* The race's check (dx_race): this candidate, with n_params parameters,
+ * reached cost on a window; stop if it cannot beat the best finished one.
+ * A candidate runs on one thread. */
+typedef struct race_entry {
+  const dx_race *race;
+  int n_params;
+  int stopped; /* the last fit was stopped by the race */
+} race_entry;
+
+static int cannot_win(void *user, double cost, double horizon_s, int converged) {
+  (void)horizon_s;
+  race_entry *r = user;
+  double best;
+#pragma omp atomic read
+  best = r->race->best;
+  /* a stage that ran out of iterations is no optimum of its window: its
+   * cost may still fall (slip_race from zero on a viscous film: 555 on
+   * t <= 12 s unconverged, about 330 on the whole recording at the end) */
+  double factor = converged ? 1 : DX_RACE_UNCONVERGED;
+  double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
+  r->stopped = bic_cost > factor * best + DX_RACE_SLACK(best) || cost > factor * max_cost + DX_RACE_SLACK(max_cost);
+  return r->stopped;
+}
+
+static int stopped_by_race(const ab_fit_options *fo) {
+  return fo->stage_check == cannot_win && ((const race_entry *)fo->stage_check_user)->stopped;
+}
+
 /* Refit from the design `from` (the scan's best point, the fit's own end
  * point, or the model's optimum) on the whole recording, where LM only
  * goes down, with the bounds re-centred on it; the refit replaces *f if it
  * runs and, with only_if_better, ends with a lower cost. */
-static void refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
-                       const ab_design *from, int only_if_better, ab_fit **f) {
+static int refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
+                      const ab_design *from, int only_if_better, ab_fit **f) {
   ab_fit_options again = *fo;
   again.first_horizon_s = 0, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
+  if (again.stage_check == cannot_win) ((race_entry *)again.stage_check_user)->stopped = 0;
   ab_fit *g = NULL;
-  if (run_fit(ctx, env, from, p, &again, &g) == AB_OK && (!only_if_better || final_cost(g) < final_cost(*f))) {
+  int status = run_fit(ctx, env, from, p, &again, &g);
+  if (status == AB_OK && (!only_if_better || final_cost(g) < final_cost(*f))) {
     ab_fit_destroy(*f);
     *f = g;
   } else {
     ab_fit_destroy(g);
   }
+  /* the repair could not win the race, so neither can the candidate */
+  if (status != AB_OK && stopped_by_race(&again)) return status;
   ab_ctx_clear(ctx);
+  return AB_OK;
+}
+
+/* A candidate's fit must not end worse than its own scan, on an arbitrary
+ * bound, or worse than the model it extends: each is a refit. */
+static int repair(ab_ctx *ctx, const dx_env *env, const dx_change *ch, const dx_candidate *c, const plist *p,
+                  const ab_fit_options *fo, const ab_design *d, const dx_model *from, ab_fit **f) {
+  double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
+  int s = AB_OK;
+  if (isfinite(c->scan_cost) && cost_until(*f, horizon) > c->scan_cost) s = refit_from(ctx, env, p, fo, d, 0, f);
+  if (s == AB_OK && !ch->screen && any_arbitrary_bound(*f)) s = refit_from(ctx, env, p, fo, ab_fit_design(*f), 0, f);
+  /* A fit on growing windows can end worse than the model it extends (a
+   * law fitted afresh in another valley; a correction whose windows'
+   * optima extrapolate turns off), and such a candidate is not tried
+   * again: then it is also fitted on the whole recording from that
+   * model's optimum with the change made (the design built above, where
+   * LM only goes down), and the better fit kept. */
+  if (s == AB_OK && ch->add >= 0 && final_cost(*f) > final_cost(from->fit)) s = refit_from(ctx, env, p, fo, d, 1, f);
+  return s;
 }
 
 double dx_share_explained(const dx_model *current, double chi2) {
@@ -290,6 +341,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
   if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, &second);
   ab_fit_options fo = change_options(env, ch, current);
+  race_entry entry = {env->race, p.n, 0};
+  if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen)
+    fo.stage_check = cannot_win, fo.stage_check_user = &entry;
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
@@ -302,22 +356,14 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
     ab_fit_destroy(g);
     ab_ctx_clear(ctx);
   }
+  if (status == AB_OK) status = repair(ctx, env, ch, c, &p, &fo, d, from, &f);
   if (status == AB_OK) {
-    double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
-    if (isfinite(c->scan_cost) && cost_until(f, horizon) > c->scan_cost) refit_from(ctx, env, &p, &fo, d, 0, &f);
-    if (!ch->screen && any_arbitrary_bound(f)) refit_from(ctx, env, &p, &fo, ab_fit_design(f), 0, &f);
-    /* A fit on growing windows can end worse than the model it extends (a
-     * law fitted afresh in another valley; a correction whose windows'
-     * optima extrapolate turns off), and such a candidate is not tried
-     * again: then it is also fitted on the whole recording from that
-     * model's optimum with the change made (the design built above, where
-     * LM only goes down), and the better fit kept. */
-    if (ch->add >= 0 && final_cost(f) > final_cost(from->fit)) refit_from(ctx, env, &p, &fo, d, 1, &f);
     dx_describe(current, ch, f, c);
     c->screened = ch->screen;
     *out = f;
   } else {
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");
+    ab_fit_destroy(f);
   }
   ab_design_destroy(d);
   ab_design_destroy(second);

@@ -86,6 +86,7 @@ typedef struct dx_model_stats {
   double rms_angle_rad, rms_speed_rad_s, chi2, bic, aicc;
   int n_params;
   long n_frames;
+  long n_residuals; /* what the information criteria count */
 } dx_model_stats;
 
 enum dx_kind { DX_NAMED, DX_GENERIC };
@@ -238,10 +239,29 @@ struct dx_model {
   int generic;        /* correction family on, or AB_CORR_NONE */
 };
 
+/* A forward round's race. Candidates are fitted in parallel, and a
+ * window's optimum bounds a candidate's cost on the whole recording from
+ * below, so a candidate is stopped at the first window where it can no
+ * longer be chosen: its cost there plus its parameters' BIC share exceeds
+ * the best finished significant candidate's (`best`), or its cost there
+ * leaves less than min_share of the misfit above the floor explained
+ * (`max_cost`). select.c publishes, candidate.c checks. */
+typedef struct dx_race {
+  double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
+  double half_log_n;  /* ln(residuals) / 2 */
+  double max_cost;    /* 1/2 chi^2 that still explains min_share of the excess */
+} dx_race;
+
+/* The slack a window's cost may exceed a bar by (its optimum is a local one). */
+#define DX_RACE_SLACK(bar) (5 + 0.05 * (bar))
+/* ... and the factor it may exceed it by where its stage did not converge */
+#define DX_RACE_UNCONVERGED 4
+
 typedef struct dx_env {
   const ab_design *design;   /* as diagnosed */
   const ab_measurement *m;
   const dx_options *o;
+  dx_race *race;             /* NULL: no race (removals, screening, generic refits) */
 } dx_env;
 
 /* Fit `current` with named effect e switched on (e < 0: refit unchanged),

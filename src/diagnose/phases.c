@@ -41,6 +41,7 @@ void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s) {
   s->chi2 = 2 * sum.cost_final;
   s->n_params = ab_fit_n_params(fit);
   s->n_frames = sum.n_frames;
+  s->n_residuals = (long)sum.n_residuals;
   /* the information criteria count residuals: with several balls, a frame
    * holds one per ball seen */
   double n = (double)sum.n_residuals, k = s->n_params;
