@@ -72,9 +72,10 @@ static void difference_speed(size_t n, const double *t, const double *angle, dou
 
 /* A drive from rotor angles and every ball's psi against it (psi: n_balls
  * x n, NAN where the ball or the rotor is missing). */
-static int drive_and_psi(ab_ctx *ctx, const ab_measurement *m, const double *rotor, ab_drive **drive,
-                         double *psi) {
-  int status = ab_drive_from_samples(ctx, m->n, m->t, rotor, m->knot_dt_s, drive);
+static int drive_and_psi(ab_ctx *ctx, const ab_measurement *m, const double *rotor, const ab_drive *like,
+                         ab_drive **drive, double *psi) {
+  int status = like ? ab_drive_from_samples_like(ctx, like, m->n, m->t, rotor, m->knot_dt_s, drive)
+                    : ab_drive_from_samples(ctx, m->n, m->t, rotor, m->knot_dt_s, drive);
   if (status != AB_OK) return status;
   for (size_t i = 0; i < m->n; i++) {
     double phi;
@@ -92,7 +93,10 @@ static int drive_and_psi(ab_ctx *ctx, const ab_measurement *m, const double *rot
  * spline made as the recording's was, kinks and refinement included: where
  * the kink falls is part of the drive's uncertainty (on the same breaks as
  * the recording, mu's spread on a high-beta rig at 0.008 rad was 1.9 times
- * its standard error, 1.75 times re-made). */
+ * its standard error, 1.75 times re-made). The kinks are sought within a
+ * second of the recording's (ab_drive_from_samples_like): a replicate has
+ * its kinks, moved by noise, and the scan over the whole run was a quarter
+ * of a fit's work (test_drive_kink: the same kinks as the full scan). */
 static int make_replicate(const ab_measurement *m, int b, ab_drive **drive, double *psi) {
   double *rotor = malloc(m->n * sizeof *rotor);
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -101,7 +105,7 @@ static int make_replicate(const ab_measurement *m, int b, ab_drive **drive, doub
   if (status == AB_OK) {
     gsl_rng_set(rng, 7919UL * (unsigned long)(b + 1));
     for (size_t i = 0; i < m->n; i++) rotor[i] = m->rotor_angle[i] + gsl_ran_gaussian(rng, m->sigma_rotor);
-    status = drive_and_psi(ctx, m, rotor, drive, psi);
+    status = drive_and_psi(ctx, m, rotor, m->drive, drive, psi);
   }
   ab_ctx_destroy(ctx);
   gsl_rng_free(rng);
@@ -193,7 +197,7 @@ static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, doub
   memcpy(m->rotor_angle, ab_recording_rotor_angle(rec), n * sizeof(double));
   m->grid[0] = 0;
   memcpy(m->grid + m->offset, t, n * sizeof(double));
-  int status = drive_and_psi(ctx, m, m->rotor_angle, &m->drive, m->psi);
+  int status = drive_and_psi(ctx, m, m->rotor_angle, NULL, &m->drive, m->psi);
   if (status != AB_OK) return ab_fail(ctx, status, "%s: %s", m->source, ab_ctx_errmsg(ctx));
   long seen = 0;
   for (int k = 0; k < m->n_balls; k++) {

@@ -163,6 +163,13 @@ int ab_sim_set_drive_samples(ab_sim *sim, size_t n, const double *t,
 typedef struct ab_drive ab_drive;
 int ab_drive_from_samples(ab_ctx *ctx, size_t n, const double *t, const double *phi,
                           double knot_dt_s, ab_drive **out);
+/* The same, for samples of the same run as `like`'s (a bootstrap replicate):
+ * kinks are sought only within a second of like's, at a third of the cost. */
+int ab_drive_from_samples_like(ab_ctx *ctx, const ab_drive *like, size_t n, const double *t, const double *phi,
+                               double knot_dt_s, ab_drive **out);
+/* The drive's kinks (double knots, where the acceleration jumps): their
+ * count, and their times into kink_s (up to 4; may be NULL). */
+int ab_drive_n_kinks(const ab_drive *d, double *kink_s);
 void ab_drive_destroy(ab_drive *d);
 /* Angle, speed and acceleration of the drive at t (any may be NULL). */
 int ab_drive_eval(const ab_drive *d, double t, double *phi, double *omega, double *alpha);

@@ -4,6 +4,7 @@
  * errors of the truth and beta_fl within 5 %. (Recordings are always
  * wrapped to (-pi, pi], as a camera gives them.) */
 #include <math.h>
+#include <string.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -59,6 +60,64 @@ static void test_dropped_frames(void **state) {
   recover(720e-6, 1.5e-4, 0.004, 0.05, 107);
 }
 
+/* The diagnosis's race (select.c) stops a candidate on a window whose
+ * converged cost already exceeds what another reached on the whole
+ * recording: that needs a converged stage's cost to bound the final cost
+ * from below. Every stage is recorded; then a check that always says stop
+ * ends the fit with AB_ERR_FIT, naming the window. */
+#define MAX_STAGES 64
+typedef struct stage_log {
+  int n;
+  double cost[MAX_STAGES], horizon_s[MAX_STAGES];
+  int converged[MAX_STAGES];
+} stage_log;
+
+static int record_stage(void *user, double cost, double horizon_s, int converged) {
+  stage_log *log = user;
+#pragma omp critical(stage_log)
+  if (log->n < MAX_STAGES) {
+    log->cost[log->n] = cost, log->horizon_s[log->n] = horizon_s, log->converged[log->n] = converged;
+    log->n++;
+  }
+  return 0;
+}
+
+static int always_stop(void *user, double cost, double horizon_s, int converged) {
+  (void)user, (void)cost, (void)horizon_s, (void)converged;
+  return 1;
+}
+
+static void test_stage_costs_bound_the_final(void **state) {
+  (void)state;
+  ab_design *d = load_reference(ctx);
+  ab_recording *rec = synthetic(ctx, d, 720e-6, 1.5e-4, 0.004, 0, 108);
+  set_number(ctx, d, "fluid.beta_fl", 0.7 * 720e-6);
+  set_number(ctx, d, "friction.mu", 1.3 * 1.5e-4);
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  o.drive_bootstrap = 0, o.geometry_tolerance = 0;
+  stage_log log = {0};
+  o.stage_check = record_stage, o.stage_check_user = &log;
+  ab_fit *f = NULL;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &f), AB_OK);
+  ab_fit_summary s;
+  ab_fit_get_summary(f, &s);
+  int converged = 0;
+  for (int k = 0; k < log.n; k++) {
+    printf("stage on t <= %5.1f s: cost %10.4g%s\n", log.horizon_s[k], log.cost[k], log.converged[k] ? "" : " (not converged)");
+    if (log.converged[k]) converged++, assert_true(log.cost[k] <= s.cost_final * (1 + 1e-9));
+  }
+  printf("final cost %.6g over %d stages checked, %d converged\n", s.cost_final, log.n, converged);
+  assert_true(converged >= 2);
+  ab_fit_destroy(f);
+  o.stage_check = always_stop;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &f), AB_ERR_FIT);
+  assert_null(f);
+  assert_non_null(strstr(ab_ctx_errmsg(ctx), "abandoned"));
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+}
+
 static int setup(void **state) {
   (void)state;
   ctx = ab_ctx_create();
@@ -77,6 +136,7 @@ int main(void) {
       cmocka_unit_test(test_low_beta_high_mu),
       cmocka_unit_test(test_high_beta_low_mu),
       cmocka_unit_test(test_dropped_frames),
+      cmocka_unit_test(test_stage_costs_bound_the_final),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

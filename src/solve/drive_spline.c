@@ -230,7 +230,7 @@ done:
  * if it lowers the residual sum of squares by more than KINK_MIN_DROP
  * sigma^2 (two coefficients and a place bought). The scan fits a thinned
  * copy of a long recording, so that its cost stays bounded. */
-#define MAX_KINKS 4
+#define MAX_KINKS SIM_MAX_KINKS
 #define KINK_CANDIDATES 100    /* evenly spread, then every frame around the best */
 #define KINK_SEARCH_FRAMES 4000
 #define KINK_MIN_DROP 30.0
@@ -272,7 +272,16 @@ typedef struct kink_scan {
   const double *breaks;
   int nb;
   double min_width, *trial, *coef, *residual;
+  const sim_spline_opts *o; /* local: only near its kinks */
 } kink_scan;
+
+/* Time tk is worth a trial: anywhere, or near a kink the recording had. */
+static int in_scope(const kink_scan *k, double tk) {
+  if (!k->o->local) return 1;
+  for (int j = 0; j < k->o->n_near; j++)
+    if (fabs(tk - k->o->near_s[j]) <= SIM_KINK_NEAR_S) return 1;
+  return 0;
+}
 
 static double rss_at(kink_scan *k, double tk) {
   if (is_kink(k->breaks, k->nb, tk, k->min_width)) return INFINITY;
@@ -286,10 +295,12 @@ static double best_kink(kink_scan *k, double *tk_best) {
   const samples *s = k->s;
   double best = INFINITY;
   size_t stride = s->n > KINK_CANDIDATES ? s->n / KINK_CANDIDATES : 1, at = 0;
+  *tk_best = NAN;
   for (size_t i = 2; i + 2 < s->n; i += stride) {
-    double rss = rss_at(k, s->t[i]);
+    double rss = in_scope(k, s->t[i]) ? rss_at(k, s->t[i]) : INFINITY;
     if (rss < best) best = rss, at = i;
   }
+  if (at == 0) return INFINITY; /* nothing in scope */
   size_t lo = at > stride ? at - stride : 2, hi = at + stride < s->n - 2 ? at + stride : s->n - 2;
   for (size_t i = lo; stride > 1 && i < hi; i++) {
     double rss = rss_at(k, s->t[i]);
@@ -309,7 +320,8 @@ static double best_kink(kink_scan *k, double *tk_best) {
 }
 
 /* Double knots where the acceleration jumps; returns the new break count. */
-static int find_kinks(const samples *all, double *breaks, int nb, int cap, double min_width) {
+static int find_kinks(const samples *all, const sim_spline_opts *o, double *breaks, int nb, int cap,
+                      double min_width) {
   samples s = *all;
   size_t thin = all->n > KINK_SEARCH_FRAMES ? all->n / KINK_SEARCH_FRAMES + 1 : 1;
   size_t room = all->n / thin + 1;
@@ -319,18 +331,21 @@ static int find_kinks(const samples *all, double *breaks, int nb, int cap, doubl
   for (size_t i = 0; i < all->n; i += thin) s.t[s.n] = all->t[i], s.y[s.n] = all->y[i], s.n++;
   double *trial = s.y + room, *coef = trial + cap, *residual = coef + 4 * (size_t)cap;
   kink_scan k = {.s = &s, .breaks = breaks, .min_width = min_width * (double)thin, .trial = trial,
-                 .coef = coef, .residual = residual};
+                 .coef = coef, .residual = residual, .o = o};
+  int found = 0;
   if (fit_on_breaks(&s, breaks, nb, coef, residual) == AB_OK) {
     double rss = sum_sq(residual, s.n), sigma2 = robust_sigma2(residual, s.n);
-    for (int found = 0; found < MAX_KINKS && nb + 2 <= cap && sigma2 > 0; found++) {
+    for (; found < MAX_KINKS && nb + 2 <= cap && sigma2 > 0; found++) {
       k.nb = nb;
       double tk, rss_kink = best_kink(&k, &tk);
       if (!((rss - rss_kink) > KINK_MIN_DROP * sigma2)) break;
       nb = with_kink(breaks, nb, tk, k.min_width, trial);
       memcpy(breaks, trial, (size_t)nb * sizeof *breaks);
       rss = rss_kink;
+      if (o->kink_s) o->kink_s[found] = tk;
     }
   }
+  if (o->n_kinks) *o->n_kinks = found;
   free(buf);
   return nb;
 }
@@ -360,7 +375,8 @@ static int first_breaks(const samples *s, const sim_spline_opts *o, double min_w
   double t_lo = s->t[0], t_hi = s->t[s->n - 1];
   int nb = intervals + 1;
   for (int k = 0; k < nb; k++) breaks[k] = t_lo + (t_hi - t_lo) * k / intervals;
-  return o->kinks ? find_kinks(s, breaks, nb, cap, min_width) : nb;
+  if (o->n_kinks) *o->n_kinks = 0;
+  return o->kinks ? find_kinks(s, o, breaks, nb, cap, min_width) : nb;
 }
 
 /* Fit, and refine where systematic. */

@@ -114,9 +114,20 @@ int sim_fit_drive_spline(ab_ctx *ctx, size_t n, const double *t, const double *p
 /* The spline in full: on uniform breaks every knot_dt, with kinks sought
  * (drives: a double knot where the acceleration jumps) and intervals
  * refined where the residual is systematic. */
+#define SIM_MAX_KINKS 4
+/* A replicate of a recording (its rotor angle with noise added again) has
+ * the recording's kinks: they move by a frame or two, not by seconds. */
+#define SIM_KINK_NEAR_S 1.0
 typedef struct sim_spline_opts {
   double knot_dt;
   int kinks;
+  /* with kinks: seek them only within SIM_KINK_NEAR_S of these (a
+   * replicate of a recording whose kinks are known), n_near may be 0 */
+  int local;
+  int n_near;
+  const double *near_s;
+  double *kink_s; /* out (SIM_MAX_KINKS, may be NULL): where kinks went */
+  int *n_kinks;
 } sim_spline_opts;
 int sim_fit_spline(ab_ctx *ctx, size_t n, const double *t, const double *phi, const sim_spline_opts *o,
                    mdl_drive *drive, double **coef);
