@@ -80,9 +80,34 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
   return used;
 }
 
+/* A replicate whose psi changes by more than DRIVE_FLIP_CHI2 sigma^2 per
+ * residual on average, after the Gauss-Newton step, did not answer the
+ * drive's noise with a small change: the model flipped (a ball held by
+ * static friction near its threshold sticks or slips for seconds longer).
+ * On the reference rig the largest replicate moved 0.13 sigma^2 a
+ * residual; a static-friction model of eccentricity + rolling friction
+ * moved 1770-1800 in all 24, its floor was 0.31 rad RMS (60 times the
+ * noise), and it was called at its floor. Such a replicate says the model
+ * is fragile, not that the data may lie far from it: it is left out of the
+ * floor and kept in the covariance. */
+#define DRIVE_FLIP_CHI2 4.0
+
+static int flipped(const fit_data *base, const double *r0, const double *r) {
+  double sum = 0;
+  long rows = 0;
+  for (int k = 0; k < base->n_balls; k++)
+    for (size_t i = 0; i < base->n; i++) {
+      size_t row = fit_row(base, i, k, 0);
+      double dr = r[row] - r0[row];
+      if (isfinite(dr)) sum += dr * dr, rows++;
+    }
+  return rows > 0 && sum > DRIVE_FLIP_CHI2 * (double)rows;
+}
+
 /* Mean square residual change per ball and frame (psi rows only), in that
  * ball's sigma^2; and, into rep (n_used x n, if not NULL), each replicate's
- * squared change per frame summed over the balls. */
+ * squared change per frame summed over the balls. Replicates in skip
+ * (failed or flipped) are left out. */
 static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
                         const int *failed, int n_boot, double *drive_var, double *rep) {
   for (int k = 0; k < base->n_balls; k++)
@@ -103,11 +128,12 @@ static void drive_floor(const fit_data *base, size_t nr, const double *r0, const
 
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
                          const fit_drive_setup *s, double *cov_drive, double *drive_var, double **drive_rep,
-                         int *n_rep) {
+                         int *n_rep, int *n_flipped) {
   int np = s->n_params, n_boot = s->n_boot < base->m->n_boot ? s->n_boot : base->m->n_boot;
   memset(cov_drive, 0, (size_t)(np * np) * sizeof *cov_drive);
   if (drive_var) memset(drive_var, 0, base->n * (size_t)base->n_balls * sizeof *drive_var);
   if (drive_rep) *drive_rep = NULL, *n_rep = 0;
+  if (n_flipped) *n_flipped = 0;
   if (n_boot < 2) return AB_OK;
   if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
     return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));
@@ -129,6 +155,10 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
     failed[b] = status != AB_OK || replicate_residuals(d, base, s, b, rb + (size_t)b * nr) != AB_OK;
   int used = status == AB_OK ? accumulate(&sb, nr, J, r0, rb, failed, cov_drive) : 0;
   if (status == AB_OK && used < 2) status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
+  int flips = 0;
+  for (int b = 0; status == AB_OK && b < n_boot; b++)
+    if (!failed[b] && flipped(base, r0, rb + (size_t)b * nr)) failed[b] = 1, flips++, used--;
+  if (n_flipped) *n_flipped = flips;
   double *rep = status == AB_OK && drive_rep ? calloc((size_t)used * base->n, sizeof *rep) : NULL;
   if (status == AB_OK && drive_rep && !rep) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive replicates");
   if (status == AB_OK) drive_floor(base, nr, r0, rb, failed, n_boot, drive_var, rep);

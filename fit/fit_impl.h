@@ -129,10 +129,12 @@ void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, 
  * the floor the drive's noise adds; drive_rep, if not NULL, receives a
  * malloc'd n_rep x n matrix (caller frees): replicate b's squared change at
  * each frame, summed over the balls, in sigma^2 (the floor's spread: the
- * drive's share is correlated over seconds and heavy-tailed). */
+ * drive's share is correlated over seconds and heavy-tailed). Replicates
+ * the model answers with a jump are left out of both; their count goes to
+ * *n_flipped. */
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
                          const fit_drive_setup *s, double *cov_drive, double *drive_var, double **drive_rep,
-                         int *n_rep);
+                         int *n_rep, int *n_flipped);
 
 /* Covariance of x caused by the geometry's tolerance (rel_tol of each
  * geometry key not fitted, as one-sigma errors; geometry_tolerance.c);

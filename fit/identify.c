@@ -352,7 +352,7 @@ static int job_covariance(fit_job *job) {
                            .x = job->best.x, .cov_x = cov, .start_psi = job->start_psi,
                            .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads};
   int status = fit_drive_covariance(job->ctx, f->fitted, &job->data, &job->evals[0], &setup, cov_drive,
-                                    job->drive_var, &f->drive_rep, &f->n_drive_rep);
+                                    job->drive_var, &f->drive_rep, &f->n_drive_rep, &f->summary.n_drive_flipped);
   if (status == AB_OK)
     status = fit_geometry_covariance(job->ctx, f->fitted, &job->data, &setup, job->o->geometry_tolerance, cov_geom,
                                      &f->summary.geometry_tolerance, &f->geom_dev, &f->n_geom);

@@ -369,6 +369,8 @@ typedef struct ab_fit_summary {
   int n_balls;                     /* balls fitted */
   double geometry_tolerance;       /* the relative geometry tolerance in the standard errors (0: none;
                                       not applied to several balls, see geometry_tolerance.c) */
+  int n_drive_flipped;             /* drive-bootstrap replicates the model answered with a jump, not a
+                                      small change (left out of the floor: the model is fragile) */
   int iterations;                  /* Levenberg-Marquardt iterations, all stages */
   int converged;
   long n_simulations;

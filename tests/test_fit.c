@@ -32,6 +32,7 @@ static void recover(double beta, double mu, double noise, double dropout, unsign
   printf("rms %.4g rad, %ld frames, %.2f s\n", s.rms_angle_rad, s.n_frames, s.wall_time_s);
   assert_true(fabs(ab_fit_value(f, 0) / beta - 1) < 0.05);
   assert_true(s.cost_final < s.cost_initial);
+  assert_int_equal(s.n_drive_flipped, 0); /* a smooth model answers the drive's noise smoothly */
   ab_fit_destroy(f);
   ab_recording_destroy(rec);
   ab_design_destroy(d);

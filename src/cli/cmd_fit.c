@@ -50,8 +50,10 @@ static const char *help =
     "                   initial, stderr_geometry: the geometry tolerance's part), correlation\n"
     "                   (matrix), cost_initial, cost_final (1/2 chi^2), rms_angle_rad,\n"
     "                   rms_speed_rad_s, sigma_psi_rad, geometry_tolerance, sigma_speed_rad_s\n"
-    "                   (every ball's, pooled), n_frames, n_residuals, balls (one object a\n"
-    "                   ball: rms_psi_rad, sigma_psi_rad, rms_speed_rad_s, n_frames),\n"
+    "                   (every ball's, pooled), drive_replicates_flipped (drive-bootstrap\n"
+    "                   replicates the fitted model answered with a jump: it is fragile),\n"
+    "                   n_frames, n_residuals, balls (one object a ball: rms_psi_rad,\n"
+    "                   sigma_psi_rad, rms_speed_rad_s, n_frames),\n"
     "                   iterations, converged, stages, n_simulations, cvodes_time_s\n"
     "                   (summed over threads), wall_time_s\n"
     "  --report DIR     write DIR/index.html: a self-contained page with the fit's numbers,\n"
@@ -122,6 +124,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
   json_number(&w, "sigma_psi_rad", s->sigma_psi_rad);
   json_number(&w, "geometry_tolerance", s->geometry_tolerance);
   json_number(&w, "sigma_speed_rad_s", s->sigma_speed_rad_s);
+  json_int(&w, "drive_replicates_flipped", s->n_drive_flipped);
   json_int(&w, "n_frames", s->n_frames);
   json_int(&w, "n_residuals", s->n_residuals);
   json_begin_array(&w, "balls");
@@ -177,6 +180,9 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
     printf("\n  the standard errors include a %.3g %% tolerance of the rig's geometry (--geometry-tol);\n"
            "  without it %s's would be %.2g\n", 100 * s->geometry_tolerance, ab_fit_param_name(fit, 0),
            sqrt(fmax(0, pow(ab_fit_stderr(fit, 0), 2) - pow(ab_fit_stderr_geometry(fit, 0), 2))));
+  if (s->n_drive_flipped > 0)
+    printf("\n  %d drive-bootstrap replicates made the fitted model jump (a ball near a friction threshold):\n"
+           "  its prediction is fragile to the rotor angle's noise\n", s->n_drive_flipped);
   if (np == 2) {
     printf("\n  correlation %s / %s: %+.3f\n", ab_fit_param_name(fit, 0), ab_fit_param_name(fit, 1),
            ab_fit_correlation(fit, 0, 1));

@@ -27,6 +27,7 @@ static void json_model(json_writer *w, const char *key, const dx_model_stats *s,
   json_number(w, "excess", m->excess);
   json_number(w, "p_value", m->p_value);
   json_number(w, "noise_sigma_rad", m->sigma_psi);
+  json_int(w, "drive_replicates_flipped", m->drive_flipped);
   json_end_object(w);
 }
 

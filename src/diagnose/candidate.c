@@ -211,8 +211,16 @@ static double final_cost(const ab_fit *f) {
 typedef struct race_entry {
   const dx_race *race;
   int n_params;
-  int stopped; /* the last fit was stopped by the race */
+  int contained; /* another effect contains it: that one must beat it, so BIC alone does not decide */
+  int stopped;   /* the last fit was stopped by the race */
 } race_entry;
+
+static int is_contained(const dx_change *ch) {
+  if (ch->kind != DX_NAMED || ch->add < 0) return 0;
+  for (int e = 0; e < DX_N_EFFECTS; e++)
+    if (dx_effects[e].contains && strcmp(dx_effects[e].contains, dx_effects[ch->add].name) == 0) return 1;
+  return 0;
+}
 
 static int cannot_win(void *user, double cost, double horizon_s, int converged) {
   (void)horizon_s;
@@ -225,7 +233,8 @@ static int cannot_win(void *user, double cost, double horizon_s, int converged) 
    * t <= 12 s unconverged, about 330 on the whole recording at the end) */
   double factor = converged ? 1 : DX_RACE_UNCONVERGED;
   double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
-  r->stopped = bic_cost > factor * best + DX_RACE_SLACK(best) || cost > factor * max_cost + DX_RACE_SLACK(max_cost);
+  r->stopped = (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
+               cost > factor * max_cost + DX_RACE_SLACK(max_cost);
   return r->stopped;
 }
 
@@ -341,7 +350,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
   if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, &second);
   ab_fit_options fo = change_options(env, ch, current);
-  race_entry entry = {env->race, p.n, 0};
+  race_entry entry = {env->race, p.n, is_contained(ch), 0};
   if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen)
     fo.stage_check = cannot_win, fo.stage_check_user = &entry;
   ab_fit *f = NULL;

@@ -80,6 +80,8 @@ typedef struct dx_mismatch {
   double excess;          /* chi2_per_frame / floor_per_frame */
   double p_value;         /* of the whole chi^2 under the floor's distribution */
   int adequate;           /* no systematic phase or window, excess within its tolerance */
+  int drive_flipped;      /* drive replicates the model answered with a jump (left out of the floor) */
+  int drive_replicates;   /* replicates simulated, flipped included */
 } dx_mismatch;
 
 typedef struct dx_model_stats {
@@ -245,7 +247,11 @@ struct dx_model {
  * longer be chosen: its cost there plus its parameters' BIC share exceeds
  * the best finished significant candidate's (`best`), or its cost there
  * leaves less than min_share of the misfit above the floor explained
- * (`max_cost`). select.c publishes, candidate.c checks. */
+ * (`max_cost`). An effect another contains (rolling in static rolling
+ * friction) is held to the second bar only: the container must beat it by
+ * more than BIC (choose()), and with rolling stopped, static rolling
+ * friction won on eccentricity + rolling friction. select.c publishes,
+ * candidate.c checks. */
 typedef struct dx_race {
   double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
   double half_log_n;  /* ln(residuals) / 2 */

@@ -324,6 +324,10 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
   ab_fit_summary sum;
   ab_fit_get_summary(fit, &sum);
   out->sigma_psi = sum.sigma_psi_rad;
+  int kept = 0;
+  ab_fit_drive_replicates(fit, &kept);
+  out->drive_flipped = sum.n_drive_flipped;
+  out->drive_replicates = kept + sum.n_drive_flipped;
   frames f;
   int *phase = malloc((ab_fit_n_series(fit) + 1) * sizeof *phase);
   if (frames_of(fit, &f) != AB_OK || !phase) {

@@ -62,6 +62,15 @@ static void generic_sentence(const dx_result *r, char *out, size_t n) {
          r->generic.name, r->generic.acts_on, r->generic.delta_bic, r->generic.interpretation);
 }
 
+/* A model that answers the rotor angle's noise with jumps is fragile:
+ * its floor leaves those replicates out, and the verdict says so. */
+static void fragile_sentence(const dx_mismatch *m, char *out, size_t n) {
+  if (m->drive_flipped == 0) return;
+  append(out, n, " %d of the %d drive-bootstrap replicates made this model jump (a ball near a friction "
+         "threshold sticks or slips for longer): its prediction is fragile to the rotor angle's noise, and "
+         "the floor leaves those replicates out.", m->drive_flipped, m->drive_replicates);
+}
+
 void dx_write_verdict(dx_result *r) {
   const dx_mismatch *f = &r->final_mismatch;
   int added = r->n_added > 0 || r->has_generic;
@@ -109,4 +118,5 @@ void dx_write_verdict(dx_result *r) {
            "adequate and the effects found are not a complete explanation.", where, r->final.rms_angle_rad, floor_rms(f));
     generic_sentence(r, v, n);
   }
+  fragile_sentence(added ? f : &r->mismatch, v, n);
 }
