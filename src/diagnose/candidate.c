@@ -356,7 +356,10 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
-  if (status == AB_OK && second) { /* the scan's best on another lobe order */
+  /* the scan's best on another lobe order rescues a fit that stopped short
+   * of the floor; one that reached it (its chi^2 within 20 % of the
+   * current model's floor) needs no rescue */
+  if (status == AB_OK && second && 2 * final_cost(f) > 1.2 * current->floor_chi2) {
     ab_fit *g = NULL;
     if (run_fit(ctx, env, second, &p, &fo, &g) == AB_OK && final_cost(g) < final_cost(f)) {
       ab_fit_destroy(f);
