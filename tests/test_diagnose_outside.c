@@ -6,8 +6,9 @@
  * noise floor with it, or say that a mismatch remains (see
  * diagnose_cases.h). The tilted axis, the viscous film and the warming
  * fluid must be explained by their family with no library effect left
- * (must_explain); the anisotropic support (15 % in x: the critical speed
- * splits and psi moves by 0.45 rad RMS) is partly explained today. */
+ * (must_explain), and so must the anisotropic support (15 % in x: the
+ * critical speed splits; the base model's fit leaves 4.2 rad RMS), explained
+ * since the families are also fitted on the base model from zero. */
 #include "diagnose_cases.h"
 
 #define G_M_S2 9.81
@@ -52,7 +53,7 @@ static const dx_case cases[] = {
     {"viscous race film (a friction law)", .seed = 42, .noise = 0.004, .extra = viscous_race, .generic = "slip_race",
      .must_explain = 1},
     {"anisotropic support (rotor side)", .seed = 43, .noise = 0.004, .extra = anisotropic_support,
-     .generic = "rotor_side"},
+     .generic = "rotor_side", .must_explain = 1},
     {"warming fluid (coupling drifts in time)", .seed = 44, .noise = 0.004, .extra = warming_fluid,
      .generic = "beta_time", .must_explain = 1},
 };
