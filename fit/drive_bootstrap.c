@@ -84,13 +84,14 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
  * residual on average, after the Gauss-Newton step, did not answer the
  * drive's noise with a small change: the model flipped (a ball held by
  * static friction near its threshold sticks or slips for seconds longer).
- * On the reference rig the largest replicate moved 0.13 sigma^2 a
- * residual; a static-friction model of eccentricity + rolling friction
+ * True models move 0.13 sigma^2 (the reference rig's largest replicate) to
+ * 4.2 (high friction, mu = 4e-4, at 0.004 rad): a continuum that belongs
+ * in the floor. A static-friction model of eccentricity + rolling friction
  * moved 1770-1800 in all 24, its floor was 0.31 rad RMS (60 times the
  * noise), and it was called at its floor. Such a replicate says the model
  * is fragile, not that the data may lie far from it: it is left out of the
  * floor and kept in the covariance. */
-#define DRIVE_FLIP_CHI2 4.0
+#define DRIVE_FLIP_CHI2 100.0
 
 static int flipped(const fit_data *base, const double *r0, const double *r) {
   double sum = 0;
