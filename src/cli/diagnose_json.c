@@ -7,6 +7,7 @@
  * explained, partly_explained or unexplained. A parameter on a bound has
  * "at_bound": true and a null standard error.
  */
+#include <math.h>
 #include <stdio.h>
 
 #include "cli.h"
@@ -87,7 +88,7 @@ static void json_candidate(json_writer *w, const dx_candidate *c) {
   json_bool(w, "identified", c->fitted && c->identified);
   json_bool(w, "screened_only", c->screened);
   json_number(w, "delta_bic", c->fitted ? c->delta_bic : NAN);
-  json_number(w, "lr_p_value", c->lr_p_value);
+  json_number(w, "lr_p_value", c->fitted ? c->lr_p_value : NAN); /* no test without a fit */
   json_number(w, "share_explained", c->fitted ? c->share_explained : NAN);
   json_number(w, "rms_angle_rad", c->fitted ? c->stats.rms_angle_rad : NAN);
   json_number(w, "scan_cost", c->scan_cost);

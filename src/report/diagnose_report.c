@@ -166,9 +166,12 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
     snprintf(cells[i][6], 512, "%s", i == round->chosen ? "yes" : "");
     for (int col = 0; col < 7; col++) ptr[i * 7 + col] = cells[i][col];
   }
-  char caption[96];
-  snprintf(caption, sizeof caption, round->kind == DX_GENERIC ? "Round %d: every correction family fitted"
-                                                              : "Round %d: every candidate switched on and fitted", k + 1);
+  char caption[128];
+  snprintf(caption, sizeof caption,
+           round->kind == DX_GENERIC ? "Round %d: every correction family ranked, the best screened and fitted"
+                                     : "Round %d: every candidate switched on and fitted, or stopped where it could no "
+                                       "longer win",
+           k + 1);
   rp_html_table(h, caption, 7, header, n, ptr);
   free(cells), free(ptr);
 }
@@ -244,7 +247,10 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
                        "added when BIC falls by more than 10, the likelihood-ratio test rejects the smaller "
                        "model (when nested), no parameter is left on a bound, and its size is more than 5 "
                        "standard errors from zero. After each addition the effects added before are refitted "
-                       "away and dropped if they no longer pass the same test.");
+                       "away and dropped if they no longer pass the same test. The candidates of a round "
+                       "are fitted side by side as a race: one whose cost on a window of its fit already "
+                       "says it cannot beat a finished candidate, or cannot explain a fifth of the misfit, is "
+                       "stopped there (\"not competitive\").");
   for (int k = 0; k < r->n_rounds; k++) candidate_table(h, &r->round[k], k);
 
   char path[4096], err[512];
