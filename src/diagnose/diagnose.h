@@ -258,6 +258,14 @@ typedef struct dx_race {
   double max_cost;    /* 1/2 chi^2 that still explains min_share of the excess */
 } dx_race;
 
+/* One candidate's entry in the race (race.c): the fit's stage check. */
+typedef struct dx_race_entry {
+  const dx_race *race;
+  int n_params;
+  int contained; /* another effect contains it: BIC alone does not decide */
+  int stopped;   /* the last fit was stopped by the race */
+} dx_race_entry;
+
 /* The slack a window's cost may exceed a bar by (its optimum is a local one). */
 #define DX_RACE_SLACK(bar) (5 + 0.05 * (bar))
 /* ... and the factor it may exceed it by where its stage did not converge */
@@ -284,6 +292,18 @@ typedef struct dx_change {
 } dx_change;
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);
+/* The race (race.c): n changes of `cur` fitted on n_threads in the order
+ * given, each stopped where it can no longer win against those finished
+ * (so_far: significant candidates of the round fitted before, or NULL). */
+void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, const int *order,
+                 const dx_change *ch, dx_candidate *c, ab_fit **fits, const dx_round *so_far);
+/* Order of candidates by score, best first. */
+void dx_by_score(const dx_candidate *c, int n, int *order);
+/* A candidate's fit options enter the race / are re-armed before a refit /
+ * say whether the race stopped the last fit run with them. */
+void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry, ab_fit_options *fo);
+void dx_race_rearm(const ab_fit_options *fo);
+int dx_race_stopped(const ab_fit_options *fo);
 /* One Gauss-Newton step of the change's new parameters (and the model's
  * own), predicted from one simulation, to rank changes before fitting
  * them: c->linear_gain, the share of chi^2 it removes on the whole

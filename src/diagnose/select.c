@@ -83,47 +83,6 @@ static void fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, a
   st->r->n_fits += n;
 }
 
-/* Candidates by their signature's agreement with the mismatch, best first. */
-static void by_score(const dx_candidate *c, int n, int *order) {
-  for (int i = 0; i < n; i++) {
-    int k = i;
-    while (k > 0 && c[order[k - 1]].score < c[i].score) order[k] = order[k - 1], k--;
-    order[k] = i;
-  }
-}
-
-/* A forward round as a race (dx_race): each significant candidate that
- * finishes lowers the bar the others' windows are held to. In the order
- * given (the most promising first), so that the bar is low early. */
-static double race_cost(const dx_candidate *c, double half_log_n) {
-  return 0.5 * c->stats.chi2 + c->stats.n_params * half_log_n;
-}
-
-static void race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
-                     const dx_round *so_far) {
-  double chi2 = st->cur.stats.chi2, excess = chi2 - st->cur.floor_chi2;
-  dx_race race = {.best = INFINITY, .half_log_n = 0.5 * log((double)st->cur.stats.n_residuals),
-                  .max_cost = 0.5 * (chi2 - st->env.o->min_share * excess)};
-  for (int i = 0; so_far && i < so_far->n_candidates; i++) /* those that finished before */
-    if (dx_significant(&so_far->candidate[i], st->env.o, chi2))
-      race.best = fmin(race.best, race_cost(&so_far->candidate[i], race.half_log_n));
-  dx_env env = st->env;
-  env.race = &race;
-#pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
-  for (int k = 0; k < n; k++) {
-    int i = order[k];
-    dx_fit_change(&env, &st->cur, &ch[i], &c[i], &fits[i]);
-    if (ch[i].add < 0 || !dx_significant(&c[i], st->env.o, st->cur.stats.chi2)) continue;
-    double mine = race_cost(&c[i], race.half_log_n);
-#pragma omp critical(dx_race)
-    if (mine < race.best) {
-#pragma omp atomic write
-      race.best = mine;
-    }
-  }
-  st->r->n_fits += n;
-}
-
 /* Agreement of an effect's signature with the located mismatch. */
 static double score_of(const dx_effect *e, const dx_mismatch *m) {
   double s = 0;
@@ -278,9 +237,10 @@ static int forward_named(dx_state *st, int *status) {
   ch[n] = (dx_change){.kind = DX_NAMED, .add = -1, .remove = -1}; /* the refit */
   ab_fit *fits[DX_MAX_CANDIDATES + 1] = {0};
   int order[DX_MAX_CANDIDATES + 1];
-  by_score(all, n, order);
+  dx_by_score(all, n, order);
   order[n] = n; /* the refit competes with no one */
-  race_all(st, n + 1, order, ch, all, fits, NULL);
+  dx_race_all(&st->env, &st->cur, st->n_threads, n + 1, order, ch, all, fits, NULL);
+  st->r->n_fits += n + 1;
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   /* Next round, a candidate that made the fit worse is not tried again
@@ -416,7 +376,8 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
   progress(st, "fitting the %d best families on the base model too", k);
   int order[DX_GENERIC_ON_BASE];
   for (int i = 0; i < k; i++) order[i] = i;
-  race_all(st, k, order, full, c, refits, round);
+  dx_race_all(&st->env, &st->cur, st->n_threads, k, order, full, c, refits, round);
+  st->r->n_fits += k;
   for (int i = 0; i < k; i++) {
     round->candidate[pick[i]] = c[i];
     ab_fit_destroy(fits[pick[i]]);

@@ -1,0 +1,96 @@
+/* race.c -- a forward round's candidates fitted side by side as a race.
+ *
+ * Every candidate of a round is fitted (in parallel, one a thread), and
+ * only the best by BIC can be chosen. A window's converged optimum bounds
+ * a candidate's cost on the whole recording from below (test_fit checks
+ * it), so the fit asks, at the end of every stage of its growing windows
+ * (ab_fit_options.stage_check), whether the candidate can still win:
+ *   - its cost there plus its parameters' BIC share (k ln n / 2) must not
+ *     exceed the best finished significant candidate's (dx_race.best);
+ *   - its cost there must still leave min_share of the misfit above the
+ *     floor explainable (dx_race.max_cost), or it could never be added.
+ * Each bar has a slack of 5 + 5 %; a stage that ran out of iterations is no
+ * optimum and must exceed four times the bar. An effect that another
+ * contains (rolling in static rolling friction) faces only the second bar:
+ * the container must beat it by more than BIC (select.c, choose()), and
+ * with rolling stopped, static rolling friction won on eccentricity +
+ * rolling friction. Drag law 57 -> 23 s, tilted axis 65 -> 43 s.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "diagnose.h"
+
+static int is_contained(const dx_change *ch) {
+  if (ch->kind != DX_NAMED || ch->add < 0) return 0;
+  for (int e = 0; e < DX_N_EFFECTS; e++)
+    if (dx_effects[e].contains && strcmp(dx_effects[e].contains, dx_effects[ch->add].name) == 0) return 1;
+  return 0;
+}
+
+/* The stage check (a candidate runs on one thread; the bar is shared). */
+static int cannot_win(void *user, double cost, double horizon_s, int converged) {
+  (void)horizon_s;
+  dx_race_entry *r = user;
+  double best;
+#pragma omp atomic read
+  best = r->race->best;
+  /* a stage that ran out of iterations is no optimum of its window: its
+   * cost may still fall (slip_race from zero on a viscous film: 555 on
+   * t <= 12 s unconverged, about 330 on the whole recording at the end) */
+  double factor = converged ? 1 : DX_RACE_UNCONVERGED;
+  double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
+  r->stopped = (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
+               cost > factor * max_cost + DX_RACE_SLACK(max_cost);
+  return r->stopped;
+}
+
+void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
+                   ab_fit_options *fo) {
+  *entry = (dx_race_entry){race, n_params, is_contained(ch), 0};
+  fo->stage_check = cannot_win, fo->stage_check_user = entry;
+}
+
+void dx_race_rearm(const ab_fit_options *fo) {
+  if (fo->stage_check == cannot_win) ((dx_race_entry *)fo->stage_check_user)->stopped = 0;
+}
+
+int dx_race_stopped(const ab_fit_options *fo) {
+  return fo->stage_check == cannot_win && ((const dx_race_entry *)fo->stage_check_user)->stopped;
+}
+
+void dx_by_score(const dx_candidate *c, int n, int *order) {
+  for (int i = 0; i < n; i++) {
+    int k = i;
+    while (k > 0 && c[order[k - 1]].score < c[i].score) order[k] = order[k - 1], k--;
+    order[k] = i;
+  }
+}
+
+static double race_cost(const dx_candidate *c, double half_log_n) {
+  return 0.5 * c->stats.chi2 + c->stats.n_params * half_log_n;
+}
+
+void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, const int *order, const dx_change *ch,
+                 dx_candidate *c, ab_fit **fits, const dx_round *so_far) {
+  double chi2 = cur->stats.chi2, excess = chi2 - cur->floor_chi2;
+  dx_race race = {.best = INFINITY, .half_log_n = 0.5 * log((double)cur->stats.n_residuals),
+                  .max_cost = 0.5 * (chi2 - env->o->min_share * excess)};
+  for (int i = 0; so_far && i < so_far->n_candidates; i++) /* those that finished before */
+    if (dx_significant(&so_far->candidate[i], env->o, chi2))
+      race.best = fmin(race.best, race_cost(&so_far->candidate[i], race.half_log_n));
+  dx_env raced = *env;
+  raced.race = &race;
+#pragma omp parallel for num_threads(n_threads) schedule(dynamic, 1)
+  for (int k = 0; k < n; k++) {
+    int i = order[k];
+    dx_fit_change(&raced, cur, &ch[i], &c[i], &fits[i]);
+    if (ch[i].add < 0 || !dx_significant(&c[i], env->o, chi2)) continue;
+    double mine = race_cost(&c[i], race.half_log_n);
+#pragma omp critical(dx_race)
+    if (mine < race.best) {
+#pragma omp atomic write
+      race.best = mine;
+    }
+  }
+}
