@@ -19,6 +19,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/progress.h"
 #include "diagnose.h"
 
 static int is_contained(const dx_change *ch) {
@@ -67,6 +68,17 @@ void dx_by_score(const dx_candidate *c, int n, int *order) {
   }
 }
 
+/* One line per finished candidate: a race takes a while. */
+static void report(const dx_env *env, const dx_candidate *c, int is_refit, int count, int n) {
+  const ab_fit_options *o = &env->o->fit;
+  const char *name = is_refit ? "the current model, refitted" : c->effect;
+  if (c->fitted)
+    ab_progressf(o->progress, o->progress_user, "  %d/%d %s: delta BIC %+.1f", count, n, name, c->delta_bic);
+  else
+    ab_progressf(o->progress, o->progress_user, "  %d/%d %s: %s", count, n, name,
+                 strncmp(c->failure, "abandoned", 9) == 0 ? "not competitive" : "fit failed");
+}
+
 static double race_cost(const dx_candidate *c, double half_log_n) {
   return 0.5 * c->stats.chi2 + c->stats.n_params * half_log_n;
 }
@@ -81,10 +93,15 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
       race.best = fmin(race.best, race_cost(&so_far->candidate[i], race.half_log_n));
   dx_env raced = *env;
   raced.race = &race;
+  int done = 0;
 #pragma omp parallel for num_threads(n_threads) schedule(dynamic, 1)
   for (int k = 0; k < n; k++) {
     int i = order[k];
     dx_fit_change(&raced, cur, &ch[i], &c[i], &fits[i]);
+    int count;
+#pragma omp atomic capture
+    count = ++done;
+    report(env, &c[i], ch[i].add < 0, count, n);
     if (ch[i].add < 0 || !dx_significant(&c[i], env->o, chi2)) continue;
     double mine = race_cost(&c[i], race.half_log_n);
 #pragma omp critical(dx_race)
