@@ -312,7 +312,7 @@ static int job_continue(fit_job *job) {
       h = fmin(h * job->o->horizon_growth, job->t_end);
       if (job->t_end - h < 1.0) h = job->t_end; /* no sliver of a last stage */
       solve_stage(job, e, h, &job->beam[k]);
-      if (h < job->t_end) check_stage(job, h, &job->beam[k]); /* at the end it is finished anyway */
+      check_stage(job, h, &job->beam[k]); /* the last too: a loser needs no covariance */
       its[k] += job->beam[k].outcome.iterations;
       count++;
     }

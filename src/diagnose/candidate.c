@@ -302,6 +302,27 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   return s;
 }
 
+/* The scan's best on another lobe order rescues a fit that stopped short
+ * of the floor (one within 20 % of the current model's floor needs no
+ * rescue), or one the race stopped: it starts elsewhere. Returns the
+ * status of what *f now holds. */
+static int try_runner_up(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
+                         const ab_fit_options *fo, const ab_design *second, int status, ab_fit **f) {
+  int wanted = status == AB_OK ? 2 * final_cost(*f) > 1.2 * current->floor_chi2 : dx_race_stopped(fo);
+  if (!wanted) return status;
+  dx_race_rearm(fo);
+  ab_fit *g = NULL;
+  int s = run_fit(ctx, env, second, p, fo, &g);
+  if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
+    ab_fit_destroy(*f);
+    *f = g, g = NULL;
+    status = AB_OK;
+  }
+  ab_fit_destroy(g);
+  if (status == AB_OK) ab_ctx_clear(ctx);
+  return status;
+}
+
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c, ab_fit **out) {
   *out = NULL;
   c->scan_cost = c->fit_cost = NAN;
@@ -318,17 +339,14 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
-  /* the scan's best on another lobe order rescues a fit that stopped short
-   * of the floor; one that reached it (its chi^2 within 20 % of the
-   * current model's floor) needs no rescue */
-  if (status == AB_OK && second && 2 * final_cost(f) > 1.2 * current->floor_chi2) {
-    ab_fit *g = NULL;
-    if (run_fit(ctx, env, second, &p, &fo, &g) == AB_OK && final_cost(g) < final_cost(f)) {
-      ab_fit_destroy(f);
-      f = g, g = NULL;
-    }
-    ab_fit_destroy(g);
+  if (second) status = try_runner_up(ctx, env, current, &p, &fo, second, status, &f);
+  /* stopped on its windows, the scan's point may still lead elsewhere on
+   * the whole recording (the repair below) if its cost there could win */
+  if (status != AB_OK && dx_race_stopped(&fo) && !(c->scan_horizon_s > 0) && isfinite(c->scan_cost) &&
+      dx_race_could_win_from(&fo, c->scan_cost)) {
     ab_ctx_clear(ctx);
+    status = refit_from(ctx, env, &p, &fo, d, 0, &f) == AB_OK && f ? AB_OK : AB_ERR_FIT;
+    if (status != AB_OK && !ab_ctx_errmsg(ctx)[0]) ab_fail(ctx, AB_ERR_FIT, "abandoned: the fit from its scan's point failed or cannot win");
   }
   if (status == AB_OK) status = repair(ctx, env, ch, c, &p, &fo, d, from, &f);
   if (status == AB_OK) {

@@ -304,6 +304,9 @@ void dx_by_score(const dx_candidate *c, int n, int *order);
 void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry, ab_fit_options *fo);
 void dx_race_rearm(const ab_fit_options *fo);
 int dx_race_stopped(const ab_fit_options *fo);
+/* Whether a fit from a point of this whole-recording cost could still win
+ * (the bars as for a stage that did not converge). */
+int dx_race_could_win_from(const ab_fit_options *fo, double cost);
 /* One Gauss-Newton step of the change's new parameters (and the model's
  * own), predicted from one simulation, to rank changes before fitting
  * them: c->linear_gain, the share of chi^2 it removes on the whole

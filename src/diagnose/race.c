@@ -29,10 +29,7 @@ static int is_contained(const dx_change *ch) {
   return 0;
 }
 
-/* The stage check (a candidate runs on one thread; the bar is shared). */
-static int cannot_win(void *user, double cost, double horizon_s, int converged) {
-  (void)horizon_s;
-  dx_race_entry *r = user;
+static int beyond_bars(const dx_race_entry *r, double cost, int converged) {
   double best;
 #pragma omp atomic read
   best = r->race->best;
@@ -41,9 +38,21 @@ static int cannot_win(void *user, double cost, double horizon_s, int converged) 
    * t <= 12 s unconverged, about 330 on the whole recording at the end) */
   double factor = converged ? 1 : DX_RACE_UNCONVERGED;
   double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
-  r->stopped = (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
-               cost > factor * max_cost + DX_RACE_SLACK(max_cost);
+  return (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
+         cost > factor * max_cost + DX_RACE_SLACK(max_cost);
+}
+
+/* The stage check (a candidate runs on one thread; the bar is shared). */
+static int cannot_win(void *user, double cost, double horizon_s, int converged) {
+  (void)horizon_s;
+  dx_race_entry *r = user;
+  r->stopped = beyond_bars(r, cost, converged);
   return r->stopped;
+}
+
+int dx_race_could_win_from(const ab_fit_options *fo, double cost) {
+  if (fo->stage_check != cannot_win) return 1;
+  return !beyond_bars(fo->stage_check_user, cost, 0);
 }
 
 void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
