@@ -107,8 +107,8 @@ static int flipped(const fit_data *base, const double *r0, const double *r) {
 
 /* Mean square residual change per ball and frame (psi rows only), in that
  * ball's sigma^2; and, into rep (n_used x n, if not NULL), each replicate's
- * squared change per frame summed over the balls. Replicates in skip
- * (failed or flipped) are left out. */
+ * squared change per frame summed over the balls. Replicates marked in
+ * failed (failed or flipped) are left out. */
 static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
                         const int *failed, int n_boot, double *drive_var, double *rep) {
   for (int k = 0; k < base->n_balls; k++)

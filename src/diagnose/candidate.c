@@ -228,13 +228,16 @@ static int refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   return AB_OK;
 }
 
-/* A candidate's fit must not end worse than its own scan, on an arbitrary
- * bound, or worse than the model it extends: each is a refit. */
+/* A candidate's fit must not end worse than its own scan (or be missing),
+ * on an arbitrary bound, or worse than the model it extends: each is a
+ * refit. */
 static int repair(ab_ctx *ctx, const dx_env *env, const dx_change *ch, const dx_candidate *c, const plist *p,
                   const ab_fit_options *fo, const ab_design *d, const dx_model *from, ab_fit **f) {
   double horizon = c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY;
   int s = AB_OK;
-  if (isfinite(c->scan_cost) && cost_until(*f, horizon) > c->scan_cost) s = refit_from(ctx, env, p, fo, d, 0, f);
+  /* no fit at all (the race stopped it) is worse than the scan too */
+  if (isfinite(c->scan_cost) && (!*f || cost_until(*f, horizon) > c->scan_cost)) s = refit_from(ctx, env, p, fo, d, 0, f);
+  if (s == AB_OK && !*f) s = ab_fail(ctx, AB_ERR_FIT, "abandoned: the fit from its scan's point failed or cannot win");
   if (s == AB_OK && !ch->screen && any_arbitrary_bound(*f)) s = refit_from(ctx, env, p, fo, ab_fit_design(*f), 0, f);
   /* A fit on growing windows can end worse than the model it extends (a
    * law fitted afresh in another valley; a correction whose windows'
@@ -341,12 +344,12 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
   if (second) status = try_runner_up(ctx, env, current, &p, &fo, second, status, &f);
   /* stopped on its windows, the scan's point may still lead elsewhere on
-   * the whole recording (the repair below) if its cost there could win */
+   * the whole recording if its cost there could win: the repair refits
+   * from it (f is NULL) */
   if (status != AB_OK && dx_race_stopped(&fo) && !(c->scan_horizon_s > 0) && isfinite(c->scan_cost) &&
       dx_race_could_win_from(&fo, c->scan_cost)) {
     ab_ctx_clear(ctx);
-    status = refit_from(ctx, env, &p, &fo, d, 0, &f) == AB_OK && f ? AB_OK : AB_ERR_FIT;
-    if (status != AB_OK && !ab_ctx_errmsg(ctx)[0]) ab_fail(ctx, AB_ERR_FIT, "abandoned: the fit from its scan's point failed or cannot win");
+    status = AB_OK;
   }
   if (status == AB_OK) status = repair(ctx, env, ch, c, &p, &fo, d, from, &f);
   if (status == AB_OK) {

@@ -250,8 +250,8 @@ struct dx_model {
  * (`max_cost`). An effect another contains (rolling in static rolling
  * friction) is held to the second bar only: the container must beat it by
  * more than BIC (choose()), and with rolling stopped, static rolling
- * friction won on eccentricity + rolling friction. select.c publishes,
- * candidate.c checks. */
+ * friction won on eccentricity + rolling friction. race.c keeps the bar
+ * and checks it. */
 typedef struct dx_race {
   double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
   double half_log_n;  /* ln(residuals) / 2 */
@@ -293,7 +293,7 @@ typedef struct dx_change {
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);
 /* The race (race.c): n changes of `cur` fitted on n_threads in the order
- * given, each stopped where it can no longer win against those finished
+ * given (NULL: as they come), each stopped where it can no longer win against those finished
  * (so_far: significant candidates of the round fitted before, or NULL). */
 void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, const int *order,
                  const dx_change *ch, dx_candidate *c, ab_fit **fits, const dx_round *so_far);

@@ -14,7 +14,7 @@
  * contains (rolling in static rolling friction) faces only the second bar:
  * the container must beat it by more than BIC (select.c, choose()), and
  * with rolling stopped, static rolling friction won on eccentricity +
- * rolling friction. Drag law 57 -> 23 s, tilted axis 65 -> 43 s.
+ * rolling friction. Drag law 57 -> 18-20 s, tilted axis 65 -> 43 s.
  */
 #include <math.h>
 #include <string.h>
@@ -105,7 +105,7 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
   int done = 0;
 #pragma omp parallel for num_threads(n_threads) schedule(dynamic, 1)
   for (int k = 0; k < n; k++) {
-    int i = order[k];
+    int i = order ? order[k] : k;
     dx_fit_change(&raced, cur, &ch[i], &c[i], &fits[i]);
     int count;
 #pragma omp atomic capture

@@ -83,6 +83,13 @@ static void fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, a
   st->r->n_fits += n;
 }
 
+/* ... as a race (race.c), in the order given (NULL: as they come). */
+static void race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
+                     const dx_round *so_far) {
+  dx_race_all(&st->env, &st->cur, st->n_threads, n, order, ch, c, fits, so_far);
+  st->r->n_fits += n;
+}
+
 /* Agreement of an effect's signature with the located mismatch. */
 static double score_of(const dx_effect *e, const dx_mismatch *m) {
   double s = 0;
@@ -239,8 +246,7 @@ static int forward_named(dx_state *st, int *status) {
   int order[DX_MAX_CANDIDATES + 1];
   dx_by_score(all, n, order);
   order[n] = n; /* the refit competes with no one */
-  dx_race_all(&st->env, &st->cur, st->n_threads, n + 1, order, ch, all, fits, NULL);
-  st->r->n_fits += n + 1;
+  race_all(st, n + 1, order, ch, all, fits, NULL);
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   /* Next round, a candidate that made the fit worse is not tried again
@@ -374,10 +380,7 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
     c[i] = round->candidate[pick[i]], c[i].fitted = 0;
   }
   progress(st, "fitting the %d best families on the base model too", k);
-  int order[DX_GENERIC_ON_BASE];
-  for (int i = 0; i < k; i++) order[i] = i;
-  dx_race_all(&st->env, &st->cur, st->n_threads, k, order, full, c, refits, round);
-  st->r->n_fits += k;
+  race_all(st, k, NULL, full, c, refits, round);
   for (int i = 0; i < k; i++) {
     round->candidate[pick[i]] = c[i];
     ab_fit_destroy(fits[pick[i]]);
