@@ -250,21 +250,13 @@ struct dx_model {
  * (`max_cost`). An effect another contains (rolling in static rolling
  * friction) is held to the second bar only: the container must beat it by
  * more than BIC (choose()), and with rolling stopped, static rolling
- * friction won on eccentricity + rolling friction. race.c keeps the bar
- * and checks it. */
+ * friction won on eccentricity + rolling friction. race.c runs the race
+ * and keeps the bar; candidate.c's stage check reads it. */
 typedef struct dx_race {
   double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
   double half_log_n;  /* ln(residuals) / 2 */
   double max_cost;    /* 1/2 chi^2 that still explains min_share of the excess */
 } dx_race;
-
-/* One candidate's entry in the race (race.c): the fit's stage check. */
-typedef struct dx_race_entry {
-  const dx_race *race;
-  int n_params;
-  int contained; /* another effect contains it: BIC alone does not decide */
-  int stopped;   /* the last fit was stopped by the race */
-} dx_race_entry;
 
 /* The slack a window's cost may exceed a bar by (its optimum is a local one). */
 #define DX_RACE_SLACK(bar) (5 + 0.05 * (bar))
@@ -299,14 +291,6 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
                  const dx_change *ch, dx_candidate *c, ab_fit **fits, const dx_round *so_far);
 /* Order of candidates by score, best first. */
 void dx_by_score(const dx_candidate *c, int n, int *order);
-/* A candidate's fit options enter the race / are re-armed before a refit /
- * say whether the race stopped the last fit run with them. */
-void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry, ab_fit_options *fo);
-void dx_race_rearm(const ab_fit_options *fo);
-int dx_race_stopped(const ab_fit_options *fo);
-/* Whether a fit from a point of this whole-recording cost could still win
- * (the bars as for a stage that did not converge). */
-int dx_race_could_win_from(const ab_fit_options *fo, double cost);
 /* One Gauss-Newton step of the change's new parameters (and the model's
  * own), predicted from one simulation, to rank changes before fitting
  * them: c->linear_gain, the share of chi^2 it removes on the whole

@@ -4,7 +4,8 @@
  * only the best by BIC can be chosen. A window's converged optimum bounds
  * a candidate's cost on the whole recording from below (test_fit checks
  * it), so the fit asks, at the end of every stage of its growing windows
- * (ab_fit_options.stage_check), whether the candidate can still win:
+ * (ab_fit_options.stage_check, set in candidate.c against the bar kept
+ * here), whether the candidate can still win:
  *   - its cost there plus its parameters' BIC share (k ln n / 2) must not
  *     exceed the best finished significant candidate's (dx_race.best);
  *   - its cost there must still leave min_share of the misfit above the
@@ -21,53 +22,6 @@
 
 #include "core/progress.h"
 #include "diagnose.h"
-
-static int is_contained(const dx_change *ch) {
-  if (ch->kind != DX_NAMED || ch->add < 0) return 0;
-  for (int e = 0; e < DX_N_EFFECTS; e++)
-    if (dx_effects[e].contains && strcmp(dx_effects[e].contains, dx_effects[ch->add].name) == 0) return 1;
-  return 0;
-}
-
-static int beyond_bars(const dx_race_entry *r, double cost, int converged) {
-  double best;
-#pragma omp atomic read
-  best = r->race->best;
-  /* a stage that ran out of iterations is no optimum of its window: its
-   * cost may still fall (slip_race from zero on a viscous film: 555 on
-   * t <= 12 s unconverged, about 330 on the whole recording at the end) */
-  double factor = converged ? 1 : DX_RACE_UNCONVERGED;
-  double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
-  return (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
-         cost > factor * max_cost + DX_RACE_SLACK(max_cost);
-}
-
-/* The stage check (a candidate runs on one thread; the bar is shared). */
-static int cannot_win(void *user, double cost, double horizon_s, int converged) {
-  (void)horizon_s;
-  dx_race_entry *r = user;
-  r->stopped = beyond_bars(r, cost, converged);
-  return r->stopped;
-}
-
-int dx_race_could_win_from(const ab_fit_options *fo, double cost) {
-  if (fo->stage_check != cannot_win) return 1;
-  return !beyond_bars(fo->stage_check_user, cost, 0);
-}
-
-void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
-                   ab_fit_options *fo) {
-  *entry = (dx_race_entry){race, n_params, is_contained(ch), 0};
-  fo->stage_check = cannot_win, fo->stage_check_user = entry;
-}
-
-void dx_race_rearm(const ab_fit_options *fo) {
-  if (fo->stage_check == cannot_win) ((dx_race_entry *)fo->stage_check_user)->stopped = 0;
-}
-
-int dx_race_stopped(const ab_fit_options *fo) {
-  return fo->stage_check == cannot_win && ((const dx_race_entry *)fo->stage_check_user)->stopped;
-}
 
 void dx_by_score(const dx_candidate *c, int n, int *order) {
   for (int i = 0; i < n; i++) {
