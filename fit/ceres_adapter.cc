@@ -103,6 +103,7 @@ extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out
       return -1;
     }
 
+    if (!p->want_covariance) return 0;
     ceres::Covariance::Options cov_options;
     cov_options.algorithm_type = ceres::DENSE_SVD;
     cov_options.null_space_rank = -1;  // pseudo-inverse: report, do not fail, on rank loss

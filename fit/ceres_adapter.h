@@ -28,6 +28,7 @@ typedef struct fit_problem {
   double loss_scale;           /* in residual units (residuals are in sigmas) */
   int max_iterations;
   double function_tolerance, parameter_tolerance, gradient_tolerance;
+  int want_covariance;         /* 0: skip ceres::Covariance (its Jacobian costs a simulation) */
   /* Optional: why the last failed call of residuals failed (e.g. CVODES's
    * flag and time), appended to the message when Ceres gives up, so the
    * reason is not lost behind "Residual and Jacobian evaluation failed". */

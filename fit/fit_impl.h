@@ -71,8 +71,15 @@ typedef struct fit_eval {
   const char *const *names;
   const double *scale;
   size_t n_frames;       /* frames inside the current horizon */
-  long n_sims;
+  long n_sims, n_reused;
   double cvodes_time_s;
+  /* The last simulation's residuals (and Jacobian, if it had
+   * sensitivities): the point x, the horizon and the rows (residuals.c). */
+  int speculate;          /* compute the Jacobian even when not asked (Ceres solves) */
+  int have_last, last_has_jac;
+  size_t last_frames, last_cap;
+  double last_x[AB_FIT_MAX_PARAMS];
+  double *last_r, *last_jac;
 } fit_eval;
 
 /* The view of replicate (-1: the recording itself) of the first n_balls

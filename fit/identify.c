@@ -140,8 +140,11 @@ static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result 
   fit_problem p = {.n_params = e->n_params, .n_residuals = (int)fit_eval_n_residuals(e),
                    .lower = job->lower, .upper = job->upper, .residuals = fit_eval_residuals, .user = e,
                    .last_failure = fit_eval_last_failure,
-                   .loss = FIT_LOSS_NONE, .max_iterations = job->o->max_iterations};
+                   .loss = FIT_LOSS_NONE, .max_iterations = job->o->max_iterations,
+                   .want_covariance = horizon >= job->t_end - 1e-9}; /* only the last stage's is used */
+  e->speculate = 1;
   res->status = fit_ceres_solve(&p, res->x, &res->outcome);
+  e->speculate = 0;
   if (res->status != 0 && e->ctx->errmsg[0]) /* the evaluator's reason (CVODE's flag) */
     snprintf(res->outcome.message, sizeof res->outcome.message, "%s", ab_ctx_errmsg(e->ctx));
 }

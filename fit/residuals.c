@@ -38,6 +38,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
 }
 
 void fit_eval_free(fit_eval *e) {
+  free(e->last_r), free(e->last_jac);
   ab_sim_destroy(e->sim);
   ab_ctx_destroy(e->ctx);
   memset(e, 0, sizeof *e);
@@ -100,12 +101,32 @@ const char *fit_eval_last_failure(void *user) {
   return ab_ctx_errcode(e->ctx) != AB_OK ? ab_ctx_errmsg(e->ctx) : NULL;
 }
 
-int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
-  fit_eval *e = user;
+/* Whether the last simulation answers this call: the same point and
+ * horizon, with a Jacobian if one is asked for. The sim then still holds
+ * that run, so whoever reads its columns next reads this point's. */
+static int last_answers(const fit_eval *e, const double *x, const double *jacobian) {
+  if (!x || !e->have_last || e->last_frames != e->n_frames || (jacobian && !e->last_has_jac)) return 0;
+  return memcmp(e->last_x, x, (size_t)e->n_params * sizeof *x) == 0;
+}
+
+static int reserve_last(fit_eval *e, size_t n_res) {
+  if (n_res <= e->last_cap) return 0;
+  double *r = realloc(e->last_r, n_res * sizeof *r);
+  if (r) e->last_r = r;
+  double *jac = r ? realloc(e->last_jac, n_res * (size_t)e->n_params * sizeof *jac) : NULL;
+  if (jac) e->last_jac = jac;
+  if (!r || !jac) return -1;
+  e->last_cap = n_res;
+  return 0;
+}
+
+/* Simulate at x (NULL: at the sim's values as they stand) and fill r and,
+ * if jacobian != NULL, the Jacobian. Returns 0, or 1 if x does not simulate. */
+static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   const fit_data *data = e->data;
   ab_ctx_clear(e->ctx); /* fit_eval_last_failure tells only this call's failure */
   /* one key checked each, the design validated once (fit_eval_init) */
-  for (int j = 0; j < e->n_params; j++)
+  for (int j = 0; x && j < e->n_params; j++)
     if (ab_sim_set_value(e->sim, e->names[j], -1, x[j] * e->scale[j]) != AB_OK) return 1;
   if (ab_sim_set_sensitivity(e->sim, jacobian ? e->n_params : 0, e->names) != AB_OK) return 1;
   int status = ab_sim_run(e->sim);
@@ -129,5 +150,32 @@ int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian)
              &r[row + 1], jacobian ? jacobian + (row + 1) * np : NULL);
     }
   }
+  return 0;
+}
+
+/* Ceres asks for the Jacobian at a point it has just evaluated without one
+ * whenever it accepts a step, and again at the optimum for the covariance;
+ * the drive bootstrap then asks at the optimum once more. In a bench_fit
+ * run 52 of 69 Jacobian evaluations were such repeats. So the last
+ * simulation's rows are kept, and inside a Ceres solve (speculate) every
+ * simulation carries sensitivities: a rejected step then costs a
+ * Jacobian's simulation for nothing, an accepted one saves the plain run. */
+int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
+  fit_eval *e = user;
+  size_t n_res = fit_eval_n_residuals(e), np = (size_t)e->n_params;
+  if (last_answers(e, x, jacobian)) {
+    e->n_reused++;
+    memcpy(r, e->last_r, n_res * sizeof *r);
+    if (jacobian) memcpy(jacobian, e->last_jac, n_res * np * sizeof *jacobian);
+    return 0;
+  }
+  e->have_last = 0;
+  if (!x || reserve_last(e, n_res) != 0) return simulate(e, x, r, jacobian);
+  int with_jac = jacobian || (e->speculate && np > 0);
+  if (simulate(e, x, e->last_r, with_jac ? e->last_jac : NULL) != 0) return 1;
+  e->have_last = 1, e->last_has_jac = with_jac, e->last_frames = e->n_frames;
+  memcpy(e->last_x, x, np * sizeof *x);
+  memcpy(r, e->last_r, n_res * sizeof *r);
+  if (jacobian) memcpy(jacobian, e->last_jac, n_res * np * sizeof *jacobian);
   return 0;
 }
