@@ -75,7 +75,6 @@ typedef struct fit_eval {
   double cvodes_time_s;
   /* The last simulation's residuals (and Jacobian, if it had
    * sensitivities): the point x, the horizon and the rows (residuals.c). */
-  int speculate;          /* compute the Jacobian even when not asked (Ceres solves) */
   int have_last, last_has_jac;
   size_t last_frames, last_cap;
   double last_x[AB_FIT_MAX_PARAMS];

@@ -71,7 +71,8 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
           FIT_STARTS_MAX);
   REQUIRE(o->n_threads >= 0, "n_threads %d is negative", o->n_threads);
   REQUIRE(o->abandon_cost >= 0, "abandon_cost %g is negative", o->abandon_cost);
-  REQUIRE(o->n_no_spread >= 0 && o->n_no_spread <= 4, "n_no_spread %d is not 0 to 4", o->n_no_spread);
+  REQUIRE(o->n_no_spread >= 0 && o->n_no_spread <= AB_FIT_MAX_PARAMS, "n_no_spread %d is not 0 to %d",
+          o->n_no_spread, AB_FIT_MAX_PARAMS);
 #undef REQUIRE
   return AB_OK;
 }
@@ -142,9 +143,7 @@ static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result 
                    .last_failure = fit_eval_last_failure,
                    .loss = FIT_LOSS_NONE, .max_iterations = job->o->max_iterations,
                    .want_covariance = horizon >= job->t_end - 1e-9}; /* only the last stage's is used */
-  e->speculate = 1;
   res->status = fit_ceres_solve(&p, res->x, &res->outcome);
-  e->speculate = 0;
   if (res->status != 0 && e->ctx->errmsg[0]) /* the evaluator's reason (CVODE's flag) */
     snprintf(res->outcome.message, sizeof res->outcome.message, "%s", ab_ctx_errmsg(e->ctx));
 }

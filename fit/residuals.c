@@ -153,13 +153,14 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   return 0;
 }
 
-/* Ceres asks for the Jacobian at a point it has just evaluated without one
- * whenever it accepts a step, and again at the optimum for the covariance;
- * the drive bootstrap then asks at the optimum once more. In a bench_fit
- * run 52 of 69 Jacobian evaluations were such repeats. So the last
- * simulation's rows are kept, and inside a Ceres solve (speculate) every
- * simulation carries sensitivities: a rejected step then costs a
- * Jacobian's simulation for nothing, an accepted one saves the plain run. */
+/* Ceres asks for the Jacobian at its optimum again for the covariance,
+ * and the drive bootstrap asks at the optimum once more: in bench_fit 26
+ * of 69 Jacobian evaluations were such repeats. So the last simulation's
+ * rows are kept and handed out again for the same point and horizon.
+ * (Computing the Jacobian along with every residual-only evaluation, so
+ * that the one Ceres asks for after accepting a step is a copy too, saved
+ * no simulations in bench_fit and moved the diagnosis's fragile fits: a
+ * run with sensitivities takes slightly other steps than one without.) */
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
   fit_eval *e = user;
   size_t n_res = fit_eval_n_residuals(e), np = (size_t)e->n_params;
@@ -171,9 +172,8 @@ int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian)
   }
   e->have_last = 0;
   if (!x || reserve_last(e, n_res) != 0) return simulate(e, x, r, jacobian);
-  int with_jac = jacobian || (e->speculate && np > 0);
-  if (simulate(e, x, e->last_r, with_jac ? e->last_jac : NULL) != 0) return 1;
-  e->have_last = 1, e->last_has_jac = with_jac, e->last_frames = e->n_frames;
+  if (simulate(e, x, e->last_r, jacobian ? e->last_jac : NULL) != 0) return 1;
+  e->have_last = 1, e->last_has_jac = jacobian != NULL, e->last_frames = e->n_frames;
   memcpy(e->last_x, x, np * sizeof *x);
   memcpy(r, e->last_r, n_res * sizeof *r);
   if (jacobian) memcpy(jacobian, e->last_jac, n_res * np * sizeof *jacobian);

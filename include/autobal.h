@@ -348,7 +348,7 @@ typedef struct ab_fit_options {
   int n_starts;           /* starting points of the first stage (default 5) */
   int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */
   int n_no_spread;        /* parameters that start at their design value in every start */
-  const char *no_spread[4];
+  const char *no_spread[AB_FIT_MAX_PARAMS];
   int max_balls;          /* fit the first max_balls balls of the recording (default 0: every ball) */
   ab_progress_fn progress;
   void *progress_user;
