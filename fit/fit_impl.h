@@ -73,12 +73,14 @@ typedef struct fit_eval {
   size_t n_frames;       /* frames inside the current horizon */
   long n_sims, n_reused;
   double cvodes_time_s;
-  /* The last simulation's residuals (and Jacobian, if it had
-   * sensitivities): the point x, the horizon and the rows (residuals.c). */
-  int have_last, last_has_jac;
-  size_t last_frames, last_cap;
-  double last_x[AB_FIT_MAX_PARAMS];
-  double *last_r, *last_jac;
+  /* The last run of each kind (0: residuals only, 1: with the Jacobian):
+   * its point, horizon and rows (residuals.c). */
+  struct fit_eval_run {
+    int have;
+    size_t frames, cap;
+    double x[AB_FIT_MAX_PARAMS];
+    double *r, *jac;
+  } last[2];
 } fit_eval;
 
 /* The view of replicate (-1: the recording itself) of the first n_balls
@@ -108,6 +110,9 @@ int fit_eval_set_horizon(fit_eval *e, double horizon);
 size_t fit_eval_n_residuals(const fit_eval *e);
 /* fit_residual_fn for the Ceres adapter. */
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian);
+/* Forget the kept runs, so that the next call simulates and the sim holds
+ * its run (a kept answer leaves the sim holding whatever ran last). */
+void fit_eval_forget(fit_eval *e);
 /* The message of the last failed fit_eval_residuals call, or NULL (for
  * fit_problem.last_failure). */
 const char *fit_eval_last_failure(void *user);

@@ -392,6 +392,7 @@ static int job_finish(fit_job *job) {
   if (!r) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: residuals");
   for (int j = 0; j < job->np; j++) x1[j] = job->start[j] / job->scale[j];
   f->summary.cost_initial = cost_at(e, x1, r);
+  fit_eval_forget(e); /* the series below read the sim: it must hold this run */
   int bad = isnan(cost_at(e, job->best.x, r));
   free(r);
   if (bad) return ab_fail(job->ctx, AB_ERR_FIT, "the fitted parameters do not simulate: %s", ab_ctx_errmsg(e->ctx));

@@ -38,7 +38,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
 }
 
 void fit_eval_free(fit_eval *e) {
-  free(e->last_r), free(e->last_jac);
+  for (int k = 0; k < 2; k++) free(e->last[k].r), free(e->last[k].jac);
   ab_sim_destroy(e->sim);
   ab_ctx_destroy(e->ctx);
   memset(e, 0, sizeof *e);
@@ -101,24 +101,26 @@ const char *fit_eval_last_failure(void *user) {
   return ab_ctx_errcode(e->ctx) != AB_OK ? ab_ctx_errmsg(e->ctx) : NULL;
 }
 
-/* Whether the last simulation answers this call: the same point and
- * horizon, with a Jacobian if one is asked for. The sim then still holds
- * that run, so whoever reads its columns next reads this point's. */
-static int last_answers(const fit_eval *e, const double *x, const double *jacobian) {
-  if (!x || !e->have_last || e->last_frames != e->n_frames || (jacobian && !e->last_has_jac)) return 0;
-  return memcmp(e->last_x, x, (size_t)e->n_params * sizeof *x) == 0;
+/* The kept run that answers this call: the same point, horizon and kind
+ * of run, or NULL. */
+static struct fit_eval_run *kept(fit_eval *e, const double *x, const double *jacobian) {
+  struct fit_eval_run *run = &e->last[jacobian != NULL];
+  if (!x || !run->have || run->frames != e->n_frames) return NULL;
+  return memcmp(run->x, x, (size_t)e->n_params * sizeof *x) == 0 ? run : NULL;
 }
 
-static int reserve_last(fit_eval *e, size_t n_res) {
-  if (n_res <= e->last_cap) return 0;
-  double *r = realloc(e->last_r, n_res * sizeof *r);
-  if (r) e->last_r = r;
-  double *jac = r ? realloc(e->last_jac, n_res * (size_t)e->n_params * sizeof *jac) : NULL;
-  if (jac) e->last_jac = jac;
+static int reserve(struct fit_eval_run *run, size_t n_res, size_t np) {
+  if (n_res <= run->cap) return 0;
+  double *r = realloc(run->r, n_res * sizeof *r);
+  if (r) run->r = r;
+  double *jac = r ? realloc(run->jac, n_res * (np > 0 ? np : 1) * sizeof *jac) : NULL;
+  if (jac) run->jac = jac;
   if (!r || !jac) return -1;
-  e->last_cap = n_res;
+  run->cap = n_res;
   return 0;
 }
+
+void fit_eval_forget(fit_eval *e) { e->last[0].have = e->last[1].have = 0; }
 
 /* Simulate at x (NULL: at the sim's values as they stand) and fill r and,
  * if jacobian != NULL, the Jacobian. Returns 0, or 1 if x does not simulate. */
@@ -153,29 +155,35 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   return 0;
 }
 
-/* Ceres asks for the Jacobian at its optimum again for the covariance,
- * and the drive bootstrap asks at the optimum once more: in bench_fit 26
- * of 69 Jacobian evaluations were such repeats. So the last simulation's
- * rows are kept and handed out again for the same point and horizon.
- * (Computing the Jacobian along with every residual-only evaluation, so
- * that the one Ceres asks for after accepting a step is a copy too, saved
- * no simulations in bench_fit and moved the diagnosis's fragile fits: a
- * run with sensitivities takes slightly other steps than one without.) */
+/* Ceres evaluates each solve's end point three times: the accepted
+ * step's cost (residuals only), the Jacobian there, and the summary's
+ * final cost (residuals only again); then the covariance and the drive
+ * bootstrap ask for the Jacobian there twice more. So the last run of
+ * each kind is kept and handed out again for the same point and horizon:
+ * bench_fit 151 -> 113 simulations, the same values to the bit. A cost is
+ * never answered from a run with sensitivities: those take other steps,
+ * and on the two-ball spindle their psi differed from a plain run's by up
+ * to 0.47 sigma; answered so, the fits' optima moved (test_fit_balls). */
 int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian) {
   fit_eval *e = user;
   size_t n_res = fit_eval_n_residuals(e), np = (size_t)e->n_params;
-  if (last_answers(e, x, jacobian)) {
+  struct fit_eval_run *run = kept(e, x, jacobian);
+  if (run) {
     e->n_reused++;
-    memcpy(r, e->last_r, n_res * sizeof *r);
-    if (jacobian) memcpy(jacobian, e->last_jac, n_res * np * sizeof *jacobian);
+    memcpy(r, run->r, n_res * sizeof *r);
+    if (jacobian) memcpy(jacobian, run->jac, n_res * np * sizeof *jacobian);
     return 0;
   }
-  e->have_last = 0;
-  if (!x || reserve_last(e, n_res) != 0) return simulate(e, x, r, jacobian);
-  if (simulate(e, x, e->last_r, jacobian ? e->last_jac : NULL) != 0) return 1;
-  e->have_last = 1, e->last_has_jac = jacobian != NULL, e->last_frames = e->n_frames;
-  memcpy(e->last_x, x, np * sizeof *x);
-  memcpy(r, e->last_r, n_res * sizeof *r);
-  if (jacobian) memcpy(jacobian, e->last_jac, n_res * np * sizeof *jacobian);
+  run = &e->last[jacobian != NULL];
+  run->have = 0;
+  if (!x || reserve(run, n_res, np) != 0) {
+    fit_eval_forget(e); /* the sim's values moved under the kept runs */
+    return simulate(e, x, r, jacobian);
+  }
+  if (simulate(e, x, run->r, jacobian ? run->jac : NULL) != 0) return 1;
+  run->have = 1, run->frames = e->n_frames;
+  memcpy(run->x, x, np * sizeof *x);
+  memcpy(r, run->r, n_res * sizeof *r);
+  if (jacobian) memcpy(jacobian, run->jac, n_res * np * sizeof *jacobian);
   return 0;
 }
