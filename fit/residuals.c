@@ -155,12 +155,12 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   return 0;
 }
 
-/* Ceres evaluates each solve's end point three times: the accepted
- * step's cost (residuals only), the Jacobian there, and the summary's
- * final cost (residuals only again); then the covariance and the drive
- * bootstrap ask for the Jacobian there twice more. So the last run of
- * each kind is kept and handed out again for the same point and horizon:
- * bench_fit 151 -> 113 simulations, the same values to the bit. A cost is
+/* A fit asks for the same run again: Ceres's covariance and then the
+ * drive bootstrap want the Jacobian at the optimum the last iteration
+ * evaluated, and Ceres ends each solve with the cost of a point it has
+ * just evaluated. So the last run of each kind is kept and handed out
+ * again for the same point and horizon: in bench_fit 38 of 151
+ * simulations were such repeats, and the values are the same to the bit. A cost is
  * never answered from a run with sensitivities: those take other steps,
  * and on the two-ball spindle their psi differed from a plain run's by up
  * to 0.47 sigma; answered so, the fits' optima moved (test_fit_balls). */
