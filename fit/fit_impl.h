@@ -78,8 +78,7 @@ typedef struct fit_eval {
   struct fit_eval_run {
     int have;
     size_t frames, cap;
-    double x[AB_FIT_MAX_PARAMS];
-    double *r, *jac;
+    double *x, *r, *jac; /* n_params (the geometry's evaluator has more than a fit's), rows */
   } last[2];
 } fit_eval;
 

@@ -38,7 +38,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
 }
 
 void fit_eval_free(fit_eval *e) {
-  for (int k = 0; k < 2; k++) free(e->last[k].r), free(e->last[k].jac);
+  for (int k = 0; k < 2; k++) free(e->last[k].x), free(e->last[k].r), free(e->last[k].jac);
   ab_sim_destroy(e->sim);
   ab_ctx_destroy(e->ctx);
   memset(e, 0, sizeof *e);
@@ -110,6 +110,7 @@ static struct fit_eval_run *kept(fit_eval *e, const double *x, const double *jac
 }
 
 static int reserve(struct fit_eval_run *run, size_t n_res, size_t np) {
+  if (!run->x && !(run->x = malloc((np > 0 ? np : 1) * sizeof *run->x))) return -1;
   if (n_res <= run->cap) return 0;
   double *r = realloc(run->r, n_res * sizeof *r);
   if (r) run->r = r;
