@@ -126,20 +126,6 @@ static int generic_off(ab_ctx *ctx, ab_design *d, plist *p) {
 
 /* ---- fitting it ---- */
 
-/* A law fitted afresh moves the base parameters; the effects already
- * added keep their fitted values in every start. Spread, their angles
- * took a whole turn and their sizes a factor 2, the first window hardly
- * sees them, and the beam carried starts with a wrong eccentricity
- * direction on: the wall drag law beside a fitted eccentricity of 44 um
- * then stood at 3.5e5 on t <= 18 s against the current model's 6.3e4. */
-static void keep_added_effects(const dx_env *env, const dx_model *current, ab_fit_options *fo) {
-  for (int j = 0; j < current->n_params && fo->n_no_spread < AB_FIT_MAX_PARAMS; j++) {
-    int base = 0;
-    for (int k = 0; k < env->o->fit.n_params; k++) base |= strcmp(current->params[j], env->o->fit.params[k]) == 0;
-    if (!base) fo->no_spread[fo->n_no_spread++] = current->params[j];
-  }
-}
-
 static ab_fit_options change_options(const dx_env *env, const dx_change *ch, const dx_model *current) {
   ab_fit_options fo = env->o->fit;
   fo.progress = NULL;
@@ -160,7 +146,6 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
      * phase on, with the base fit's starts and a beam of two. */
     fo.beam = 2;
     fo.max_iterations = 20;
-    keep_added_effects(env, current, &fo);
   } else {
     /* Next to the current optimum the first window can be longer; friction
      * and race effects show from the positioning phase on, so it grows in
