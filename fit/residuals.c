@@ -109,14 +109,19 @@ static struct fit_eval_run *kept(fit_eval *e, const double *x, const double *jac
   return memcmp(run->x, x, (size_t)e->n_params * sizeof *x) == 0 ? run : NULL;
 }
 
-static int reserve(struct fit_eval_run *run, size_t n_res, size_t np) {
+/* Room for a run of n_res rows; the Jacobian's only in the slot that
+ * keeps one (a 50 000-frame recording's is 0.8 MB a parameter). */
+static int reserve(struct fit_eval_run *run, size_t n_res, size_t np, int with_jac) {
   if (!run->x && !(run->x = malloc((np > 0 ? np : 1) * sizeof *run->x))) return -1;
   if (n_res <= run->cap) return 0;
   double *r = realloc(run->r, n_res * sizeof *r);
-  if (r) run->r = r;
-  double *jac = r ? realloc(run->jac, n_res * (np > 0 ? np : 1) * sizeof *jac) : NULL;
-  if (jac) run->jac = jac;
-  if (!r || !jac) return -1;
+  if (!r) return -1;
+  run->r = r;
+  if (with_jac) {
+    double *jac = realloc(run->jac, n_res * (np > 0 ? np : 1) * sizeof *jac);
+    if (!jac) return -1;
+    run->jac = jac;
+  }
   run->cap = n_res;
   return 0;
 }
@@ -177,7 +182,7 @@ int fit_eval_residuals(void *user, const double *x, double *r, double *jacobian)
   }
   run = &e->last[jacobian != NULL];
   run->have = 0;
-  if (!x || reserve(run, n_res, np) != 0) {
+  if (!x || reserve(run, n_res, np, jacobian != NULL) != 0) {
     fit_eval_forget(e); /* the sim's values moved under the kept runs */
     return simulate(e, x, r, jacobian);
   }
