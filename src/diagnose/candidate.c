@@ -137,13 +137,14 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
   /* Near its floor the current model fits nearly everything: whatever is
    * still missing is small, and the current optimum is next to the
    * candidate's whatever its law (on the bushing recording, after the
-   * bushing, lobes fitted afresh took 14 s of one thread to a delta BIC of +7.5) */
+   * bushing, the wall drag law fitted afresh would start from the base
+   * fit's spread of starts for nothing) */
   int near_floor = current->stats.chi2 <= env->o->adequate_excess * current->floor_chi2;
   if (e && e->fresh && !near_floor) {
-    /* A different law (drag, friction, spin-up), or an effect strong
-     * enough to move the base parameters (lobes), leaves them far from
-     * the candidate's optimum: fit it as afresh, from the acceleration
-     * phase on, with the base fit's starts and a beam of two. */
+    /* A different law (drag, friction, spin-up) leaves the base
+     * parameters far from the candidate's optimum: fit it as afresh, from
+     * the acceleration phase on, with the base fit's starts and a beam of
+     * two. */
     fo.beam = 2;
     fo.max_iterations = 20;
   } else {

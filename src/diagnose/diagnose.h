@@ -221,6 +221,10 @@ typedef struct dx_effect {
   int size;                        /* index in params[] of its size, or -1 */
   /* its own size test beyond the size parameter's (NULL: none) */
   int (*size_ok)(const dx_candidate *c, double sigmas);
+  /* The correction family of its kind (AB_CORR_NONE: none). A model with
+   * the effect that still misses has physics of that kind in another form:
+   * the family is fitted on the base model too, in its place. */
+  int family;
   dx_axis scan[3];                 /* global scan before the local fit (key NULL: none) */
   double scan_horizon_s;           /* over t <= this (0: the whole recording) */
 } dx_effect;

@@ -66,6 +66,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "rises sharply in the positioning phase (low Re), changing the lag and the synchronisation time",
      .phase_weight = {0.8, 0.6, 0.8, 1.0, 0.3},
      .applicable = drag_applicable,
+     .family = AB_CORR_SLIP_FLUID,
      .sets = {{"drag.law", "wall"}},
      .params = {"drag.wall_kappa_inf"},
      .fresh = 1, .size = -1,
@@ -76,6 +77,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "oscillation about the rotor speed",
      .phase_weight = {0.1, 0.2, 0.3, 1.0, 0.7},
      .applicable = rolling_applicable,
+     .family = AB_CORR_SLIP_RACE,
      /* a typical rolling resistance, not the Coulomb fit's mu: fitted with
       * the wrong law, mu is biased, and its bounds would exclude the answer */
      .sets = {{"friction.model", "rolling"}, {"friction.mu_r", "1e-3"}},
@@ -89,6 +91,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "settles off pi) and stops its slow creep",
      .phase_weight = {0.1, 0.1, 0.2, 1.0, 1.0},
      .applicable = static_applicable,
+     .family = AB_CORR_SLIP_RACE,
      .start = static_start, /* before the settings: it reads the current law */
      .sets = {{"friction.model", "static_rolling"}},
      .params = {"friction.mu_r", "friction.mu_s"},
@@ -103,6 +106,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.3, 0.3, 0.5, 0.8, 1.0},
      .harmonic_evidence = 1,
      .applicable = ecc_applicable,
+     .family = AB_CORR_ROTOR_HARMONIC,
      .sets = {{"race_eccentricity.enabled", "true"}, {"race_eccentricity.eps_um", "5"}},
      .params = {"race_eccentricity.eps_um", "race_eccentricity.theta_rad"},
      .nested = 1, .size = 0,
@@ -113,12 +117,17 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.7, 0.7, 0.7, 0.8, 0.6},
      .harmonic_evidence = 1,
      .applicable = lobes_applicable,
+     .family = AB_CORR_ROTOR_HARMONIC,
      .sets = {{"race_lobes.enabled", "true"}, {"race_lobes.amplitude_um", "10"}},
      .params = {"race_lobes.amplitude_um", "race_lobes.phase_rad"},
      /* over the acceleration phase alone the orders look alike: the ball
       * slips past the lobes too fast to tell 2 from 3 or 4, so the scan
-      * runs over the whole recording */
-     .nested = 1, .fresh = 1, .size = 0,
+      * runs over the whole recording. Fitted locally from the scan's point
+      * like the other race effects, not afresh from the base fit's five
+      * starts: at 20 um and 60 um the same optimum (amplitude 20.046 and
+      * 60.02 um, delta BIC equal to 0.1), in 8.7 s of one thread instead
+      * of 28.5 s; as a losing candidate it took 15-31 s afresh. */
+     .nested = 1, .size = 0,
      .scan = {{"race_lobes.order", 5, {2, 3, 4, 5, 6}}, {"race_lobes.amplitude_um", 5, {2, 5, 10, 20, 40}},
               {"race_lobes.phase_rad", ANGLES8}}},
     {.name = "ekman_spinup",
@@ -126,6 +135,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "says, so the ball lags more early in the ramp",
      .phase_weight = {1.0, 0.6, 0.4, 0.3, 0.1},
      .applicable = ekman_applicable,
+     .family = AB_CORR_BETA_SPEED,
      .sets = {{"ekman_spinup.enabled", "true"}},
      .fresh = 1, .size = -1},
     {.name = "virtual_mass",
@@ -133,6 +143,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "positioning oscillation (its period)",
      .phase_weight = {0.4, 0.8, 0.6, 0.9, 0.2},
      .applicable = vm_applicable,
+     .family = AB_CORR_NONE,
      .sets = {{"virtual_mass.enabled", "true"}, {"virtual_mass.ca", "0.5"}},
      .params = {"virtual_mass.ca"},
      .nested = 1, .size = 0,
@@ -142,6 +153,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
                   "flatten the resonance (strongest in x, y where displacement is recorded)",
      .phase_weight = {0.2, 1.0, 0.6, 0.3, 0.1},
      .applicable = bush_applicable,
+     .family = AB_CORR_ROTOR_SIDE,
      .sets = {{"bushing_viscoelastic.enabled", "true"}},
      .start = bush_start,
      .params = {"bushing_viscoelastic.stiffness2_n_m", "bushing_viscoelastic.damping2_n_s_m"},

@@ -347,6 +347,18 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   }
 }
 
+/* Slot of family `add` on the base model into pick[], unless it is there
+ * already or was fitted in full. */
+static void pick_on_base(const dx_round *round, const dx_change *ch, int add, int *pick, int *k) {
+  for (int j = 0; j < round->n_candidates; j++) {
+    if (!ch[j].from || ch[j].add != add || (round->candidate[j].fitted && !round->candidate[j].screened)) continue;
+    for (int i = 0; i < *k; i++)
+      if (pick[i] == j) return;
+    pick[(*k)++] = j;
+    return;
+  }
+}
+
 /* The families fitted in full on the current model that did best, fitted
  * in full on the base model too, from zero on growing windows. A named
  * effect can take a share of physics it does not have: on a viscous race
@@ -354,11 +366,17 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
  * stopped at 1.5 times the floor, while on the base model the families
  * ranked too close (85-87 % by the step) for slip_race to be screened
  * there; started where it ended on the current model, slip_race on the
- * base stopped at 6 times the floor, from zero it reached it. Replacing
- * the named effects is then choose()'s decision, by BIC. */
+ * base stopped at 6 times the floor, from zero it reached it. So is the
+ * family of each named effect added (effects.c): a model that has the
+ * effect and still misses has physics of that kind in another form. On
+ * the anisotropic support the viscoelastic bushing entered first (99.99 %
+ * of the misfit), then lobes and eccentricity; the families best on top of
+ * them were a drift in time and a speed-dependent push, and rotor_side,
+ * the bushing's family, was fitted on the base only through this rule.
+ * Replacing the named effects is then choose()'s decision, by BIC. */
 static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
-  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE], k = 0, used[DX_MAX_CANDIDATES] = {0};
-  while (k < DX_GENERIC_ON_BASE) {
+  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
+  for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
     int best = -1;
     for (int i = 0; i < n; i++) {
       const dx_candidate *c = &round->candidate[i];
@@ -367,19 +385,19 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
     }
     if (best < 0) break;
     used[best] = 1;
-    for (int j = 0; j < n; j++)
-      if (ch[j].from && ch[j].add == ch[best].add && !(round->candidate[j].fitted && !round->candidate[j].screened))
-        pick[k++] = j;
+    pick_on_base(round, ch, ch[best].add, pick, &k);
   }
+  for (int e = 0; e < DX_N_EFFECTS; e++)
+    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_on_base(round, ch, dx_effects[e].family, pick, &k);
   if (k == 0) return;
-  dx_change full[DX_GENERIC_ON_BASE];
-  dx_candidate c[DX_GENERIC_ON_BASE];
-  ab_fit *refits[DX_GENERIC_ON_BASE] = {0};
+  dx_change full[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
+  dx_candidate c[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
+  ab_fit *refits[DX_GENERIC_ON_BASE + DX_N_EFFECTS] = {0};
   for (int i = 0; i < k; i++) {
     full[i] = ch[pick[i]], full[i].screen = 0;
     c[i] = round->candidate[pick[i]], c[i].fitted = 0;
   }
-  progress(st, "fitting the %d best families on the base model too", k);
+  progress(st, "fitting %d families on the base model too (the best on the current one, those of its named effects)", k);
   race_all(st, k, NULL, full, c, refits, round);
   for (int i = 0; i < k; i++) {
     round->candidate[pick[i]] = c[i];
