@@ -246,7 +246,15 @@ static int job_prepare(fit_job *job) {
 
 /* Keep a beam of the best distinct stage-1 optima: a parameter the first
  * window hardly sees (friction) can sit in any of several valleys of the
- * later ones, so each is carried through every stage and the best wins. */
+ * later ones, so each is carried through every stage and the best wins.
+ * Starts that end within FIT_SAME_POINT of each other (largest relative
+ * difference of a scaled parameter) are one point: the valleys of the
+ * later windows lie factors apart, and when the model misses the data the
+ * starts stop on the first window's iteration limit near one point, not at
+ * it (rolling friction fitted with Coulomb's law: three of five starts
+ * within 1.1e-3, all three carried on: the diagnosis's base fit took 7.3 s,
+ * 4.2 s with one of them, the same optimum). */
+#define FIT_SAME_POINT 1e-2
 static void choose_beam(fit_job *job, const stage_result *starts) {
   int taken[FIT_STARTS_MAX] = {0}, np = job->np;
   job->n_beam = 0;
@@ -259,7 +267,7 @@ static void choose_beam(fit_job *job, const stage_result *starts) {
         double dist = 0;
         for (int j = 0; j < np; j++)
           dist = fmax(dist, fabs(starts[s].x[j] - job->beam[k].x[j]) / fmax(fabs(job->beam[k].x[j]), 1e-3));
-        duplicate |= dist < 1e-3;
+        duplicate |= dist < FIT_SAME_POINT;
       }
       if (duplicate) taken[s] = 1;
       else if (best < 0 || starts[s].outcome.cost_final < starts[best].outcome.cost_final) best = s;
