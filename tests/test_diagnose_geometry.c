@@ -1,6 +1,7 @@
 /* test_diagnose_geometry.c -- hidden race eccentricity and lobes, Ekman
- * spin-up, virtual mass and bushing viscoelasticity (see diagnose_cases.h),
- * recorded from a geometry 0.1 % off the design's. */
+ * spin-up, virtual mass and bushing viscoelasticity, and a virtual-mass
+ * coefficient other than the design's (see diagnose_cases.h), recorded from
+ * a geometry 0.1 % off the design's. */
 #include "diagnose_cases.h"
 
 static const dx_case cases[] = {
@@ -22,6 +23,11 @@ static const dx_case cases[] = {
     {"bushing_viscoelastic", .record = {"bushing_viscoelastic.enabled=true", "bushing_viscoelastic.stiffness2_n_m=2200", "bushing_viscoelastic.damping2_n_s_m=44"},
      .expect = {"bushing_viscoelastic"}, .truth_key = {"bushing_viscoelastic.stiffness2_n_m"}, .truth = {2200},
      .noise = 0.004, .seed = 25, .geometry_off = 1},
+    /* not missing but mis-set: the design has virtual mass on at the
+     * paper's C_A = 2, the rig's is 0.5 */
+    {"virtual_mass at C_A = 0.5 where the design says 2 (its values refitted)", .record = {"virtual_mass.ca=0.5"},
+     .expect = {"virtual_mass_values"}, .truth_key = {"virtual_mass.ca"}, .truth = {0.5}, .noise = 0.004, .seed = 26,
+     .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

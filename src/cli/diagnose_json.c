@@ -73,6 +73,9 @@ static void json_candidate(json_writer *w, const dx_candidate *c) {
   json_begin_object(w, NULL);
   json_string(w, "effect", c->effect);
   json_string(w, "kind", c->kind == DX_GENERIC ? "generic" : "named");
+  /* the values of an effect the design has on, fitted: which effect */
+  json_bool(w, "refit", c->refit);
+  if (c->kind == DX_NAMED && c->index >= 0) json_string(w, "of_effect", dx_effects[c->index].name);
   json_begin_array(w, "params");
   for (int j = 0; j < c->n_params; j++) {
     json_begin_object(w, NULL);

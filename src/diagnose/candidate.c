@@ -102,10 +102,17 @@ static int switch_off(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_eff
     if (s == AB_OK) s = copy_key(ctx, d, env->design, e->params[k]);
     plist_drop(p, e->params[k]);
   }
-  for (int k = 0; k < 2 && e->drops[k]; k++)
+  /* an effect the design has on dropped nothing: its values were refitted */
+  int refitted = e->refit_name && dx_effect_on(ctx, env->design, (int)(e - dx_effects)) == 1;
+  for (int k = 0; k < 2 && e->drops[k] && !refitted; k++)
     for (int j = 0; j < env->o->fit.n_params; j++)
       if (strcmp(env->o->fit.params[j], e->drops[k]) == 0) plist_add(p, e->drops[k]);
   return s;
+}
+
+/* The values of an effect the design has on join the fit, as they are. */
+static void free_values(const dx_effect *e, plist *p) {
+  for (int k = 0; k < 3; k++) plist_add(p, e->params[k]);
 }
 
 static int generic_on(ab_ctx *ctx, ab_design *d, int family, plist *p) {
@@ -140,7 +147,7 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
    * bushing, the wall drag law fitted afresh would start from the base
    * fit's spread of starts for nothing) */
   int near_floor = current->stats.chi2 <= env->o->adequate_excess * current->floor_chi2;
-  if (e && e->fresh && !near_floor) {
+  if (e && e->fresh && !ch->refit && !near_floor) {
     /* A different law (drag, friction, spin-up) leaves the base
      * parameters far from the candidate's optimum: fit it as afresh, from
      * the acceleration phase on, with the base fit's starts and a beam of
@@ -328,12 +335,20 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
   c->delta_bic = c->stats.bic - current->stats.bic;
   int df = c->stats.n_params - current->stats.n_params;
   double gain = current->stats.chi2 - c->stats.chi2;
-  int nested = (e && e->nested) || (ch->kind == DX_GENERIC && ch->add >= 0);
+  /* a refit is the current model at other values: nested */
+  int nested = (e && (e->nested || ch->refit)) || (ch->kind == DX_GENERIC && ch->add >= 0);
   c->lr_p_value = nested && df > 0 ? gsl_cdf_chisq_Q(fmax(gain, 0), df) : NAN;
   c->share_explained = dx_share_explained(current, c->stats.chi2);
   c->n_params = ab_fit_n_params(f);
   c->identified = !any_arbitrary_bound(f);
   c->magnitude = -1;
+  c->magnitude_origin = 0;
+  c->floor_chi2 = dx_floor_chi2(f);
+  if (!isfinite(c->floor_chi2)) c->floor_chi2 = current->floor_chi2;
+  c->refit = ch->refit;
+  /* a refit's size is how far its first value moved from the design's */
+  int size_at = e ? (e->size >= 0 ? e->size : ch->refit ? 0 : -1) : -1;
+  const char *size_key = size_at >= 0 ? e->params[size_at] : NULL;
   double best_z = -1;
   for (int j = 0; j < c->n_params; j++) {
     const char *name = ab_fit_param_name(f, j);
@@ -341,7 +356,10 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
     c->param_value[j] = ab_fit_value(f, j);
     c->param_stderr[j] = ab_fit_stderr(f, j);
     c->param_at_bound[j] = ab_fit_at_bound(f, j);
-    if (e && e->size >= 0 && e->params[e->size] && strcmp(name, e->params[e->size]) == 0) c->magnitude = j;
+    if (size_key && strcmp(name, size_key) == 0) {
+      c->magnitude = j;
+      if (ch->refit) c->magnitude_origin = ab_fit_design(current->fit)->value[des_key_id(name)];
+    }
     /* a correction's size: its clearest coefficient */
     double z = fabs(c->param_value[j] / c->param_stderr[j]);
     if (ch->kind == DX_GENERIC && strncmp(name, "correction.", 11) == 0 && z > best_z) best_z = z, c->magnitude = j;
@@ -362,9 +380,14 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
     s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
     const dx_effect *e = &dx_effects[ch->add];
-    s = switch_on(ctx, d, e, p);
+    /* A refit starts at the design's values, the current optimum, where
+     * LM only goes down: a grid point there could be worse than the model
+     * it extends (on the bushing recording the wall law's kappa from its
+     * scan ended 3x worse on the scan's window than the scan) */
+    if (ch->refit) free_values(e, p);
+    else s = switch_on(ctx, d, e, p);
     c->scan_horizon_s = e->scan_horizon_s;
-    if (s == AB_OK) c->scan_cost = dx_scan(env, e, ctx, d, runner_up);
+    if (s == AB_OK && !ch->refit) c->scan_cost = dx_scan(env, e, ctx, d, runner_up);
   }
   return s;
 }
@@ -467,13 +490,20 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   /* Far above the floor every extra freedom lowers BIC: an effect must
    * explain a real part of the misfit, not nibble at something it is not. */
   if (!(c->share_explained >= o->min_share)) return 0;
+  /* A design's value is called off only when the recording bears out
+   * another one: its refit must reach the floor (within adequate_excess).
+   * Freed, a virtual-mass coefficient or a wall-law constant absorbs a
+   * share of physics that is not theirs: on a tilted axis C_A took 82 % of
+   * the misfit, on a viscous race film kappa and C_A entered beside the
+   * eccentricity and no correction reached the floor. */
+  if (c->refit && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. */
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
-    if (!(fabs(c->param_value[j]) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+    if (!(fabs(c->param_value[j] - c->magnitude_origin) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
   }
   if (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].size_ok &&
       !dx_effects[c->index].size_ok(c, o->magnitude_sigmas))

@@ -114,6 +114,9 @@ typedef struct dx_candidate {
   double scan_horizon_s;
   int n_params;
   int magnitude;           /* index of the effect's size parameter (nested), or -1 */
+  double magnitude_origin; /* the size the current model has: 0, or a refit's design value */
+  int refit;               /* the values of an effect the design has on, fitted (not switched on) */
+  double floor_chi2;       /* the noise floor of its own fit */
   char param_name[AB_FIT_MAX_PARAMS][64];
   double param_value[AB_FIT_MAX_PARAMS], param_stderr[AB_FIT_MAX_PARAMS];
   int param_at_bound[AB_FIT_MAX_PARAMS];
@@ -225,11 +228,18 @@ typedef struct dx_effect {
    * the effect that still misses has physics of that kind in another form:
    * the family is fitted on the base model too, in its place. */
   int family;
+  /* Its name when the design has it on and its values are fitted instead
+   * (NULL: it has none to fit): a design's virtual-mass coefficient, an
+   * eccentricity or a wall-law constant can be off as much as missing. */
+  const char *refit_name;
   dx_axis scan[3];                 /* global scan before the local fit (key NULL: none) */
   double scan_horizon_s;           /* over t <= this (0: the whole recording) */
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
 int dx_effect_index(const char *name);
+/* 1 if design d has effect e on as the effect's settings switch it on
+ * (its parameters at any value), 0 if not, or an error code below 0. */
+int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e);
 
 /* ---- candidates (candidate.c): one fitted alternative to the model ---- */
 
@@ -283,6 +293,7 @@ typedef struct dx_change {
   int remove; /* named effect to drop, -1 none */
   int remove_generic; /* drop the correction */
   int screen; /* a short fit, to rank candidates */
+  int refit;  /* add: fit the values of an effect the design has on */
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;

@@ -67,6 +67,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.8, 0.6, 0.8, 1.0, 0.3},
      .applicable = drag_applicable,
      .family = AB_CORR_SLIP_FLUID,
+     .refit_name = "drag_reynolds_values",
      .sets = {{"drag.law", "wall"}},
      .params = {"drag.wall_kappa_inf"},
      .fresh = 1, .size = -1,
@@ -78,6 +79,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.1, 0.2, 0.3, 1.0, 0.7},
      .applicable = rolling_applicable,
      .family = AB_CORR_SLIP_RACE,
+     .refit_name = "rolling_friction_values",
      /* a typical rolling resistance, not the Coulomb fit's mu: fitted with
       * the wrong law, mu is biased, and its bounds would exclude the answer */
      .sets = {{"friction.model", "rolling"}, {"friction.mu_r", "1e-3"}},
@@ -92,6 +94,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.1, 0.1, 0.2, 1.0, 1.0},
      .applicable = static_applicable,
      .family = AB_CORR_SLIP_RACE,
+     .refit_name = "static_rolling_friction_values",
      .start = static_start, /* before the settings: it reads the current law */
      .sets = {{"friction.model", "static_rolling"}},
      .params = {"friction.mu_r", "friction.mu_s"},
@@ -107,6 +110,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .harmonic_evidence = 1,
      .applicable = ecc_applicable,
      .family = AB_CORR_ROTOR_HARMONIC,
+     .refit_name = "race_eccentricity_values",
      .sets = {{"race_eccentricity.enabled", "true"}, {"race_eccentricity.eps_um", "5"}},
      .params = {"race_eccentricity.eps_um", "race_eccentricity.theta_rad"},
      .nested = 1, .size = 0,
@@ -118,6 +122,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .harmonic_evidence = 1,
      .applicable = lobes_applicable,
      .family = AB_CORR_ROTOR_HARMONIC,
+     .refit_name = "race_lobes_values",
      .sets = {{"race_lobes.enabled", "true"}, {"race_lobes.amplitude_um", "10"}},
      .params = {"race_lobes.amplitude_um", "race_lobes.phase_rad"},
      /* over the acceleration phase alone the orders look alike: the ball
@@ -144,6 +149,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.4, 0.8, 0.6, 0.9, 0.2},
      .applicable = vm_applicable,
      .family = AB_CORR_NONE,
+     .refit_name = "virtual_mass_values",
      .sets = {{"virtual_mass.enabled", "true"}, {"virtual_mass.ca", "0.5"}},
      .params = {"virtual_mass.ca"},
      .nested = 1, .size = 0,
@@ -154,6 +160,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .phase_weight = {0.2, 1.0, 0.6, 0.3, 0.1},
      .applicable = bush_applicable,
      .family = AB_CORR_ROTOR_SIDE,
+     .refit_name = "bushing_viscoelastic_values",
      .sets = {{"bushing_viscoelastic.enabled", "true"}},
      .start = bush_start,
      .params = {"bushing_viscoelastic.stiffness2_n_m", "bushing_viscoelastic.damping2_n_s_m"},
@@ -164,4 +171,24 @@ int dx_effect_index(const char *name) {
   for (int e = 0; e < DX_N_EFFECTS; e++)
     if (name && strcmp(dx_effects[e].name, name) == 0) return e;
   return -1;
+}
+
+static int is_param(const dx_effect *e, const char *key) {
+  for (int j = 0; j < 3 && e->params[j]; j++)
+    if (strcmp(e->params[j], key) == 0) return 1;
+  return 0;
+}
+
+int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e) {
+  const dx_effect *fx = &dx_effects[e];
+  ab_design *probe = NULL;
+  int s = ab_design_copy(ctx, d, &probe), on = 1;
+  for (int k = 0; s == AB_OK && k < 3 && fx->sets[k].key; k++) {
+    if (is_param(fx, fx->sets[k].key)) continue; /* a start value, not a switch */
+    int key = des_key_id(fx->sets[k].key);
+    s = ab_design_set(ctx, probe, fx->sets[k].key, fx->sets[k].value);
+    if (s == AB_OK && key >= 0) on &= probe->value[key] == d->value[key];
+  }
+  ab_design_destroy(probe);
+  return s == AB_OK ? on : s;
 }

@@ -224,13 +224,16 @@ static int forward_named(dx_state *st, int *status) {
   dx_round *round = new_round(st, DX_NAMED);
   if (!round) return 0;
   for (int e = 0; e < DX_N_EFFECTS; e++) {
-    if (st->cur.has[e] || st->retired[e] || !(st->previous_delta[e] < 0) || !dx_effects[e].applicable(d)) continue;
+    if (st->cur.has[e] || st->retired[e] || !(st->previous_delta[e] < 0)) continue;
+    /* an effect the design has on is a candidate too, at other values */
+    int refit = !dx_effects[e].applicable(d);
+    if (refit && !(dx_effects[e].refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1)) continue;
     dx_candidate *c = &round->candidate[n];
-    c->effect = dx_effects[e].name;
+    c->effect = refit ? dx_effects[e].refit_name : dx_effects[e].name;
     c->signature = dx_effects[e].signature;
     c->score = score_of(&dx_effects[e], &st->located);
-    c->kind = DX_NAMED, c->index = e;
-    ch[n++] = (dx_change){.kind = DX_NAMED, .add = e, .remove = -1};
+    c->kind = DX_NAMED, c->index = e, c->refit = refit;
+    ch[n++] = (dx_change){.kind = DX_NAMED, .add = e, .remove = -1, .refit = refit};
   }
   round->n_candidates = n;
   if (n == 0) {
@@ -292,9 +295,10 @@ static int backward(dx_state *st, int keep, int *status) {
     if (!fits[i]) continue;
     dx_model reduced = {0};
     dx_model_adopt(&reduced, fits[i], NULL);
-    dx_change as_added = {.kind = DX_NAMED, .add = who[i], .remove = -1};
+    int slot = added_slot(st->r, who[i]), refit = slot >= 0 && st->r->added[slot].refit;
+    dx_change as_added = {.kind = DX_NAMED, .add = who[i], .remove = -1, .refit = refit};
     memset(&against[i], 0, sizeof against[i]);
-    against[i].effect = dx_effects[who[i]].name;
+    against[i].effect = refit ? dx_effects[who[i]].refit_name : dx_effects[who[i]].name;
     dx_describe(&reduced, &as_added, st->cur.fit, &against[i]);
     reduced.fit = NULL;
     if (!dx_significant(&against[i], st->env.o, reduced.stats.chi2) && against[i].delta_bic > worst_delta)

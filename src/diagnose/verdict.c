@@ -28,7 +28,38 @@ static void append(char *buf, size_t n, const char *fmt, ...) {
   va_end(ap);
 }
 
-static void names_of(const dx_result *r, char *out, size_t n) {
+/* The effects switched on (refits 0) or the effects whose design values
+ * were refitted (refits 1), each with its delta BIC; a refit also with the
+ * value that moved. */
+static int names_of(const dx_result *r, int refits, char *out, size_t n) {
+  out[0] = '\0';
+  int count = 0, total = 0;
+  for (int i = 0; i < r->n_added; i++) total += r->added[i].refit == refits;
+  for (int i = 0; i < r->n_added; i++) {
+    const dx_candidate *c = &r->added[i];
+    if (c->refit != refits) continue;
+    const char *sep = count ? (count + 1 == total ? " and " : ", ") : "";
+    int j = c->magnitude;
+    if (refits && j >= 0)
+      append(out, n, "%s%s (%s %.4g +- %.2g, the design's %.4g; delta BIC %+.1f)", sep, dx_effects[c->index].name,
+             c->param_name[j], c->param_value[j], c->param_stderr[j], c->magnitude_origin, c->delta_bic);
+    else append(out, n, "%s%s (delta BIC %+.1f)", sep, refits ? dx_effects[c->index].name : c->effect, c->delta_bic);
+    count++;
+  }
+  return count;
+}
+
+/* "leaves out X" for effects switched on; "its values of Y are off" for
+ * effects the design has on at values the recording does not bear out. */
+static void what_is_wrong(const dx_result *r, char *out, size_t n) {
+  char added[512], refitted[512];
+  int n_added = names_of(r, 0, added, sizeof added), n_refit = names_of(r, 1, refitted, sizeof refitted);
+  out[0] = '\0';
+  if (n_added) append(out, n, "The base model leaves out %s.", added);
+  if (n_refit) append(out, n, "%sThe design's values of %s do not match the recording.", n_added ? " " : "", refitted);
+}
+
+static void names_all(const dx_result *r, char *out, size_t n) {
   out[0] = '\0';
   for (int i = 0; i < r->n_added; i++)
     append(out, n, "%s%s (delta BIC %+.1f)", i ? (i + 1 == r->n_added ? " and " : ", ") : "", r->added[i].effect,
@@ -76,8 +107,9 @@ void dx_write_verdict(dx_result *r) {
   int added = r->n_added > 0 || r->has_generic;
   r->verdict_class = !added ? (r->mismatch.adequate ? DX_ADEQUATE : DX_UNEXPLAINED)
                             : (f->adequate ? DX_EXPLAINED : DX_PARTLY_EXPLAINED);
-  char names[512], where[512], floor_words[160];
-  names_of(r, names, sizeof names);
+  char names[512], where[512], floor_words[160], wrong[1100];
+  names_all(r, names, sizeof names);
+  what_is_wrong(r, wrong, sizeof wrong);
   remaining(f, where, sizeof where);
   char *v = r->verdict;
   size_t n = sizeof r->verdict;
@@ -100,7 +132,7 @@ void dx_write_verdict(dx_result *r) {
     break;
   case DX_EXPLAINED:
     at_floor(f, floor_words, sizeof floor_words);
-    if (r->n_added) append(v, n, "The base model leaves out %s.", names);
+    if (r->n_added) append(v, n, "%s", wrong);
     append(v, n, "%sWith %s added, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
            "the residual is %s.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
            r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic, floor_words);
