@@ -59,6 +59,12 @@ static void what_is_wrong(const dx_result *r, char *out, size_t n) {
   if (n_refit) append(out, n, "%sThe design's values of %s do not match the recording.", n_added ? " " : "", refitted);
 }
 
+static int all_refits(const dx_result *r) {
+  int refits = 0;
+  for (int i = 0; i < r->n_added; i++) refits += r->added[i].refit;
+  return r->n_added > 0 && refits == r->n_added && !r->has_generic;
+}
+
 static void names_all(const dx_result *r, char *out, size_t n) {
   out[0] = '\0';
   for (int i = 0; i < r->n_added; i++)
@@ -133,8 +139,9 @@ void dx_write_verdict(dx_result *r) {
   case DX_EXPLAINED:
     at_floor(f, floor_words, sizeof floor_words);
     if (r->n_added) append(v, n, "%s", wrong);
-    append(v, n, "%sWith %s added, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
+    append(v, n, "%sWith %s %s, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
            "the residual is %s.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
+           all_refits(r) ? "refitted" : "added",
            r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic, floor_words);
     generic_sentence(r, v, n);
     if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
