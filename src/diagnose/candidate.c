@@ -503,7 +503,11 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
-    if (!(fabs(c->param_value[j] - c->magnitude_origin) > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+    double moved = fabs(c->param_value[j] - c->magnitude_origin);
+    if (!(moved > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+    /* a design value a few per cent off, beside another change, is not
+     * borne out by the recording (options: refit_min_change) */
+    if (c->refit && !(moved > o->refit_min_change * fabs(c->magnitude_origin))) return 0;
   }
   if (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].size_ok &&
       !dx_effects[c->index].size_ok(c, o->magnitude_sigmas))

@@ -175,6 +175,10 @@ typedef struct dx_options {
                              unknown mismatch lower BIC too (they absorbed 5-10 % of a warming
                              fluid's misfit, 30 x the noise, and were added) */
   double adequate_excess; /* a model is adequate with chi^2 within this factor of the floor (1.5) */
+  double refit_min_change;/* a design's value is called off only if its refit moves it by more than
+                             this share of it too (0.1): on static rolling friction (seed 31) the
+                             wall law's kappa and C_A, freed beside the friction law, moved by 3.8
+                             and 7 % at 2.9 standard errors and lowered BIC by 543 and 455 */
   int generic;            /* try the generic correction (default 1) */
   /* fitted alongside the base parameters in every model, starting at the
    * design's values: a real rig's geometry is never the design's, and the

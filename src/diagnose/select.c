@@ -32,6 +32,7 @@ void dx_options_default(dx_options *o) {
   o->bic_threshold = 10;
   o->p_threshold = 0.01;
   o->magnitude_sigmas = 5;
+  o->refit_min_change = 0.1;
   o->min_share = 0.2;
   o->adequate_excess = 1.5;
   o->generic = 1;
