@@ -144,8 +144,8 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
   /* Near its floor the current model fits nearly everything: whatever is
    * still missing is small, and the current optimum is next to the
    * candidate's whatever its law (on the bushing recording, after the
-   * bushing, the wall drag law fitted afresh would start from the base
-   * fit's spread of starts for nothing) */
+   * bushing, race lobes, then fitted afresh, took 14 s of one thread to a
+   * delta BIC of +7.5; from their scan's point 5 s, +7.0) */
   int near_floor = current->stats.chi2 <= env->o->adequate_excess * current->floor_chi2;
   if (e && e->fresh && !ch->refit && !near_floor) {
     /* A different law (drag, friction, spin-up) leaves the base
