@@ -50,19 +50,15 @@ static int names_of(const dx_result *r, int refits, char *out, size_t n) {
 }
 
 /* "leaves out X" for effects switched on; "its values of Y are off" for
- * effects the design has on at values the recording does not bear out. */
-static void what_is_wrong(const dx_result *r, char *out, size_t n) {
+ * effects the design has on at values the recording does not bear out.
+ * Returns how many were refits. */
+static int what_is_wrong(const dx_result *r, char *out, size_t n) {
   char added[512], refitted[512];
   int n_added = names_of(r, 0, added, sizeof added), n_refit = names_of(r, 1, refitted, sizeof refitted);
   out[0] = '\0';
   if (n_added) append(out, n, "The base model leaves out %s.", added);
   if (n_refit) append(out, n, "%sThe design's values of %s do not match the recording.", n_added ? " " : "", refitted);
-}
-
-static int all_refits(const dx_result *r) {
-  int refits = 0;
-  for (int i = 0; i < r->n_added; i++) refits += r->added[i].refit;
-  return r->n_added > 0 && refits == r->n_added && !r->has_generic;
+  return n_refit;
 }
 
 static void names_all(const dx_result *r, char *out, size_t n) {
@@ -115,7 +111,8 @@ void dx_write_verdict(dx_result *r) {
                             : (f->adequate ? DX_EXPLAINED : DX_PARTLY_EXPLAINED);
   char names[512], where[512], floor_words[160], wrong[1100];
   names_all(r, names, sizeof names);
-  what_is_wrong(r, wrong, sizeof wrong);
+  int n_refit = what_is_wrong(r, wrong, sizeof wrong);
+  int only_refits = r->n_added > 0 && n_refit == r->n_added && !r->has_generic;
   remaining(f, where, sizeof where);
   char *v = r->verdict;
   size_t n = sizeof r->verdict;
@@ -141,7 +138,7 @@ void dx_write_verdict(dx_result *r) {
     if (r->n_added) append(v, n, "%s", wrong);
     append(v, n, "%sWith %s %s, RMS psi falls from %.4g to %.4g rad (noise floor %.4g rad) and BIC from %.1f to %.1f; "
            "the residual is %s.", r->n_added ? " " : "", r->n_added + r->has_generic > 1 ? "them" : "it",
-           all_refits(r) ? "refitted" : "added",
+           only_refits ? "refitted" : "added",
            r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic, floor_words);
     generic_sentence(r, v, n);
     if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
