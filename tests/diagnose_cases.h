@@ -76,6 +76,27 @@ static inline double param_error(const char *key, double value, double truth) {
   return e;
 }
 
+/* The final model's values of the case's truth keys, each within 3
+ * standard errors of the truth; returns the failures. */
+static inline int check_truth(const dx_case *c, const dx_result *r) {
+  int failures = 0;
+  for (int k = 0; k < 3 && c->truth_key[k]; k++) {
+    int found_key = 0;
+    const ab_fit *fit = r->final_fit; /* the final model has every parameter */
+    for (int j = 0; j < ab_fit_n_params(fit); j++) {
+      if (strcmp(ab_fit_param_name(fit, j), c->truth_key[k]) != 0) continue;
+      found_key = 1;
+      double v = ab_fit_value(fit, j), se = ab_fit_stderr(fit, j);
+      double err = param_error(c->truth_key[k], v, c->truth[k]);
+      printf("    %s = %.5g +- %.2g (truth %.5g, %+.1f se)%s\n", c->truth_key[k], v, se, c->truth[k], err / se,
+             ab_fit_at_bound(fit, j) ? " AT BOUND" : "");
+      if (!(fabs(err) <= 3 * se)) printf("FAIL %s: %s outside 3 standard errors\n", c->name, c->truth_key[k]), failures++;
+    }
+    if (!found_key) printf("FAIL %s: %s was not fitted\n", c->name, c->truth_key[k]), failures++;
+  }
+  return failures;
+}
+
 static inline void case_progress(void *user, const char *what) {
   (void)user;
   struct timespec now;
@@ -141,6 +162,9 @@ static inline int run_case(const dx_case *c) {
          dx_verdict_class_name(r.verdict_class), dbic, r.base.rms_angle_rad, r.final.rms_angle_rad,
          r.final_mismatch.sigma_psi * sqrt(r.final_mismatch.floor_per_frame), r.wall_time_s);
   printf("    verdict: %s\n", r.verdict);
+  for (int j = 0; r.has_generic && j < r.generic.n_terms; j++)
+    printf("    %s %s: %.4g +- %.2g %s\n", r.generic.name, r.generic.term_name[j], r.generic.value[j],
+           r.generic.stderr_[j], r.generic.unit);
   for (int k = 0; getenv("AUTOBAL_TEST_VERBOSE") && k < r.n_rounds; k++)
     for (int i = 0; i < r.round[k].n_candidates; i++) {
       const dx_candidate *cd = &r.round[k].candidate[i];
@@ -163,6 +187,7 @@ static inline int run_case(const dx_case *c) {
       printf("FAIL %s: class %s, the %s family does not reach the floor\n", c->name,
              dx_verdict_class_name(r.verdict_class), c->generic), failures++;
     if (c->must_explain && r.n_added) printf("FAIL %s: library effect %s kept\n", c->name, found), failures++;
+    if (r.verdict_class == DX_EXPLAINED) failures += check_truth(c, &r);
   } else {
     if (!r.final_mismatch.adequate)
       printf("FAIL %s: final model not adequate (%.2fx the floor)\n", c->name, r.final_mismatch.excess), failures++;
@@ -177,20 +202,7 @@ static inline int run_case(const dx_case *c) {
     int expected = c->expect[1] ? 2 : 1;
     if (r.n_added > expected) printf("FAIL %s: more effects than hidden: %s\n", c->name, found), failures++;
     if (!(r.final.rms_angle_rad < r.base.rms_angle_rad)) printf("FAIL %s: fit did not improve\n", c->name), failures++;
-    for (int k = 0; k < 3 && c->truth_key[k]; k++) {
-      int found_key = 0;
-      const ab_fit *fit = r.final_fit; /* the final model has every parameter */
-      for (int j = 0; j < ab_fit_n_params(fit); j++) {
-        if (strcmp(ab_fit_param_name(fit, j), c->truth_key[k]) != 0) continue;
-        found_key = 1;
-        double v = ab_fit_value(fit, j), se = ab_fit_stderr(fit, j);
-        double err = param_error(c->truth_key[k], v, c->truth[k]);
-        printf("    %s = %.5g +- %.2g (truth %.5g, %+.1f se)%s\n", c->truth_key[k], v, se, c->truth[k], err / se,
-               ab_fit_at_bound(fit, j) ? " AT BOUND" : "");
-        if (!(fabs(err) <= 3 * se)) printf("FAIL %s: %s outside 3 standard errors\n", c->name, c->truth_key[k]), failures++;
-      }
-      if (!found_key) printf("FAIL %s: %s was not fitted\n", c->name, c->truth_key[k]), failures++;
-    }
+    failures += check_truth(c, &r);
   }
   /* every scanned candidate ends at least as good as its own scan */
   for (int k = 0; k < r.n_rounds; k++)

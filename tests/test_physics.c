@@ -253,6 +253,56 @@ static void test_table_law_matches_wall(void **state) {
   ab_design_destroy(d);
 }
 
+/* The support_law correction's linear terms are a stiffer, more damped
+ * support: c0 = 10 and c2 = 20 (% of k eps at eps and eps Omega_nom) give
+ * the run-up of a design with k 10 % up and c up by 0.2 k / Omega_nom,
+ * computed here from the design's numbers. The run starts with the ball
+ * off the unbalance's side, so the whirl, which the law acts on, is
+ * large through the critical speed. */
+static void test_support_law_linear_terms(void **state) {
+  (void)state;
+  ab_design *d = reference();
+  set(d, "solver.rtol=1e-9");
+  set(d, "solver.atol_m=1e-12");
+  rig r = rig_of(d);
+  double nominal = number(d, "drive.nominal_rad_s"), c_new = r.c + 0.2 * r.k / nominal, k_new = 1.1 * r.k;
+  char a[96];
+  snprintf(a, sizeof a, "rotor.natural_frequency_rad_s=%.17g", sqrt(k_new / r.M_tot));
+  ab_design *stiffer = NULL;
+  if (ab_design_copy(ctx, d, &stiffer) != AB_OK) fail_msg("%s", ab_ctx_errmsg(ctx));
+  set(stiffer, a);
+  snprintf(a, sizeof a, "rotor.damping_ratio=%.17g", c_new / (2 * sqrt(k_new * r.M_tot)));
+  set(stiffer, a);
+  set(d, "correction.family=support_law");
+  set(d, "correction.c0=10");
+  set(d, "correction.c2=20");
+  ab_sim *law = run(d), *direct = run(stiffer);
+  size_t n = ab_sim_n_samples(law);
+  assert_int_equal(n, ab_sim_n_samples(direct));
+  double psi_diff = 0, amp_diff = 0, amp_max = 0;
+  for (size_t i = 0; i < n; i++) {
+    psi_diff = fmax(psi_diff, fabs(ab_sim_column(law, AB_COL_PSI)[i] - ab_sim_column(direct, AB_COL_PSI)[i]));
+    amp_diff = fmax(amp_diff, fabs(ab_sim_column(law, AB_COL_AMPLITUDE)[i] - ab_sim_column(direct, AB_COL_AMPLITUDE)[i]));
+    amp_max = fmax(amp_max, ab_sim_column(direct, AB_COL_AMPLITUDE)[i]);
+  }
+  ab_metrics plain;
+  ab_design *unchanged = reference();
+  ab_sim *base = run(unchanged);
+  ab_sim_metrics(base, &plain);
+  printf("support_law c0 10, c2 20 vs k x1.1, c %.2f -> %.2f N s/m: max |dpsi| %.2e rad, max |damp| %.2e m "
+         "(peak %.3e m; without the change %.3e m)\n", r.c, c_new, psi_diff, amp_diff, amp_max,
+         plain.peak_amplitude_m);
+  assert_true(psi_diff < 1e-5);
+  assert_true(amp_diff < 1e-5 * amp_max);
+  assert_true(fabs(plain.peak_amplitude_m / amp_max - 1) > 0.1); /* the change is not small */
+  ab_sim_destroy(base);
+  ab_design_destroy(unchanged);
+  ab_sim_destroy(law);
+  ab_sim_destroy(direct);
+  ab_design_destroy(stiffer);
+  ab_design_destroy(d);
+}
+
 /* Status codes: unique values, distinct messages (STYLE.md). */
 static void test_status_codes(void **state) {
   (void)state;
@@ -292,6 +342,7 @@ int main(void) {
       cmocka_unit_test(test_self_balancing),
       cmocka_unit_test(test_table1_order),
       cmocka_unit_test(test_table_law_matches_wall),
+      cmocka_unit_test(test_support_law_linear_terms),
       cmocka_unit_test(test_status_codes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -152,6 +152,11 @@ void dx_write_verdict(dx_result *r) {
     append(v, n, " (chi^2 %.3g times the floor, from %.3g);", f->excess, r->mismatch.excess);
     append(v, n, " a mismatch remains in %s (RMS psi %.4g rad against a floor of %.4g rad), so the model is not yet "
            "adequate and the effects found are not a complete explanation.", where, r->final.rms_angle_rad, floor_rms(f));
+    /* a named effect in a model that misses may stand in for what the
+     * library lacks (a bearing's dry friction was fitted as a bushing plus
+     * race lobes before support_law existed) */
+    if (r->n_added)
+      append(v, n, " The named effects are tentative: they may stand in for physics the model does not have.");
     generic_sentence(r, v, n);
   }
   fragile_sentence(added ? f : &r->mismatch, v, n);

@@ -21,7 +21,17 @@
  *   beta_speed      beta_fl (1 + 0.01 sum_j c_j B_j(Omega / Omega_nom));
  *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
  *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
- *                   direction-dependent stiffness and damping.
+ *                   direction-dependent stiffness and damping;
+ *   support_law     isotropic, nonlinear support: -k eps 0.01 (c0 u + c1 u |u|^2
+ *                   + c2 v + c3 v / |v| + c4 v |v|), u = z / eps, v = z' / (eps
+ *                   Omega_nom), eps = m_u r_u / M_tot the whirl radius of the
+ *                   unbalance: linear, hardening, viscous, dry (friction in
+ *                   the bearing, a rub or a shaft seal) and quadratic terms.
+ *                   rotor_side's terms are linear in z and z' and so cannot
+ *                   hold a force of constant size against the whirl: a
+ *                   bearing's dry friction was diagnosed (through the test
+ *                   hook) as a bushing plus race lobes plus a drift in time,
+ *                   19 times the noise floor.
  * B_j are uniform cubic B-splines covering [0, 1] (see bspline). A B-spline in the slip speed
  * was tried first: its knots cannot resolve both the creep of the
  * positioning phase and the run-up's metres per second, and a plain
@@ -35,6 +45,9 @@
 #include <math.h>
 
 #define SLIP_V0_M_S 1e-3 /* v_ref is at least 10 x this (a rig that hardly turns) */
+#define SUPPORT_EPS_MIN_M 1e-6   /* eps of a rotor without unbalance */
+#define SUPPORT_DRY_SMOOTH 0.01  /* dry friction's tanh-like width, of v_ref */
+#define SUPPORT_SHAPE_MAX 5.0    /* plotted whirl radii, of eps */
 
 #define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
@@ -80,6 +93,11 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "%", "rotor", "direction theta in the laboratory frame, rad", "% of k",
          "a force on the rotor from its support that the model's isotropic spring and damper miss: direction-"
          "dependent (anisotropic) stiffness or damping of the bearings or the frame, or a stiffer/softer support"},
+    [AB_CORR_SUPPORT_LAW] =
+        {"support_law", 5, {"stiffness", "cubic stiffness", "damping", "dry friction", "quadratic damping"},
+         "% of k eps", "rotor", "radius of a circular whirl at the nominal speed / eps", "% of k eps",
+         "a force on the rotor from its support that is not linear in its displacement and velocity: dry "
+         "friction in a bearing, a rub or a shaft seal, a hardening or softening spring, a squeeze-film damper"},
 };
 
 /* Uniform cubic B-spline j of n at x in [0, 1] (clamped there). The n
@@ -148,15 +166,35 @@ double corr_beta_factor(const mdl_params *p, double t, double omega) {
   return fmax(1.0 + 0.01 * spline_sum(p, x), 0.01);
 }
 
-double complex corr_rotor_force(const mdl_params *p, double complex w, double complex w_dot, double phi,
-                                double omega) {
-  if (p->corr_family != AB_CORR_ROTOR_SIDE) return 0.0;
+static double complex rotor_side(const mdl_params *p, double complex w, double complex w_dot, double phi,
+                                 double omega) {
   const double *c = p->corr_c;
   double complex turn = cexp(I * phi);
   double complex z = w * turn, z_dot = (w_dot + I * omega * w) * turn;
   double complex fixed = -p->k * 0.01 * (c[0] * z + (c[1] + I * c[2]) * conj(z)) -
                          p->c * 0.01 * (c[3] * z_dot + (c[4] + I * c[5]) * conj(z_dot));
   return fixed * conj(turn);
+}
+
+static double support_eps(const mdl_params *p) {
+  return fmax(p->M_tot > 0 ? p->unbalance / p->M_tot : 0, SUPPORT_EPS_MIN_M);
+}
+
+/* support_law's force in units of k eps, from u = z / eps, v = z' / v_ref. */
+static double complex support_law(const double *c, double complex u, double complex v) {
+  double speed = cabs(v);
+  return -0.01 * (c[0] * u + c[1] * u * creal(u * conj(u)) + c[2] * v +
+                  c[3] * v / hypot(speed, SUPPORT_DRY_SMOOTH) + c[4] * v * speed);
+}
+
+double complex corr_rotor_force(const mdl_params *p, double complex w, double complex w_dot, double phi,
+                                double omega) {
+  if (p->corr_family == AB_CORR_ROTOR_SIDE) return rotor_side(p, w, w_dot, phi, omega);
+  if (p->corr_family != AB_CORR_SUPPORT_LAW) return 0.0;
+  /* isotropic: the law has the same form in the rotor frame, with the
+   * fixed frame's velocity z' e^{-i phi} = w' + i Omega w */
+  double eps = support_eps(p), v_ref = eps * fmax(p->nominal, 1.0);
+  return p->k * eps * support_law(p->corr_c, w / eps, (w_dot + I * omega * w) / v_ref);
 }
 
 double corr_shape(const mdl_params *p, double x) {
@@ -172,6 +210,9 @@ double corr_shape(const mdl_params *p, double x) {
   case AB_CORR_BETA_SPEED: return spline_sum(p, x);
   /* stiffness along direction theta: z = e^{i theta}, the radial part */
   case AB_CORR_ROTOR_SIDE: return c[0] + c[1] * cos(2 * x) + c[2] * sin(2 * x);
+  /* the size of the force on a circular whirl z = x eps e^{i Omega_nom t}:
+   * one curve that every term shows in */
+  case AB_CORR_SUPPORT_LAW: return 100 * cabs(support_law(c, x, I * x));
   default: return 0.0;
   }
 }
@@ -183,6 +224,7 @@ void corr_shape_range(const mdl_params *p, double *lo, double *hi) {
   case AB_CORR_SLIP_FLUID: *lo = -0.2 * v_max, *hi = v_max; return;
   case AB_CORR_ROTOR_SPEED: case AB_CORR_BETA_SPEED: *lo = 0, *hi = 1; return;
   case AB_CORR_TIME: case AB_CORR_BETA_TIME: *lo = 0, *hi = p->end; return;
+  case AB_CORR_SUPPORT_LAW: *lo = 0, *hi = SUPPORT_SHAPE_MAX; return;
   default: *lo = 0, *hi = 2 * M_PI; return;
   }
 }
