@@ -82,12 +82,14 @@ static int is_periodic(int key) { return (ab_keys[key].flags & AB_KF_PERIODIC) !
 /* Bounds on p: within the key's physical range, and a factor 50 of the
  * start for positive quantities (a start of 0 uses the range); a periodic
  * one a turn and a half either way: the starts cover the turn, and it has
- * no reason to wander further. */
-static void bounds_of(int key, double start, double *lo, double *hi) {
+ * no reason to wander further. Within the values that keep the design
+ * valid too (des_key_limits: the ball stays denser than the fluid). */
+static void bounds_of(const ab_design *d, int key, double start, double *lo, double *hi) {
   const ab_key_info *k = &ab_keys[key];
   *lo = k->lo, *hi = k->hi;
   if (is_periodic(key)) *lo = fmax(k->lo, start - 3 * M_PI), *hi = fmin(k->hi, start + 3 * M_PI);
   else if (start > 0 && k->lo >= 0) *lo = fmax(k->lo, start / 50), *hi = fmin(k->hi, start * 50);
+  des_key_limits(d, key, lo, hi);
 }
 
 /* Halton point s (s >= 1) in [0, 1) for parameter j. */
@@ -225,7 +227,7 @@ static int job_prepare(fit_job *job) {
     if (!(f->name[j] = strdup(o->params[j]))) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory");
     f->initial[j] = job->start[j];
     job->scale[j] = job->start[j] != 0 ? fabs(job->start[j]) : 1.0;
-    bounds_of(job->key[j], job->start[j], &f->lower[j], &f->upper[j]);
+    bounds_of(f->fitted, job->key[j], job->start[j], &f->lower[j], &f->upper[j]);
     job->lower[j] = f->lower[j] / job->scale[j], job->upper[j] = f->upper[j] / job->scale[j];
   }
   job->n_starts = o->n_starts;

@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -423,12 +424,43 @@ static void test_enum_round_trip(void **state) {
   assert_int_equal(des_enum_code(AB_KEY_ROTOR_MASS, "wall"), -1); /* not an ENUM key */
 }
 
+/* The range a fit may give one key with the design staying valid: the
+ * ball no lighter than the fluid it displaces (rho_fl V, computed here),
+ * the fluid no denser than the ball (its density key or its mass over its
+ * volume); the limits are valid designs. */
+static void test_key_limits(void **state) {
+  fixture *fx = *state;
+  char path[512];
+  snprintf(path, sizeof path, "%s/designs/lab-centrifuge.yaml", source_dir());
+  ab_design *d = NULL;
+  assert_int_equal(ab_design_load(fx->ctx, path, &d), AB_OK);
+  double vol_m3 = M_PI / 6 * pow(12.27e-3, 3), lo = 0, hi = 1e9;
+  des_key_limits(d, AB_KEY_BALL_MASS, &lo, &hi);
+  printf("ball.mass_g above %.6g g (760 kg/m^3 x %.6g m^3)\n", lo, vol_m3);
+  assert_true(fabs(lo / (1e3 * 760 * vol_m3) - 1) < 1e-5);
+  assert_true(hi == 1e9);
+  lo = 0, hi = 1e9;
+  des_key_limits(d, AB_KEY_FLUID_DENSITY, &lo, &hi);
+  assert_true(fabs(hi / fmin(7850, 7.6e-3 / vol_m3) - 1) < 1e-5); /* ball.density_kg_m3 or m_b / V */
+  lo = 0, hi = 1e9;
+  des_key_limits(d, AB_KEY_BALL_DIAMETER, &lo, &hi);
+  assert_true(fabs(pow(hi * 1e-3, 3) * M_PI / 6 * 760 / 7.6e-3 - 1) < 1e-5);
+  lo = 0, hi = 1e9;
+  des_key_limits(d, AB_KEY_ROTOR_MASS, &lo, &hi); /* no rule: unchanged */
+  assert_true(lo == 0 && hi == 1e9);
+  assert_int_equal(ab_design_set_number(fx->ctx, d, "ball.mass_g", 1.001 * 1e3 * 760 * vol_m3), AB_OK);
+  assert_int_equal(ab_design_validate(fx->ctx, d), AB_OK);
+  assert_int_equal(ab_design_set_number(fx->ctx, d, "ball.mass_g", 0.999 * 1e3 * 760 * vol_m3), AB_OK);
+  assert_int_not_equal(ab_design_validate(fx->ctx, d), AB_OK);
+  ab_design_destroy(d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_reference_design), cmocka_unit_test(test_bad_designs),
       cmocka_unit_test(test_missing_file),     cmocka_unit_test(test_committed_bad_designs),
       cmocka_unit_test(test_set_assignment),   cmocka_unit_test(test_schema),
-      cmocka_unit_test(test_enum_round_trip),
+      cmocka_unit_test(test_enum_round_trip),  cmocka_unit_test(test_key_limits),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -37,6 +37,8 @@ enum ab_corr_family {
   AB_CORR_BETA_SPEED,
   AB_CORR_ROTOR_SIDE,
   AB_CORR_SUPPORT_LAW,
+  AB_CORR_UNBALANCE_TIME,
+  AB_CORR_FLUID_SLIP,
   AB_N_CORR_FAMILIES
 };
 #define AB_CORR_MAX_TERMS 8
@@ -132,6 +134,9 @@ int des_check_number(ab_ctx *ctx, int id, double v, const char *where);
  * On failure d is unchanged. */
 int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text,
                  const char *where, int line);
+/* Narrow [lo, hi] to the values of key id with which d stays valid, its
+ * other values fixed (design_limits.c: every ball denser than the fluid). */
+void des_key_limits(const ab_design *d, int id, double *lo, double *hi);
 /* ab_design_validate with, for each key id, the line of the file section
  * that holds it (0 = section absent); sect_line may be NULL. Missing keys
  * are reported at that line, or at line 1. */

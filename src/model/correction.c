@@ -31,7 +31,18 @@
  *                   hold a force of constant size against the whirl: a
  *                   bearing's dry friction was diagnosed (through the test
  *                   hook) as a bushing plus race lobes plus a drift in time,
- *                   19 times the noise floor.
+ *                   19 times the noise floor;
+ *   unbalance_time  the rotor's unbalance changes during the run: 1e-6 sum_j
+ *                   (c_2j-2 + i c_2j-1) x^j (Omega^2 - i alpha), x = t / t_end,
+ *                   j = 1..4, rotor frame (real part along the unbalance):
+ *                   a shaft's thermal bow, a shifting load, sediment. A
+ *                   change from the start, so that it is not the fitted
+ *                   unbalance itself (a constant term would be);
+ *   fluid_slip      a spin-up torque nonlinear in the fluid's lag D = Omega -
+ *                   omega_fl: 0.01 beta D_ref sum_j c_j N_j(D / D_ref), N =
+ *                   dry, square root, quadratic, cubic (not linear: that is
+ *                   beta_fl), D_ref the lag of the ramp, alpha J_fl / beta:
+ *                   turbulent or nonlinear spin-up, a seal dragging the fluid.
  * B_j are uniform cubic B-splines covering [0, 1] (see bspline). A B-spline in the slip speed
  * was tried first: its knots cannot resolve both the creep of the
  * positioning phase and the run-up's metres per second, and a plain
@@ -48,6 +59,8 @@
 #define SUPPORT_EPS_MIN_M 1e-6   /* eps of a rotor without unbalance */
 #define SUPPORT_DRY_SMOOTH 0.01  /* dry friction's tanh-like width, of v_ref */
 #define SUPPORT_SHAPE_MAX 5.0    /* plotted whirl radii, of eps */
+#define FLUID_LAG_MIN 0.01       /* D_ref at least this share of Omega_nom */
+#define FLUID_SHAPE_MAX 3.0      /* plotted lags, of D_ref */
 
 #define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
@@ -98,6 +111,16 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "% of k eps", "rotor", "radius of a circular whirl at the nominal speed / eps", "% of k eps",
          "a force on the rotor from its support that is not linear in its displacement and velocity: dry "
          "friction in a bearing, a rub or a shaft seal, a hardening or softening spring, a squeeze-film damper"},
+    [AB_CORR_UNBALANCE_TIME] =
+        {"unbalance_time", 8, {"x t", "y t", "x t^2", "y t^2", "x t^3", "y t^3", "x t^4", "y t^4"}, "g mm",
+         "rotor", "time, s", "g mm",
+         "the rotor's unbalance changes during the run (x along the unbalance, y ahead of it; powers of t / "
+         "t_end): a shaft's thermal bow, a load that shifts, sediment or liquid collecting in the rotor"},
+    [AB_CORR_FLUID_SLIP] =
+        {"fluid_slip", 4, {"dry", "square root", "quadratic", "cubic"}, "% of beta D_ref", "fluid coupling",
+         "lag of the fluid behind the rotor, rad/s", "% of beta D_ref",
+         "the fluid's spin-up torque is not proportional to its lag behind the rotor: turbulent or nonlinear "
+         "spin-up (a torque growing with the square of the lag), a seal or baffle dragging the fluid"},
 };
 
 /* Uniform cubic B-spline j of n at x in [0, 1] (clamped there). The n
@@ -176,6 +199,32 @@ static double complex rotor_side(const mdl_params *p, double complex w, double c
   return fixed * conj(turn);
 }
 
+/* D_ref of fluid_slip: the fluid's lag on the design's ramp, rad/s. */
+static double fluid_lag_ref(const mdl_params *p, const mdl_race *race) {
+  double lag = race->beta > 0 ? fabs(p->accel) * race->J_fl / race->beta : 0;
+  return fmax(lag, FLUID_LAG_MIN * fmax(p->nominal, 1.0));
+}
+
+/* sum_j c_j N_j(u), the odd lag laws of fluid_slip. */
+static double fluid_lag_law(const double *c, double u) {
+  return c[0] * tanh(100 * u) + c[1] * u / sqrt(fabs(u) + 1e-4) + c[2] * u * fabs(u) + c[3] * u * u * u;
+}
+
+double corr_fluid_torque(const mdl_params *p, const mdl_race *race, double lag_rad_s) {
+  if (p->corr_family != AB_CORR_FLUID_SLIP) return 0.0;
+  double ref = fluid_lag_ref(p, race);
+  return 0.01 * race->beta * ref * fluid_lag_law(p->corr_c, lag_rad_s / ref);
+}
+
+/* unbalance_time's change of the unbalance at x = t / t_end, kg m, as a
+ * complex number in the rotor frame. */
+static double complex unbalance_change(const double *c, double x) {
+  double complex u = 0;
+  double power = 1;
+  for (int j = 0; j < 4; j++) power *= x, u += (c[2 * j] + I * c[2 * j + 1]) * power;
+  return 1e-6 * u;
+}
+
 static double support_eps(const mdl_params *p) {
   return fmax(p->M_tot > 0 ? p->unbalance / p->M_tot : 0, SUPPORT_EPS_MIN_M);
 }
@@ -187,9 +236,12 @@ static double complex support_law(const double *c, double complex u, double comp
                   c[3] * v / hypot(speed, SUPPORT_DRY_SMOOTH) + c[4] * v * speed);
 }
 
-double complex corr_rotor_force(const mdl_params *p, double complex w, double complex w_dot, double phi,
-                                double omega) {
+double complex corr_rotor_force(const mdl_params *p, double t, double complex w, double complex w_dot, double phi,
+                                double omega, double alpha) {
   if (p->corr_family == AB_CORR_ROTOR_SIDE) return rotor_side(p, w, w_dot, phi, omega);
+  if (p->corr_family == AB_CORR_UNBALANCE_TIME) /* as rotor_unbalance_force */
+    return unbalance_change(p->corr_c, p->end > 0 ? fmin(fmax(t / p->end, 0.0), 1.0) : 0) *
+           (omega * omega - I * alpha);
   if (p->corr_family != AB_CORR_SUPPORT_LAW) return 0.0;
   /* isotropic: the law has the same form in the rotor frame, with the
    * fixed frame's velocity z' e^{-i phi} = w' + i Omega w */
@@ -213,6 +265,11 @@ double corr_shape(const mdl_params *p, double x) {
   /* the size of the force on a circular whirl z = x eps e^{i Omega_nom t}:
    * one curve that every term shows in */
   case AB_CORR_SUPPORT_LAW: return 100 * cabs(support_law(c, x, I * x));
+  case AB_CORR_UNBALANCE_TIME: return 1e6 * cabs(unbalance_change(c, p->end > 0 ? x / p->end : 0));
+  case AB_CORR_FLUID_SLIP: {
+    double ref = p->n_races > 0 ? fluid_lag_ref(p, &p->race[0]) : 1;
+    return 100 * fluid_lag_law(c, x / ref);
+  }
   default: return 0.0;
   }
 }
@@ -225,6 +282,8 @@ void corr_shape_range(const mdl_params *p, double *lo, double *hi) {
   case AB_CORR_ROTOR_SPEED: case AB_CORR_BETA_SPEED: *lo = 0, *hi = 1; return;
   case AB_CORR_TIME: case AB_CORR_BETA_TIME: *lo = 0, *hi = p->end; return;
   case AB_CORR_SUPPORT_LAW: *lo = 0, *hi = SUPPORT_SHAPE_MAX; return;
+  case AB_CORR_UNBALANCE_TIME: *lo = 0, *hi = p->end; return;
+  case AB_CORR_FLUID_SLIP: *lo = 0, *hi = FLUID_SHAPE_MAX * (p->n_races > 0 ? fluid_lag_ref(p, &p->race[0]) : 1); return;
   default: *lo = 0, *hi = 2 * M_PI; return;
   }
 }

@@ -34,9 +34,12 @@ double corr_drag_force(const mdl_params *p, const mdl_ball *b, double v_rel);
 double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip);
 /* Factor on the fluid's spin-up coefficient beta_fl: beta_time, beta_speed. */
 double corr_beta_factor(const mdl_params *p, double t, double omega);
-/* Force on the rotor in the rotor-fixed frame (N): rotor_side, support_law. */
-double complex corr_rotor_force(const mdl_params *p, double complex w, double complex w_dot, double phi,
-                                double omega);
+/* Force on the rotor in the rotor-fixed frame (N): rotor_side, support_law,
+ * unbalance_time. */
+double complex corr_rotor_force(const mdl_params *p, double t, double complex w, double complex w_dot, double phi,
+                                double omega, double alpha);
+/* Extra spin-up torque on a race's fluid (N m) at its lag Omega - omega_fl: fluid_slip. */
+double corr_fluid_torque(const mdl_params *p, const mdl_race *race, double lag_rad_s);
 /* The family's shape at abscissa x (its variable, see corr_families), and
  * the range of x worth plotting for this design. */
 double corr_shape(const mdl_params *p, double x);

@@ -96,7 +96,7 @@ static void begin_instant(const mdl_params *p, const mdl_drive *drive, double t,
   in->accel_race = accel_known + race_eccentricity_accel(p, omega, alpha);
   in->force = rotor_unbalance_force(p, omega, alpha) + race_eccentricity_force(p, omega, alpha) -
               rotor_support_force(p, in->w, in->w_dot, in->sigma, omega) - p->M_tot * accel_known +
-              corr_rotor_force(p, in->w, in->w_dot, in->phi, omega);
+              corr_rotor_force(p, t, in->w, in->w_dot, in->phi, omega, alpha);
   for (int k = 0; k < p->n_balls; k++) {
     in->psi[k] = y[mdl_psi_index(k)];
     in->speed[k] = y[mdl_ball_speed_index(k)];
@@ -116,8 +116,9 @@ static void assemble(const mdl_params *p, const double *y, instant *in, const do
   for (int j = 0; j < p->n_races; j++) {
     const mdl_race *race = &p->race[j];
     *entry(r, nb + j, nb + j) = race->J_fl;
-    r->b[nb + j] = fluid_spinup_torque(p, race, in->omega, y[mdl_fluid_index(p, j)]) *
-                       corr_beta_factor(p, in->t, in->omega) + extra_fluid[j];
+    double fluid_speed = y[mdl_fluid_index(p, j)];
+    r->b[nb + j] = fluid_spinup_torque(p, race, in->omega, fluid_speed) * corr_beta_factor(p, in->t, in->omega) +
+                   corr_fluid_torque(p, race, in->omega - fluid_speed) + extra_fluid[j];
   }
   double other[AB_MAX_BALLS] = {0};
   if (nb > 1) ball_contact_forces(p, in->psi, in->speed, other);
