@@ -8,7 +8,8 @@
  * fluid must be explained by their family with no library effect left
  * (must_explain), and so must the anisotropic support (15 % in x: the
  * critical speed splits; the base model's fit leaves 4.2 rad RMS), explained
- * since the families are also fitted on the base model from zero. */
+ * since the families are also fitted on the base model from zero, and the
+ * support's dry friction, a growing unbalance and turbulent spin-up. */
 #include "diagnose_cases.h"
 
 #define G_M_S2 9.81
@@ -60,6 +61,27 @@ static void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state
   rotor[1] += -force_n * s->vy / speed;
 }
 
+/* The unbalance grows by 15 % of m_u r_u along its mark during the run (a
+ * shaft's thermal bow, a shifting load): a rotating force on the rotor. */
+static void growing_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                              double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  double dU = 0.15 * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
+  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
+  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+}
+
+/* Turbulent spin-up: an extra torque on the fluid growing with the square
+ * of its lag behind the rotor (0.03 beta per rad/s of lag). */
+static void turbulent_spinup(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                             double *fluid) {
+  (void)u, (void)ball, (void)rotor;
+  for (int j = 0; j < p->n_races; j++) {
+    double lag = s->omega - s->fluid_speed[j];
+    fluid[j] += 0.03 * p->race[j].beta * lag * fabs(lag);
+  }
+}
+
 static const dx_case cases[] = {
     {"tilted rotor axis (lab-fixed force on the ball)", .seed = 41, .noise = 0.004, .extra = tilted_axis,
      .generic = "lab_harmonic", .must_explain = 1},
@@ -72,6 +94,10 @@ static const dx_case cases[] = {
     {"dry friction in the rotor's bearing (rotor side, nonlinear)", .seed = 45, .noise = 0.004,
      .extra = bearing_friction, .generic = "support_law", .must_explain = 1,
      .truth_key = {"correction.c3"}, .truth = {15.625}},
+    {"unbalance growing 15 % during the run (rotor side, in time)", .seed = 52, .noise = 0.004,
+     .extra = growing_unbalance, .generic = "unbalance_time", .must_explain = 1},
+    {"turbulent spin-up (fluid torque in the lag squared)", .seed = 55, .noise = 0.004, .extra = turbulent_spinup,
+     .generic = "fluid_slip", .must_explain = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }
