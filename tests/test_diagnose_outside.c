@@ -9,7 +9,8 @@
  * (must_explain), and so must the anisotropic support (15 % in x: the
  * critical speed splits; the base model's fit leaves 4.2 rad RMS), explained
  * since the families are also fitted on the base model from zero, and the
- * support's dry friction, a growing unbalance and turbulent spin-up. */
+ * support's dry friction, a growing unbalance, turbulent spin-up and a
+ * hardening support. */
 #include "diagnose_cases.h"
 
 #define G_M_S2 9.81
@@ -82,6 +83,17 @@ static void turbulent_spinup(void *u, const mdl_params *p, const mdl_extra_state
   }
 }
 
+/* A hardening support: a cubic spring 5 % of the linear one at 1 mm of
+ * whirl. In support_law's units its term is 100 k3 eps^2 / k = 0.150288
+ * (k3 = 0.05 k / (1 mm)^2, eps = 512 g mm / 2.9532 kg). */
+static void hardening_support(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                              double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  double k3_n_m3 = 0.05 * p->k / (1e-3 * 1e-3), r2 = s->x * s->x + s->y * s->y;
+  rotor[0] += -k3_n_m3 * r2 * s->x;
+  rotor[1] += -k3_n_m3 * r2 * s->y;
+}
+
 static const dx_case cases[] = {
     {"tilted rotor axis (lab-fixed force on the ball)", .seed = 41, .noise = 0.004, .extra = tilted_axis,
      .generic = "lab_harmonic", .must_explain = 1},
@@ -98,6 +110,8 @@ static const dx_case cases[] = {
      .extra = growing_unbalance, .generic = "unbalance_time", .must_explain = 1},
     {"turbulent spin-up (fluid torque in the lag squared)", .seed = 55, .noise = 0.004, .extra = turbulent_spinup,
      .generic = "fluid_slip", .must_explain = 1},
+    {"hardening support (a cubic spring, 5 % at 1 mm)", .seed = 51, .noise = 0.004, .extra = hardening_support,
+     .generic = "support_law", .must_explain = 1, .truth_key = {"correction.c1"}, .truth = {0.150288}},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -320,6 +320,34 @@ static int repair(ab_ctx *ctx, const dx_env *env, const dx_change *ch, const dx_
   return s;
 }
 
+/* A correction fitted afresh (dx_change.afresh): from the design's values
+ * of the base parameters with the correction at 0, on growing windows, one
+ * start, as the user would fit it. The screening starts at the current
+ * model's optimum, which a model that misses has bent to the misfit: on a
+ * hardening support (5 % at 1 mm) support_law from the screening ended 646
+ * times the floor with damping and friction terms compensating; one start
+ * from the design's values reached the floor in 5.5 s of one thread with
+ * the true cubic term. */
+static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo, const ab_design *d,
+                      ab_fit **f) {
+  ab_design *fresh = NULL;
+  int s = ab_design_copy(ctx, d, &fresh);
+  const ab_fit_options *base = &env->o->fit;
+  for (int j = 0; s == AB_OK && j < base->n_params; j++) {
+    double v;
+    s = ab_design_get_number(ctx, env->design, base->params[j], &v);
+    if (s == AB_OK) s = ab_design_set_number(ctx, fresh, base->params[j], v);
+  }
+  for (int j = 0; s == AB_OK && j < p->n; j++)
+    if (strncmp(p->name[j], "correction.", 11) == 0) s = ab_design_set_number(ctx, fresh, p->name[j], 0.0);
+  ab_fit_options again = *fo;
+  again.first_horizon_s = base->first_horizon_s, again.horizon_growth = base->horizon_growth;
+  again.max_iterations = base->max_iterations, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
+  if (s == AB_OK) s = run_fit(ctx, env, fresh, p, &again, f);
+  ab_design_destroy(fresh);
+  return s;
+}
+
 double dx_share_explained(const dx_model *current, double chi2) {
   /* a share of nothing is no number: a model at its floor has no misfit to explain */
   double excess = current->stats.chi2 - current->floor_chi2;
@@ -428,7 +456,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen) race_enter(env->race, ch, p.n, &entry, &fo);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
-  if (status == AB_OK) status = run_fit(ctx, env, d, &p, &fo, &f);
+  if (status == AB_OK) status = ch->afresh ? run_afresh(ctx, env, &p, &fo, d, &f) : run_fit(ctx, env, d, &p, &fo, &f);
   if (second) status = try_runner_up(ctx, env, current, &p, &fo, second, status, &f);
   /* stopped on its windows, the scan's point may still lead elsewhere on
    * the whole recording if its cost there could win: the repair refits

@@ -317,6 +317,39 @@ static int backward(dx_state *st, int keep, int *status) {
 }
 
 /* The screened candidates that promise most (by BIC), fitted in full. */
+static int any_at_floor(const dx_state *st, const dx_candidate *c, int n) {
+  for (int i = 0; i < n; i++)
+    if (c[i].fitted && c[i].stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2) return 1;
+  return 0;
+}
+
+/* When no family fitted from its screening reaches the floor, each is
+ * fitted again afresh (dx_change.afresh: from the design's values, where
+ * the screening's start may have led it astray) and the better fit kept.
+ * Only then: each such fit costs 5-20 s of a thread, and tried whenever
+ * one family stopped above the floor it added 6-22 s to the
+ * out-of-library cases that end explained. */
+static void refit_afresh(dx_state *st, int n, const dx_change *full, dx_candidate *best, ab_fit **refits) {
+  dx_change again[DX_GENERIC_FULL_FITS];
+  dx_candidate second[DX_GENERIC_FULL_FITS];
+  ab_fit *fits[DX_GENERIC_FULL_FITS] = {0};
+  for (int i = 0; i < n; i++) {
+    again[i] = full[i], again[i].afresh = 1;
+    second[i] = best[i], second[i].fitted = 0;
+  }
+  progress(st, "none reaches the floor: fitting them again from the design's values");
+  fit_all(st, n, again, second, fits);
+  for (int i = 0; i < n; i++) {
+    if (!second[i].fitted || (best[i].fitted && !(second[i].stats.chi2 < best[i].stats.chi2))) {
+      ab_fit_destroy(fits[i]);
+      continue;
+    }
+    best[i] = second[i];
+    ab_fit_destroy(refits[i]);
+    refits[i] = fits[i];
+  }
+}
+
 static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
   int order[DX_MAX_CANDIDATES], n = round->n_candidates, k = 0;
   for (int i = 0; i < n; i++) order[i] = i;
@@ -342,6 +375,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   if (top == 0) return;
   progress(st, "fitting the %d most promising correction families in full", top);
   fit_all(st, top, full, best, refits);
+  if (!any_at_floor(st, best, top)) refit_afresh(st, top, full, best, refits);
   for (int i = 0; i < top; i++) {
     int slot = -1;
     for (int j = 0; j < n; j++)
