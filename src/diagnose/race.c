@@ -13,7 +13,7 @@
  * Each bar has a slack of 5 + 5 %; a stage that ran out of iterations is no
  * optimum and must exceed four times the bar. An effect that another
  * contains (rolling in static rolling friction) faces only the second bar:
- * the container must beat it by more than BIC (select.c, choose()), and
+ * the container must beat it by more than BIC (select.c, dx_search_choose()), and
  * with rolling stopped, static rolling friction won on eccentricity +
  * rolling friction. Drag law 57 -> 18-20 s, tilted axis 65 -> 43 s.
  */

@@ -7,8 +7,8 @@
  * addition every effect added before is refitted away and dropped if it no
  * longer earns its place by the same rule. When no named effect is left to
  * add and the model is still not at the noise floor, the generic
- * correction's families are fitted the same way; the best significant one
- * is added, and the named effects are tested for removal in its presence
+ * correction's families are fitted the same way (generic_round.c); the
+ * best significant one is added, and the named effects are tested for removal in its presence
  * (a named effect that only absorbed part of something else goes). The
  * final model is judged with the tests that located the base's mismatch.
  */
@@ -24,7 +24,7 @@
 #include "core/design.h"
 #include "core/progress.h"
 #include "diagnose.h"
-#include "model/correction.h"
+#include "search.h"
 
 void dx_options_default(dx_options *o) {
   memset(o, 0, sizeof *o);
@@ -54,38 +54,15 @@ static ab_fit_options with_nuisance(const dx_options *o) {
   return fo;
 }
 
-#define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
-#define DX_GENERIC_ON_BASE 2   /* of those, the best on the current model refitted on the base */
-#define DX_GENERIC_SCREENS 8      /* screened at most after the linear ranking */
-#define DX_GENERIC_SCREENS_MIN 4  /* and at least */
-#define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
-
-typedef struct dx_state {
-  ab_ctx *ctx;
-  dx_env env;
-  dx_result *r;
-  dx_model cur;
-  int retired[DX_N_EFFECTS];        /* added, or replaced by an alternative */
-  double previous_delta[DX_N_EFFECTS];
-  int retried[DX_N_EFFECTS];        /* a fresh law that made the fit worse, given its second chance */
-  dx_mismatch located;              /* of the current model */
-  int n_threads;
-} dx_state;
-
-/* Progress lines go to the fit options' callback, as the fits' own do (a
- * macro: the arguments are passed on to the shared printf-style helper). */
-#define progress(st, ...) \
-  ab_progressf((st)->env.o->fit.progress, (st)->env.o->fit.progress_user, __VA_ARGS__)
-
 /* Fit n changes of the current model in parallel. */
-static void fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, ab_fit **fits) {
+void dx_search_fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, ab_fit **fits) {
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
   for (int i = 0; i < n; i++) dx_fit_change(&st->env, &st->cur, &ch[i], &c[i], &fits[i]);
   st->r->n_fits += n;
 }
 
 /* ... as a race (race.c), in the order given (NULL: as they come). */
-static void race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
+void dx_search_race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
                      const dx_round *so_far) {
   dx_race_all(&st->env, &st->cur, st->n_threads, n, order, ch, c, fits, so_far);
   st->r->n_fits += n;
@@ -108,7 +85,7 @@ static double score_of(const dx_effect *e, const dx_mismatch *m) {
   return s;
 }
 
-static int relocate(dx_state *st) {
+int dx_search_relocate(dx_state *st) {
   return dx_locate(st->ctx, st->cur.fit, st->env.o->adequate_excess, &st->located);
 }
 
@@ -127,7 +104,7 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
     if (!isnan(c->lr_p_value) && df > 0) /* the p-value follows the new chi^2 gain */
       c->lr_p_value = gsl_cdf_chisq_Q(fmax(st->cur.stats.chi2 - c->stats.chi2, 0), df);
   }
-  if (st->r->n_rounds != 1) return relocate(st);
+  if (st->r->n_rounds != 1) return dx_search_relocate(st);
   ab_fit_destroy(st->r->base_fit);
   st->r->base_fit = st->cur.fit;
   st->r->base = st->cur.stats;
@@ -139,7 +116,7 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
 /* Among significant candidates the best by BIC; an effect that contains
  * another (static rolling contains rolling) must beat that one as an
  * effect beats the model. */
-static int choose(const dx_state *st, const dx_round *round) {
+int dx_search_choose(const dx_state *st, const dx_round *round) {
   const dx_options *o = st->env.o;
   int best = -1;
   for (int i = 0; i < round->n_candidates; i++)
@@ -172,7 +149,7 @@ static int added_slot(const dx_result *r, int effect) {
   return -1;
 }
 
-static void drop_added(dx_result *r, int effect, double delta_bic) {
+void dx_search_drop_added(dx_result *r, int effect, double delta_bic) {
   int i = added_slot(r, effect);
   if (i < 0) return;
   add_removed(r, &r->added[i], delta_bic);
@@ -186,7 +163,7 @@ static void take_named(dx_state *st, const dx_candidate *c, ab_fit **fit) {
   for (int k = 0; k < 2 && e->retires[k]; k++) {
     int alt = dx_effect_index(e->retires[k]);
     st->retired[alt] = 1;
-    if (st->cur.has[alt]) st->cur.has[alt] = 0, drop_added(st->r, alt, NAN); /* replaced */
+    if (st->cur.has[alt]) st->cur.has[alt] = 0, dx_search_drop_added(st->r, alt, NAN); /* replaced */
   }
   st->retired[c->index] = 1;
   st->cur.has[c->index] = 1;
@@ -195,7 +172,7 @@ static void take_named(dx_state *st, const dx_candidate *c, ab_fit **fit) {
   *fit = NULL;
 }
 
-static dx_round *new_round(dx_state *st, int kind) {
+dx_round *dx_search_new_round(dx_state *st, int kind) {
   if (st->r->n_rounds == DX_MAX_ROUNDS) return NULL;
   dx_round *round = &st->r->round[st->r->n_rounds++];
   memset(round, 0, sizeof *round);
@@ -222,7 +199,7 @@ static int forward_named(dx_state *st, int *status) {
   const ab_design *d = ab_fit_design(st->cur.fit);
   int n = 0;
   if (!misfit_left(st)) return 0;
-  dx_round *round = new_round(st, DX_NAMED);
+  dx_round *round = dx_search_new_round(st, DX_NAMED);
   if (!round) return 0;
   for (int e = 0; e < DX_N_EFFECTS; e++) {
     if (st->cur.has[e] || st->retired[e] || !(st->previous_delta[e] < 0)) continue;
@@ -250,7 +227,7 @@ static int forward_named(dx_state *st, int *status) {
   int order[DX_MAX_CANDIDATES + 1];
   dx_by_score(all, n, order);
   order[n] = n; /* the refit competes with no one */
-  race_all(st, n + 1, order, ch, all, fits, NULL);
+  dx_search_race_all(st, n + 1, order, ch, all, fits, NULL);
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   /* Next round, a candidate that made the fit worse is not tried again
@@ -265,11 +242,11 @@ static int forward_named(dx_state *st, int *status) {
     if (!(delta < 0) && dx_effects[e].fresh && !st->retried[e]) st->retried[e] = 1, delta = -INFINITY;
     st->previous_delta[e] = delta;
   }
-  int best = *status == AB_OK ? choose(st, round) : -1;
+  int best = *status == AB_OK ? dx_search_choose(st, round) : -1;
   if (best >= 0) {
     round->chosen = best;
     take_named(st, &round->candidate[best], &fits[best]);
-    *status = relocate(st);
+    *status = dx_search_relocate(st);
   }
   for (int i = 0; i <= n; i++) ab_fit_destroy(fits[i]);
   return best >= 0;
@@ -288,7 +265,7 @@ static int backward(dx_state *st, int keep, int *status) {
   dx_candidate without[DX_N_EFFECTS];
   memset(without, 0, sizeof without);
   ab_fit *fits[DX_N_EFFECTS] = {0};
-  fit_all(st, n, ch, without, fits);
+  dx_search_fit_all(st, n, ch, without, fits);
   int worst = -1;
   double worst_delta = -INFINITY;
   dx_candidate against[DX_N_EFFECTS];
@@ -307,241 +284,13 @@ static int backward(dx_state *st, int keep, int *status) {
   }
   if (worst >= 0) {
     st->cur.has[who[worst]] = 0;
-    drop_added(st->r, who[worst], worst_delta);
+    dx_search_drop_added(st->r, who[worst], worst_delta);
     dx_model_adopt(&st->cur, fits[worst], st->r->base_fit);
     fits[worst] = NULL;
-    *status = relocate(st);
+    *status = dx_search_relocate(st);
   }
   for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
   return worst >= 0;
-}
-
-/* The screened candidates that promise most (by BIC), fitted in full. */
-static int any_at_floor(const dx_state *st, const dx_candidate *c, int n) {
-  for (int i = 0; i < n; i++)
-    if (c[i].fitted && c[i].stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2) return 1;
-  return 0;
-}
-
-/* When no family fitted from its screening reaches the floor, each is
- * fitted again afresh (dx_change.afresh: from the design's values, where
- * the screening's start may have led it astray) and the better fit kept.
- * Only then: each such fit costs 5-20 s of a thread, and tried whenever
- * one family stopped above the floor it added 6-22 s to the
- * out-of-library cases that end explained. */
-static void refit_afresh(dx_state *st, int n, const dx_change *full, dx_candidate *best, ab_fit **refits) {
-  dx_change again[DX_GENERIC_FULL_FITS];
-  dx_candidate second[DX_GENERIC_FULL_FITS];
-  ab_fit *fits[DX_GENERIC_FULL_FITS] = {0};
-  for (int i = 0; i < n; i++) {
-    again[i] = full[i], again[i].afresh = 1;
-    second[i] = best[i], second[i].fitted = 0;
-  }
-  progress(st, "none reaches the floor: fitting them again from the design's values");
-  fit_all(st, n, again, second, fits);
-  for (int i = 0; i < n; i++) {
-    if (!second[i].fitted || (best[i].fitted && !(second[i].stats.chi2 < best[i].stats.chi2))) {
-      ab_fit_destroy(fits[i]);
-      continue;
-    }
-    best[i] = second[i];
-    ab_fit_destroy(refits[i]);
-    refits[i] = fits[i];
-  }
-}
-
-static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
-  int order[DX_MAX_CANDIDATES], n = round->n_candidates, k = 0;
-  for (int i = 0; i < n; i++) order[i] = i;
-  for (int i = 1; i < n; i++) /* insertion sort by screened delta BIC, failures last */
-    for (int j = i; j > 0; j--) {
-      const dx_candidate *a = &round->candidate[order[j - 1]], *b = &round->candidate[order[j]];
-      double da = a->fitted ? a->delta_bic : INFINITY, db = b->fitted ? b->delta_bic : INFINITY;
-      if (db < da) k = order[j], order[j] = order[j - 1], order[j - 1] = k;
-    }
-  int top = 0;
-  dx_change full[DX_GENERIC_FULL_FITS];
-  dx_candidate best[DX_GENERIC_FULL_FITS];
-  ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
-  for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
-    const dx_candidate *c = &round->candidate[order[i]];
-    if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
-    full[top] = ch[order[i]], full[top].screen = 0, full[top].start = fits[order[i]];
-    best[top] = *c;
-    memset(&best[top].stats, 0, sizeof best[top].stats);
-    best[top].fitted = 0;
-    top++;
-  }
-  if (top == 0) return;
-  progress(st, "fitting the %d most promising correction families in full", top);
-  fit_all(st, top, full, best, refits);
-  if (!any_at_floor(st, best, top)) refit_afresh(st, top, full, best, refits);
-  for (int i = 0; i < top; i++) {
-    int slot = -1;
-    for (int j = 0; j < n; j++)
-      if (ch[j].add == full[i].add && ch[j].from == full[i].from) slot = j;
-    round->candidate[slot] = best[i];
-    ab_fit_destroy(fits[slot]);
-    fits[slot] = refits[i];
-  }
-}
-
-/* Slot of family `add` on the base model into pick[], unless it is there
- * already or was fitted in full. */
-static void pick_on_base(const dx_round *round, const dx_change *ch, int add, int *pick, int *k) {
-  for (int j = 0; j < round->n_candidates; j++) {
-    if (!ch[j].from || ch[j].add != add || (round->candidate[j].fitted && !round->candidate[j].screened)) continue;
-    for (int i = 0; i < *k; i++)
-      if (pick[i] == j) return;
-    pick[(*k)++] = j;
-    return;
-  }
-}
-
-/* The families fitted in full on the current model that did best, fitted
- * in full on the base model too, from zero on growing windows. A named
- * effect can take a share of physics it does not have: on a viscous race
- * film race_eccentricity entered first, and every family on top of it
- * stopped at 1.5 times the floor, while on the base model the families
- * ranked too close (85-87 % by the step) for slip_race to be screened
- * there; started where it ended on the current model, slip_race on the
- * base stopped at 6 times the floor, from zero it reached it. So is the
- * family of each named effect added (effects.c): a model that has the
- * effect and still misses has physics of that kind in another form. On
- * the anisotropic support the viscoelastic bushing entered first (99.99 %
- * of the misfit), then lobes and eccentricity; the families best on top of
- * them were a drift in time and a speed-dependent push, and rotor_side,
- * the bushing's family, was fitted on the base only through this rule.
- * Replacing the named effects is then choose()'s decision, by BIC. */
-static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
-  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
-  for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
-    int best = -1;
-    for (int i = 0; i < n; i++) {
-      const dx_candidate *c = &round->candidate[i];
-      if (used[i] || ch[i].from || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
-      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
-    }
-    if (best < 0) break;
-    used[best] = 1;
-    pick_on_base(round, ch, ch[best].add, pick, &k);
-  }
-  for (int e = 0; e < DX_N_EFFECTS; e++)
-    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_on_base(round, ch, dx_effects[e].family, pick, &k);
-  if (k == 0) return;
-  dx_change full[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
-  dx_candidate c[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
-  ab_fit *refits[DX_GENERIC_ON_BASE + DX_N_EFFECTS] = {0};
-  for (int i = 0; i < k; i++) {
-    full[i] = ch[pick[i]], full[i].screen = 0;
-    c[i] = round->candidate[pick[i]], c[i].fitted = 0;
-  }
-  progress(st, "fitting %d families on the base model too (the best on the current one, those of its named effects)", k);
-  race_all(st, k, NULL, full, c, refits, round);
-  for (int i = 0; i < k; i++) {
-    round->candidate[pick[i]] = c[i];
-    ab_fit_destroy(fits[pick[i]]);
-    fits[pick[i]] = refits[i];
-  }
-}
-
-/* Index of the best-ranked candidate not yet taken (of one pass, or any
- * with pass < 0), or -1. */
-static int best_ranked(const dx_round *round, const dx_change *ch, const int *taken, int pass) {
-  int best = -1;
-  for (int i = 0; i < round->n_candidates; i++) {
-    const dx_candidate *c = &round->candidate[i];
-    if (taken[i] || !isfinite(c->linear_rank) || (pass >= 0 && (ch[i].from != NULL) != pass)) continue;
-    if (best < 0 || c->linear_rank < round->candidate[best].linear_rank) best = i;
-  }
-  return best;
-}
-
-/* Rank the changes by their linear gain (one run each) and screen those
- * whose predicted chi^2 is within DX_GENERIC_RANK_FACTOR of the best (a
- * short fit each): at least the best of each model changed (the current
- * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
- * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
- * gain. A screening fit costs about ten runs: screening all 18 was most of
- * a diagnosis that needs a correction. Families that act alike come close
- * in the ranking (a viscous race film: slip against the race 95.0 %,
- * against the fluid 95.4 %, three others between): the screening and the
- * full fits decide among them. */
-static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
-  int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
-#pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
-  for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
-  for (int pass = 0; pass < 2; pass++) {
-    int i = best_ranked(round, ch, taken, pass);
-    if (i >= 0) taken[i] = 1, pick[k++] = i;
-  }
-  const int none_taken[DX_MAX_CANDIDATES] = {0};
-  int top = best_ranked(round, ch, none_taken, -1);
-  while (k < DX_GENERIC_SCREENS) {
-    int i = best_ranked(round, ch, taken, -1);
-    if (i < 0) break;
-    if (k >= DX_GENERIC_SCREENS_MIN &&
-        round->candidate[i].linear_rank > round->candidate[top].linear_rank + log(DX_GENERIC_RANK_FACTOR))
-      break;
-    taken[i] = 1, pick[k++] = i;
-  }
-  dx_change sel_ch[DX_GENERIC_SCREENS];
-  dx_candidate sel[DX_GENERIC_SCREENS];
-  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
-  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
-  progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
-  fit_all(st, k, sel_ch, sel, sel_fits);
-  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
-  for (int i = 0; i < n; i++)
-    if (!taken[i])
-      snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
-               "not screened: one Gauss-Newton step removes %.1f %% of chi^2, ranked below the best %d",
-               100 * round->candidate[i].linear_gain, k);
-}
-
-/* The generic round: every correction family on the current model. */
-static int forward_generic(dx_state *st, int *status) {
-  dx_round *round = new_round(st, DX_GENERIC);
-  if (!round) return 0;
-  dx_change ch[DX_MAX_CANDIDATES];
-  int n = 0;
-  /* Named effects added so far may only absorb part of physics they do not
-   * have: each family is also tried on the base model, without them. */
-  dx_model base = {0};
-  dx_model_adopt(&base, st->r->base_fit, NULL);
-  int on_base = st->r->n_added > 0;
-  for (int pass = 0; pass <= on_base; pass++)
-    for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++) {
-      dx_candidate *c = &round->candidate[n];
-      c->effect = corr_families[f].name;
-      c->signature = pass ? "on the base model, without the named effects" : corr_families[f].interpretation;
-      c->kind = DX_GENERIC, c->index = f;
-      ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1, .from = pass ? &base : NULL};
-    }
-  round->n_candidates = n;
-  progress(st, "round %d: no named effect reaches the noise floor; ranking %d correction families",
-           st->r->n_rounds, n);
-  ab_fit *fits[DX_MAX_CANDIDATES] = {0};
-  screen_best_by_gain(st, round, ch, fits);
-  refit_best_screened(st, round, ch, fits);
-  if (on_base) refit_on_base(st, round, ch, fits);
-  int best = choose(st, round);
-  if (best >= 0) {
-    round->chosen = best;
-    dx_candidate *c = &round->candidate[best];
-    if (ch[best].from) /* the base model with the correction: the named effects go */
-      for (int e = 0; e < DX_N_EFFECTS; e++)
-        if (st->cur.has[e]) st->cur.has[e] = 0, drop_added(st->r, e, NAN);
-    st->cur.generic = ch[best].add;
-    st->r->has_generic = 1;
-    dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
-    dx_model_adopt(&st->cur, fits[best], st->r->base_fit);
-    fits[best] = NULL;
-    *status = relocate(st);
-  }
-  for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
-  base.fit = NULL; /* borrowed */
-  return best >= 0;
 }
 
 static int base_fit(dx_state *st, const ab_design *d) {
@@ -586,7 +335,7 @@ static int search(dx_state *st) {
   }
   if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
-      forward_generic(st, &status)) {
+      dx_forward_generic(st, &status)) {
     while (status == AB_OK && backward(st, -1, &status)) {}
     if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   }

@@ -1,0 +1,266 @@
+/* generic_round.c -- the generic round of the diagnosis: every correction
+ * family on the current model and on the base model without the named
+ * effects, ranked by one Gauss-Newton step, the best screened, the most
+ * promising fitted in full (again afresh when none reaches the floor), the
+ * best significant one added. Split from select.c, which runs the rounds
+ * of named effects and calls this one when they are exhausted. */
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "model/correction.h"
+#include "search.h"
+
+#define DX_GENERIC_FULL_FITS 3 /* correction families fitted in full after screening */
+#define DX_GENERIC_ON_BASE 2   /* of those, the best on the current model refitted on the base */
+#define DX_GENERIC_SCREENS 8      /* screened at most after the linear ranking */
+#define DX_GENERIC_SCREENS_MIN 4  /* and at least */
+#define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
+
+/* The screened candidates that promise most (by BIC), fitted in full. */
+static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+  int order[DX_MAX_CANDIDATES], n = round->n_candidates, k = 0;
+  for (int i = 0; i < n; i++) order[i] = i;
+  for (int i = 1; i < n; i++) /* insertion sort by screened delta BIC, failures last */
+    for (int j = i; j > 0; j--) {
+      const dx_candidate *a = &round->candidate[order[j - 1]], *b = &round->candidate[order[j]];
+      double da = a->fitted ? a->delta_bic : INFINITY, db = b->fitted ? b->delta_bic : INFINITY;
+      if (db < da) k = order[j], order[j] = order[j - 1], order[j - 1] = k;
+    }
+  int top = 0;
+  dx_change full[DX_GENERIC_FULL_FITS];
+  dx_candidate best[DX_GENERIC_FULL_FITS];
+  ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
+  for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
+    const dx_candidate *c = &round->candidate[order[i]];
+    if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
+    full[top] = ch[order[i]], full[top].screen = 0, full[top].start = fits[order[i]];
+    best[top] = *c;
+    memset(&best[top].stats, 0, sizeof best[top].stats);
+    best[top].fitted = 0;
+    top++;
+  }
+  if (top == 0) return;
+  progress(st, "fitting the %d most promising correction families in full", top);
+  dx_search_fit_all(st, top, full, best, refits);
+  for (int i = 0; i < top; i++) {
+    int slot = -1;
+    for (int j = 0; j < n; j++)
+      if (ch[j].add == full[i].add && ch[j].from == full[i].from) slot = j;
+    round->candidate[slot] = best[i];
+    ab_fit_destroy(fits[slot]);
+    fits[slot] = refits[i];
+  }
+}
+
+/* Slot of family `add` on the base model into pick[], unless it is there
+ * already or was fitted in full. */
+static void pick_on_base(const dx_round *round, const dx_change *ch, int add, int *pick, int *k) {
+  for (int j = 0; j < round->n_candidates; j++) {
+    if (!ch[j].from || ch[j].add != add || (round->candidate[j].fitted && !round->candidate[j].screened)) continue;
+    for (int i = 0; i < *k; i++)
+      if (pick[i] == j) return;
+    pick[(*k)++] = j;
+    return;
+  }
+}
+
+/* The families fitted in full on the current model that did best, fitted
+ * in full on the base model too, from zero on growing windows. A named
+ * effect can take a share of physics it does not have: on a viscous race
+ * film race_eccentricity entered first, and every family on top of it
+ * stopped at 1.5 times the floor, while on the base model the families
+ * ranked too close (85-87 % by the step) for slip_race to be screened
+ * there; started where it ended on the current model, slip_race on the
+ * base stopped at 6 times the floor, from zero it reached it. So is the
+ * family of each named effect added (effects.c): a model that has the
+ * effect and still misses has physics of that kind in another form. On
+ * the anisotropic support the viscoelastic bushing entered first (99.99 %
+ * of the misfit), then lobes and eccentricity; the families best on top of
+ * them were a drift in time and a speed-dependent push, and rotor_side,
+ * the bushing's family, was fitted on the base only through this rule.
+ * Replacing the named effects is then dx_search_choose()'s decision, by BIC. */
+static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
+  for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
+    int best = -1;
+    for (int i = 0; i < n; i++) {
+      const dx_candidate *c = &round->candidate[i];
+      if (used[i] || ch[i].from || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
+      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
+    }
+    if (best < 0) break;
+    used[best] = 1;
+    pick_on_base(round, ch, ch[best].add, pick, &k);
+  }
+  for (int e = 0; e < DX_N_EFFECTS; e++)
+    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_on_base(round, ch, dx_effects[e].family, pick, &k);
+  if (k == 0) return;
+  dx_change full[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
+  dx_candidate c[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
+  ab_fit *refits[DX_GENERIC_ON_BASE + DX_N_EFFECTS] = {0};
+  for (int i = 0; i < k; i++) {
+    full[i] = ch[pick[i]], full[i].screen = 0;
+    c[i] = round->candidate[pick[i]], c[i].fitted = 0;
+  }
+  progress(st, "fitting %d families on the base model too (the best on the current one, those of its named effects)", k);
+  dx_search_race_all(st, k, NULL, full, c, refits, round);
+  for (int i = 0; i < k; i++) {
+    round->candidate[pick[i]] = c[i];
+    ab_fit_destroy(fits[pick[i]]);
+    fits[pick[i]] = refits[i];
+  }
+}
+
+/* Index of the best-ranked candidate not yet taken (of one pass, or any
+ * with pass < 0), or -1. */
+static int best_ranked(const dx_round *round, const dx_change *ch, const int *taken, int pass) {
+  int best = -1;
+  for (int i = 0; i < round->n_candidates; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    if (taken[i] || !isfinite(c->linear_rank) || (pass >= 0 && (ch[i].from != NULL) != pass)) continue;
+    if (best < 0 || c->linear_rank < round->candidate[best].linear_rank) best = i;
+  }
+  return best;
+}
+
+/* Rank the changes by their linear gain (one run each) and screen those
+ * whose predicted chi^2 is within DX_GENERIC_RANK_FACTOR of the best (a
+ * short fit each): at least the best of each model changed (the current
+ * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
+ * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
+ * gain. A screening fit costs about ten runs: screening all 18 was most of
+ * a diagnosis that needs a correction. Families that act alike come close
+ * in the ranking (a viscous race film: slip against the race 95.0 %,
+ * against the fluid 95.4 %, three others between): the screening and the
+ * full fits decide among them. */
+static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
+  int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
+#pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
+  for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
+  for (int pass = 0; pass < 2; pass++) {
+    int i = best_ranked(round, ch, taken, pass);
+    if (i >= 0) taken[i] = 1, pick[k++] = i;
+  }
+  const int none_taken[DX_MAX_CANDIDATES] = {0};
+  int top = best_ranked(round, ch, none_taken, -1);
+  while (k < DX_GENERIC_SCREENS) {
+    int i = best_ranked(round, ch, taken, -1);
+    if (i < 0) break;
+    if (k >= DX_GENERIC_SCREENS_MIN &&
+        round->candidate[i].linear_rank > round->candidate[top].linear_rank + log(DX_GENERIC_RANK_FACTOR))
+      break;
+    taken[i] = 1, pick[k++] = i;
+  }
+  dx_change sel_ch[DX_GENERIC_SCREENS];
+  dx_candidate sel[DX_GENERIC_SCREENS];
+  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
+  progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
+  dx_search_fit_all(st, k, sel_ch, sel, sel_fits);
+  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
+  for (int i = 0; i < n; i++)
+    if (!taken[i])
+      snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
+               "not screened: one Gauss-Newton step removes %.1f %% of chi^2, ranked below the best %d",
+               100 * round->candidate[i].linear_gain, k);
+}
+
+/* Does a family fitted in full reach the floor? */
+static int any_at_floor(const dx_state *st, const dx_round *round) {
+  for (int i = 0; i < round->n_candidates; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    if (c->fitted && !c->screened && c->stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2) return 1;
+  }
+  return 0;
+}
+
+/* When no family fitted in full (from its screening, or on the base)
+ * reaches the floor, the best DX_GENERIC_FULL_FITS of them are fitted again
+ * afresh (dx_change.afresh: from the design's values, where the
+ * screening's start may have led them astray) and the better fits kept.
+ * Only then: each such fit costs 5-30 s of a thread. Tried after the
+ * screening's full fits alone, it ran on the anisotropic support (where
+ * rotor_side on the base reaches the floor next) and took 214 -> 309 s;
+ * tried whenever one family stopped above the floor, it added 6-22 s to
+ * the out-of-library cases that end explained. */
+static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
+  int pick[DX_GENERIC_FULL_FITS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
+  while (k < DX_GENERIC_FULL_FITS) {
+    int best = -1;
+    for (int i = 0; i < round->n_candidates; i++) {
+      const dx_candidate *c = &round->candidate[i];
+      if (taken[i] || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
+      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
+    }
+    if (best < 0) break;
+    taken[best] = 1, pick[k++] = best;
+  }
+  if (k == 0) return;
+  dx_change again[DX_GENERIC_FULL_FITS];
+  dx_candidate second[DX_GENERIC_FULL_FITS];
+  ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
+  for (int i = 0; i < k; i++) {
+    again[i] = ch[pick[i]], again[i].screen = 0, again[i].afresh = 1, again[i].start = fits[pick[i]];
+    second[i] = round->candidate[pick[i]], second[i].fitted = 0;
+  }
+  progress(st, "no family reaches the floor: fitting the best %d again from the design's values", k);
+  dx_search_fit_all(st, k, again, second, refits);
+  for (int i = 0; i < k; i++) {
+    dx_candidate *first = &round->candidate[pick[i]];
+    if (!second[i].fitted || !(second[i].stats.chi2 < first->stats.chi2)) {
+      ab_fit_destroy(refits[i]);
+      continue;
+    }
+    *first = second[i];
+    ab_fit_destroy(fits[pick[i]]);
+    fits[pick[i]] = refits[i];
+  }
+}
+
+/* The generic round: every correction family on the current model. */
+int dx_forward_generic(dx_state *st, int *status) {
+  dx_round *round = dx_search_new_round(st, DX_GENERIC);
+  if (!round) return 0;
+  dx_change ch[DX_MAX_CANDIDATES];
+  int n = 0;
+  /* Named effects added so far may only absorb part of physics they do not
+   * have: each family is also tried on the base model, without them. */
+  dx_model base = {0};
+  dx_model_adopt(&base, st->r->base_fit, NULL);
+  int on_base = st->r->n_added > 0;
+  for (int pass = 0; pass <= on_base; pass++)
+    for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++) {
+      dx_candidate *c = &round->candidate[n];
+      c->effect = corr_families[f].name;
+      c->signature = pass ? "on the base model, without the named effects" : corr_families[f].interpretation;
+      c->kind = DX_GENERIC, c->index = f;
+      ch[n++] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .screen = 1, .from = pass ? &base : NULL};
+    }
+  round->n_candidates = n;
+  progress(st, "round %d: no named effect reaches the noise floor; ranking %d correction families",
+           st->r->n_rounds, n);
+  ab_fit *fits[DX_MAX_CANDIDATES] = {0};
+  screen_best_by_gain(st, round, ch, fits);
+  refit_best_screened(st, round, ch, fits);
+  if (on_base) refit_on_base(st, round, ch, fits);
+  if (!any_at_floor(st, round)) refit_afresh(st, round, ch, fits);
+  int best = dx_search_choose(st, round);
+  if (best >= 0) {
+    round->chosen = best;
+    dx_candidate *c = &round->candidate[best];
+    if (ch[best].from) /* the base model with the correction: the named effects go */
+      for (int e = 0; e < DX_N_EFFECTS; e++)
+        if (st->cur.has[e]) st->cur.has[e] = 0, dx_search_drop_added(st->r, e, NAN);
+    st->cur.generic = ch[best].add;
+    st->r->has_generic = 1;
+    dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
+    dx_model_adopt(&st->cur, fits[best], st->r->base_fit);
+    fits[best] = NULL;
+    *status = dx_search_relocate(st);
+  }
+  for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
+  base.fit = NULL; /* borrowed */
+  return best >= 0;
+}

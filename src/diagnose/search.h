@@ -1,0 +1,43 @@
+/* search.h -- the diagnosis loop's state and the steps that select.c
+ * (named effects, forward and backward) and generic_round.c (the
+ * correction families) share. Internal to src/diagnose. */
+#ifndef AB_DIAGNOSE_SEARCH_H
+#define AB_DIAGNOSE_SEARCH_H
+
+#include "core/progress.h"
+#include "diagnose.h"
+
+typedef struct dx_state {
+  ab_ctx *ctx;
+  dx_env env;
+  dx_result *r;
+  dx_model cur;
+  int retired[DX_N_EFFECTS];        /* added, or replaced by an alternative */
+  double previous_delta[DX_N_EFFECTS];
+  int retried[DX_N_EFFECTS];        /* a fresh law that made the fit worse, given its second chance */
+  dx_mismatch located;              /* of the current model */
+  int n_threads;
+} dx_state;
+
+/* Progress lines go to the fit options' callback, as the fits' own do (a
+ * macro: the arguments are passed on to the shared printf-style helper). */
+#define progress(st, ...) \
+  ab_progressf((st)->env.o->fit.progress, (st)->env.o->fit.progress_user, __VA_ARGS__)
+
+/* Fit n changes of the current model in parallel. */
+void dx_search_fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c, ab_fit **fits);
+/* ... as a race (race.c), in the order given (NULL: as they come). */
+void dx_search_race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
+                        const dx_round *so_far);
+/* The round's best significant candidate, or -1. */
+int dx_search_choose(const dx_state *st, const dx_round *round);
+/* Locate the current model's mismatch again. */
+int dx_search_relocate(dx_state *st);
+/* Take an added effect out of the result (delta_bic: what its removal cost). */
+void dx_search_drop_added(dx_result *r, int effect, double delta_bic);
+/* A new round of the given kind, or NULL when there are DX_MAX_ROUNDS. */
+dx_round *dx_search_new_round(dx_state *st, int kind);
+/* The generic round (generic_round.c): returns 1 if a correction was added. */
+int dx_forward_generic(dx_state *st, int *status);
+
+#endif
