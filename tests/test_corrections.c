@@ -14,12 +14,12 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
+#include "extra_forces.h"
 #include "fit_helpers.h"
 #include "model/params.h"
 #include "solve/sim_impl.h"
 
 #define DRY_N 0.2           /* bearing friction, N */
-#define GROWTH 0.15         /* unbalance change over the run, of m_u r_u, along the mark */
 #define TURBULENT 0.3       /* quadratic spin-up torque at the reference lag, of beta D_ref */
 
 static ab_ctx *ctx;
@@ -41,15 +41,6 @@ static void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state
   double speed = hypot(hypot(s->vx, s->vy), v0);
   rotor[0] -= DRY_N * s->vx / speed;
   rotor[1] -= DRY_N * s->vy / speed;
-}
-
-/* m_u r_u GROWTH t / t_end more unbalance, at the mark's angle phi. */
-static void growing_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
-                              double *fluid) {
-  (void)u, (void)ball, (void)fluid;
-  double dU = GROWTH * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
-  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
-  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
 }
 
 static void turbulent_spinup(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
@@ -111,7 +102,7 @@ static void test_unbalance_time_linear_growth(void **state) {
   (void)state;
   mdl_params p = reference_params();
   double effect;
-  assert_true(compare("unbalance_time", 0, 1e6 * GROWTH * p.unbalance, growing_unbalance, &effect) < 1e-6);
+  assert_true(compare("unbalance_time", 0, 1e6 * EXTRA_UNBALANCE_GROWTH * p.unbalance, growing_unbalance, &effect) < 1e-6);
   assert_true(effect > 0.01);
 }
 

@@ -12,6 +12,7 @@
  * support's dry friction, a growing unbalance, turbulent spin-up and a
  * hardening support. */
 #include "diagnose_cases.h"
+#include "extra_forces.h"
 
 #define G_M_S2 9.81
 
@@ -60,16 +61,6 @@ static void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state
   double force_n = 0.2, v_smooth_m_s = 2e-4, speed = hypot(hypot(s->vx, s->vy), v_smooth_m_s);
   rotor[0] += -force_n * s->vx / speed;
   rotor[1] += -force_n * s->vy / speed;
-}
-
-/* The unbalance grows by 15 % of m_u r_u along its mark during the run (a
- * shaft's thermal bow, a shifting load): a rotating force on the rotor. */
-static void growing_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
-                              double *fluid) {
-  (void)u, (void)ball, (void)fluid;
-  double dU = 0.15 * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
-  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
-  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
 }
 
 /* Turbulent spin-up: an extra torque on the fluid growing with the square
