@@ -463,12 +463,6 @@ static int missing(ab_ctx *ctx, const ab_design *d, const int *sect_line, int id
   return ab_fail(ctx, AB_ERR_SCHEMA, "%s: missing required key '%s'%s", at, ab_keys[id].name, also);
 }
 
-/* Value of field f of ball k: its own key, else the ball.* key. */
-static double ball_field(const ab_design *d, int k, int f, int shared) {
-  double v = d->value[AB_KEY_BALL_FIELD(k, f)];
-  return isnan(v) ? d->value[shared] : v;
-}
-
 /* The fluid must be lighter than every ball, or the ball is pushed inward
  * and cannot balance (m_e = (rho_b - rho_fl) V <= 0). A ball whose mass and
  * diameter are both given has density m_b / V, checked separately. */
@@ -483,10 +477,10 @@ static int check_buoyancy(ab_ctx *ctx, const ab_design *d) {
                    w, rho_fl, rho_b);
   int count = (int)d->value[AB_KEY_BALL_COUNT];
   for (int k = 0; k < count && k < AB_MAX_BALLS; k++) {
-    double m_g = ball_field(d, k, 0, AB_KEY_BALL_MASS);
-    double d_mm = ball_field(d, k, 1, AB_KEY_BALL_DIAMETER);
+    double m_g = des_ball_field(d, k, 0, AB_KEY_BALL_MASS);
+    double d_mm = des_ball_field(d, k, 1, AB_KEY_BALL_DIAMETER);
     if (isnan(m_g) || isnan(d_mm)) continue; /* diameter derived from rho_b: checked above */
-    double vol = M_PI / 6 * pow(d_mm * 1e-3, 3);
+    double vol = des_sphere_m3(d_mm);
     double rho_k = m_g * 1e-3 / vol;
     if (!(rho_fl < rho_k))
       return ab_fail(ctx, AB_ERR_UNPHYSICAL,

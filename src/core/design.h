@@ -134,6 +134,11 @@ int des_check_number(ab_ctx *ctx, int id, double v, const char *where);
  * On failure d is unchanged. */
 int des_set_text(ab_ctx *ctx, ab_design *d, int id, const char *text,
                  const char *where, int line);
+/* Value of field f (0 = mass, 1 = diameter, ...) of ball k: its own key,
+ * else the shared ball.* key `shared` (design_limits.c). */
+double des_ball_field(const ab_design *d, int k, int field, int shared);
+/* Volume of a sphere of diameter d_mm, m^3. */
+double des_sphere_m3(double d_mm);
 /* Narrow [lo, hi] to the values of key id with which d stays valid, its
  * other values fixed (design_limits.c: every ball denser than the fluid). */
 void des_key_limits(const ab_design *d, int id, double *lo, double *hi);

@@ -16,20 +16,20 @@
 
 #define LIMIT_MARGIN 1e-6 /* stay strictly inside a strict inequality */
 
-static double ball_value(const ab_design *d, int k, int field, int shared) {
+double des_ball_field(const ab_design *d, int k, int field, int shared) {
   double v = d->value[AB_KEY_BALL_FIELD(k, field)];
   return isnan(v) ? d->value[shared] : v;
 }
 
-static double sphere_m3(double d_mm) { return M_PI / 6 * pow(d_mm * 1e-3, 3); }
+double des_sphere_m3(double d_mm) { return M_PI / 6 * pow(d_mm * 1e-3, 3); }
 
 /* The densest ball's ceiling on the fluid density, kg/m^3. */
 static double lightest_ball_density(const ab_design *d) {
   double rho = d->value[AB_KEY_BALL_DENSITY];
   int count = (int)d->value[AB_KEY_BALL_COUNT];
   for (int k = 0; k < count && k < AB_MAX_BALLS; k++) {
-    double m_g = ball_value(d, k, 0, AB_KEY_BALL_MASS), d_mm = ball_value(d, k, 1, AB_KEY_BALL_DIAMETER);
-    if (!isnan(m_g) && !isnan(d_mm)) rho = fmin(rho, 1e-3 * m_g / sphere_m3(d_mm));
+    double m_g = des_ball_field(d, k, 0, AB_KEY_BALL_MASS), d_mm = des_ball_field(d, k, 1, AB_KEY_BALL_DIAMETER);
+    if (!isnan(m_g) && !isnan(d_mm)) rho = fmin(rho, 1e-3 * m_g / des_sphere_m3(d_mm));
   }
   return rho;
 }
@@ -46,9 +46,9 @@ void des_key_limits(const ab_design *d, int id, double *lo, double *hi) {
   if (id == AB_KEY_BALL_DENSITY) *lo = fmax(*lo, rho_fl * grow);
   int count = (int)d->value[AB_KEY_BALL_COUNT];
   for (int k = 0; k < count && k < AB_MAX_BALLS; k++) {
-    double m_g = ball_value(d, k, 0, AB_KEY_BALL_MASS), d_mm = ball_value(d, k, 1, AB_KEY_BALL_DIAMETER);
+    double m_g = des_ball_field(d, k, 0, AB_KEY_BALL_MASS), d_mm = des_ball_field(d, k, 1, AB_KEY_BALL_DIAMETER);
     if (isnan(m_g) || isnan(d_mm)) continue; /* diameter from the density: its own rule above */
-    if (is_ball_key(d, id, k, 0, AB_KEY_BALL_MASS)) *lo = fmax(*lo, 1e3 * rho_fl * sphere_m3(d_mm) * grow);
+    if (is_ball_key(d, id, k, 0, AB_KEY_BALL_MASS)) *lo = fmax(*lo, 1e3 * rho_fl * des_sphere_m3(d_mm) * grow);
     if (is_ball_key(d, id, k, 1, AB_KEY_BALL_DIAMETER))
       *hi = fmin(*hi, 1e3 * cbrt(1e-3 * m_g / (rho_fl * grow) / (M_PI / 6)));
   }

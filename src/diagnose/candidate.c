@@ -333,11 +333,7 @@ static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   ab_design *fresh = NULL;
   int s = ab_design_copy(ctx, d, &fresh);
   const ab_fit_options *base = &env->o->fit;
-  for (int j = 0; s == AB_OK && j < base->n_params; j++) {
-    double v;
-    s = ab_design_get_number(ctx, env->design, base->params[j], &v);
-    if (s == AB_OK) s = ab_design_set_number(ctx, fresh, base->params[j], v);
-  }
+  for (int j = 0; s == AB_OK && j < base->n_params; j++) s = copy_key(ctx, fresh, env->design, base->params[j]);
   for (int j = 0; s == AB_OK && j < p->n; j++)
     if (strncmp(p->name[j], "correction.", 11) == 0) s = ab_design_set_number(ctx, fresh, p->name[j], 0.0);
   ab_fit_options again = *fo;

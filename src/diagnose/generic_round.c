@@ -54,6 +54,22 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   }
 }
 
+/* The candidate fitted in full with the best delta BIC below the
+ * threshold, not yet taken (of the current model's changes only, with
+ * current_only), or -1. */
+static int best_full_fit(const dx_state *st, const dx_round *round, const dx_change *ch, const int *taken,
+                         int current_only) {
+  int best = -1;
+  for (int i = 0; i < round->n_candidates; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    if (taken[i] || (current_only && ch[i].from) || !c->fitted || c->screened ||
+        !(c->delta_bic < -st->env.o->bic_threshold))
+      continue;
+    if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
+  }
+  return best;
+}
+
 /* Slot of family `add` on the base model into pick[], unless it is there
  * already or was fitted in full. */
 static void pick_on_base(const dx_round *round, const dx_change *ch, int add, int *pick, int *k) {
@@ -82,14 +98,9 @@ static void pick_on_base(const dx_round *round, const dx_change *ch, int add, in
  * the bushing's family, was fitted on the base only through this rule.
  * Replacing the named effects is then dx_search_choose()'s decision, by BIC. */
 static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
-  int n = round->n_candidates, pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
+  int pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
   for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
-    int best = -1;
-    for (int i = 0; i < n; i++) {
-      const dx_candidate *c = &round->candidate[i];
-      if (used[i] || ch[i].from || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
-      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
-    }
+    int best = best_full_fit(st, round, ch, used, 1);
     if (best < 0) break;
     used[best] = 1;
     pick_on_base(round, ch, ch[best].add, pick, &k);
@@ -188,12 +199,7 @@ static int any_at_floor(const dx_state *st, const dx_round *round) {
 static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int pick[DX_GENERIC_FULL_FITS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
   while (k < DX_GENERIC_FULL_FITS) {
-    int best = -1;
-    for (int i = 0; i < round->n_candidates; i++) {
-      const dx_candidate *c = &round->candidate[i];
-      if (taken[i] || !c->fitted || c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) continue;
-      if (best < 0 || c->delta_bic < round->candidate[best].delta_bic) best = i;
-    }
+    int best = best_full_fit(st, round, ch, taken, 0);
     if (best < 0) break;
     taken[best] = 1, pick[k++] = best;
   }

@@ -28,22 +28,22 @@ static void append(char *buf, size_t n, const char *fmt, ...) {
   va_end(ap);
 }
 
-/* The effects switched on (refits 0) or the effects whose design values
- * were refitted (refits 1), each with its delta BIC; a refit also with the
- * value that moved. */
+/* The effects switched on (refits 0), the effects whose design values
+ * were refitted (refits 1, each also with the value that moved) or all
+ * added (refits -1), each with its delta BIC. */
 static int names_of(const dx_result *r, int refits, char *out, size_t n) {
   out[0] = '\0';
   int count = 0, total = 0;
-  for (int i = 0; i < r->n_added; i++) total += r->added[i].refit == refits;
+  for (int i = 0; i < r->n_added; i++) total += refits < 0 || r->added[i].refit == refits;
   for (int i = 0; i < r->n_added; i++) {
     const dx_candidate *c = &r->added[i];
-    if (c->refit != refits) continue;
+    if (refits >= 0 && c->refit != refits) continue;
     const char *sep = count ? (count + 1 == total ? " and " : ", ") : "";
     int j = c->magnitude;
-    if (refits && j >= 0)
+    if (refits == 1 && j >= 0)
       append(out, n, "%s%s (%s %.4g +- %.2g, the design's %.4g; delta BIC %+.1f)", sep, dx_effects[c->index].name,
              c->param_name[j], c->param_value[j], c->param_stderr[j], c->magnitude_origin, c->delta_bic);
-    else append(out, n, "%s%s (delta BIC %+.1f)", sep, refits ? dx_effects[c->index].name : c->effect, c->delta_bic);
+    else append(out, n, "%s%s (delta BIC %+.1f)", sep, refits == 1 ? dx_effects[c->index].name : c->effect, c->delta_bic);
     count++;
   }
   return count;
@@ -59,13 +59,6 @@ static int what_is_wrong(const dx_result *r, char *out, size_t n) {
   if (n_added) append(out, n, "The base model leaves out %s.", added);
   if (n_refit) append(out, n, "%sThe design's values of %s do not match the recording.", n_added ? " " : "", refitted);
   return n_refit;
-}
-
-static void names_all(const dx_result *r, char *out, size_t n) {
-  out[0] = '\0';
-  for (int i = 0; i < r->n_added; i++)
-    append(out, n, "%s%s (delta BIC %+.1f)", i ? (i + 1 == r->n_added ? " and " : ", ") : "", r->added[i].effect,
-           r->added[i].delta_bic);
 }
 
 /* Where the final model still misses: its worst systematic windows. */
@@ -110,7 +103,7 @@ void dx_write_verdict(dx_result *r) {
   r->verdict_class = !added ? (r->mismatch.adequate ? DX_ADEQUATE : DX_UNEXPLAINED)
                             : (f->adequate ? DX_EXPLAINED : DX_PARTLY_EXPLAINED);
   char names[512], where[512], floor_words[160], wrong[1100];
-  names_all(r, names, sizeof names);
+  names_of(r, -1, names, sizeof names);
   int n_refit = what_is_wrong(r, wrong, sizeof wrong);
   int only_refits = r->n_added > 0 && n_refit == r->n_added && !r->has_generic;
   remaining(f, where, sizeof where);

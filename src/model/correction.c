@@ -205,6 +205,9 @@ static double fluid_lag_ref(const mdl_params *p, const mdl_race *race) {
   return fmax(lag, FLUID_LAG_MIN * fmax(p->nominal, 1.0));
 }
 
+/* The plot's D_ref: the first race's (the shape is one curve). */
+static double plotted_lag_ref(const mdl_params *p) { return p->n_races > 0 ? fluid_lag_ref(p, &p->race[0]) : 1; }
+
 /* sum_j c_j N_j(u), the odd lag laws of fluid_slip. */
 static double fluid_lag_law(const double *c, double u) {
   return c[0] * tanh(100 * u) + c[1] * u / sqrt(fabs(u) + 1e-4) + c[2] * u * fabs(u) + c[3] * u * u * u;
@@ -266,10 +269,7 @@ double corr_shape(const mdl_params *p, double x) {
    * one curve that every term shows in */
   case AB_CORR_SUPPORT_LAW: return 100 * cabs(support_law(c, x, I * x));
   case AB_CORR_UNBALANCE_TIME: return 1e6 * cabs(unbalance_change(c, p->end > 0 ? x / p->end : 0));
-  case AB_CORR_FLUID_SLIP: {
-    double ref = p->n_races > 0 ? fluid_lag_ref(p, &p->race[0]) : 1;
-    return 100 * fluid_lag_law(c, x / ref);
-  }
+  case AB_CORR_FLUID_SLIP: return 100 * fluid_lag_law(c, x / plotted_lag_ref(p));
   default: return 0.0;
   }
 }
@@ -283,7 +283,7 @@ void corr_shape_range(const mdl_params *p, double *lo, double *hi) {
   case AB_CORR_TIME: case AB_CORR_BETA_TIME: *lo = 0, *hi = p->end; return;
   case AB_CORR_SUPPORT_LAW: *lo = 0, *hi = SUPPORT_SHAPE_MAX; return;
   case AB_CORR_UNBALANCE_TIME: *lo = 0, *hi = p->end; return;
-  case AB_CORR_FLUID_SLIP: *lo = 0, *hi = FLUID_SHAPE_MAX * (p->n_races > 0 ? fluid_lag_ref(p, &p->race[0]) : 1); return;
+  case AB_CORR_FLUID_SLIP: *lo = 0, *hi = FLUID_SHAPE_MAX * plotted_lag_ref(p); return;
   default: *lo = 0, *hi = 2 * M_PI; return;
   }
 }
