@@ -28,6 +28,11 @@ static const dx_case cases[] = {
     {"virtual_mass at C_A = 0.5 where the design says 2 (its values refitted)", .record = {"virtual_mass.ca=0.5"},
      .expect = {"virtual_mass_values"}, .truth_key = {"virtual_mass.ca"}, .truth = {0.5}, .noise = 0.004, .seed = 26,
      .geometry_off = 1},
+    /* the set-up, not the physics: the camera's mark 2 degrees ahead of the
+     * unbalance, so every recorded psi is 0.035 rad short */
+    {"mark_offset: the rotor's mark 0.035 rad ahead of the unbalance", .record = {"rotor.mark_offset_rad=0.035"},
+     .expect = {"mark_offset"}, .truth_key = {"rotor.mark_offset_rad"}, .truth = {0.035}, .noise = 0.004, .seed = 27,
+     .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -303,6 +303,43 @@ static void test_support_law_linear_terms(void **state) {
   ab_design_destroy(d);
 }
 
+/* The mark's offset is the set-up, not the physics: psi as recorded is
+ * psi from the unbalance minus the offset, every sample, and the rotor
+ * and the metrics are those of the rig without it. */
+static void test_mark_offset_shifts_psi_only(void **state) {
+  (void)state;
+  const double offset_rad = 0.4;
+  ab_design *d = reference(), *marked = reference();
+  set(d, "solver.rtol=1e-9");
+  set(marked, "solver.rtol=1e-9");
+  set(marked, "rotor.mark_offset_rad=0.4");
+  ab_sim *plain = run(d), *shifted = run(marked);
+  size_t n = ab_sim_n_samples(plain);
+  assert_int_equal(n, ab_sim_n_samples(shifted));
+  double psi_diff = 0, amp_diff = 0, amp_max = 0;
+  for (size_t i = 0; i < n; i++) {
+    double psi = ab_sim_column(plain, AB_COL_PSI)[i], recorded = ab_sim_column(shifted, AB_COL_PSI)[i];
+    psi_diff = fmax(psi_diff, fabs(recorded + offset_rad - psi));
+    amp_diff = fmax(amp_diff, fabs(ab_sim_column(plain, AB_COL_AMPLITUDE)[i] - ab_sim_column(shifted, AB_COL_AMPLITUDE)[i]));
+    amp_max = fmax(amp_max, ab_sim_column(plain, AB_COL_AMPLITUDE)[i]);
+  }
+  ab_metrics a, b;
+  ab_sim_metrics(plain, &a);
+  ab_sim_metrics(shifted, &b);
+  printf("mark offset 0.4 rad: max |psi_recorded + 0.4 - psi| %.2e rad, max |d amplitude| %.2e m of %.3e m, "
+         "positioning error %.5f / %.5f rad\n", psi_diff, amp_diff, amp_max, a.positioning_error_rad,
+         b.positioning_error_rad);
+  /* the state is shifted, so CVODES's error weights and steps differ a
+   * little: 7e-6 rad at rtol 1e-9, of psi reaching -300 rad unwrapped */
+  assert_true(psi_diff < 3e-5);
+  assert_true(amp_diff < 1e-5 * amp_max);
+  assert_true(fabs(a.positioning_error_rad - b.positioning_error_rad) < 1e-6);
+  ab_sim_destroy(plain);
+  ab_sim_destroy(shifted);
+  ab_design_destroy(d);
+  ab_design_destroy(marked);
+}
+
 /* Status codes: unique values, distinct messages (STYLE.md). */
 static void test_status_codes(void **state) {
   (void)state;
@@ -343,6 +380,7 @@ int main(void) {
       cmocka_unit_test(test_table1_order),
       cmocka_unit_test(test_table_law_matches_wall),
       cmocka_unit_test(test_support_law_linear_terms),
+      cmocka_unit_test(test_mark_offset_shifts_psi_only),
       cmocka_unit_test(test_status_codes),
   };
   return cmocka_run_group_tests(tests, setup, teardown);

@@ -127,6 +127,14 @@ static void json_generic(json_writer *w, const dx_result *r) {
   json_number(w, "rms_angle_rad", g->rms_angle_rad);
   json_number(w, "delta_bic", g->delta_bic);
   json_string(w, "interpretation", g->interpretation);
+  json_begin_array(w, "rivals"); /* other families near their floor, best first */
+  for (int k = 0; k < g->n_rivals; k++) {
+    json_begin_object(w, NULL);
+    json_string(w, "family", g->rival[k]);
+    json_number(w, "bic_above_chosen", g->rival_bic_above[k]);
+    json_end_object(w);
+  }
+  json_end_array(w);
   json_end_object(w);
 }
 

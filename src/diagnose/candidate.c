@@ -39,6 +39,24 @@ void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
   for (int j = 0; j < m->n_params; j++) snprintf(m->params[j], 64, "%s", ab_fit_param_name(fit, j));
   dx_model_stats_of(fit, &m->stats);
   m->floor_chi2 = dx_floor_chi2(fit);
+  dx_model_set_misfit(m, NULL);
+}
+
+/* What of the chi^2 an effect could explain: the excess over the floor on
+ * the whole recording, or over the systematic stretches where that is more
+ * (located: the model's mismatch; NULL: not located). A model within 1 %
+ * of its floor on the whole has no misfit there. */
+void dx_model_set_misfit(dx_model *m, const dx_mismatch *located) {
+  double whole = m->stats.chi2 - m->floor_chi2;
+  if (!(whole > 0.01 * m->floor_chi2)) whole = 0;
+  double local = located && !located->adequate ? located->local_excess_chi2 : 0;
+  m->misfit_chi2 = fmax(whole, local);
+}
+
+int dx_model_locate(ab_ctx *ctx, dx_model *m, double adequate_excess, dx_mismatch *out) {
+  int status = dx_locate(ctx, m->fit, adequate_excess, out);
+  if (status == AB_OK) dx_model_set_misfit(m, out);
+  return status;
 }
 
 /* 1/2 chi^2 of a fit's psi residuals (every ball) over t <= horizon. */
@@ -346,8 +364,8 @@ static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
 
 double dx_share_explained(const dx_model *current, double chi2) {
   /* a share of nothing is no number: a model at its floor has no misfit to explain */
-  double excess = current->stats.chi2 - current->floor_chi2;
-  return excess > 0.01 * current->floor_chi2 ? (current->stats.chi2 - chi2) / excess : NAN;
+  double excess = current->misfit_chi2;
+  return excess > 0 ? (current->stats.chi2 - chi2) / excess : NAN;
 }
 
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {

@@ -43,9 +43,10 @@ const char *dx_verdict_class_name(int c);
 #define DX_MAX_WINDOWS 32
 #define DX_MAX_ADDED 4
 #define DX_MAX_ROUNDS 8
-#define DX_N_EFFECTS 8
+#define DX_N_EFFECTS 9
 #define DX_MAX_CANDIDATES (2 * AB_N_CORR_FAMILIES) /* correction families on the current and the base model */
 #define DX_SHAPE_POINTS 96
+#define DX_MAX_RIVALS 3
 
 typedef struct dx_window {
   double t_start_s, t_end_s;
@@ -80,6 +81,7 @@ typedef struct dx_mismatch {
   double excess;          /* chi2_per_frame / floor_per_frame */
   double p_value;         /* of the whole chi^2 under the floor's distribution */
   int adequate;           /* no systematic phase or window, excess within its tolerance */
+  double local_excess_chi2; /* chi^2 above the floor over the systematic phases and windows */
   int drive_flipped;      /* drive replicates the model answered with a jump (left out of the floor) */
   int drive_replicates;   /* replicates simulated, flipped included */
 } dx_mismatch;
@@ -143,6 +145,11 @@ typedef struct dx_generic {
   double value[AB_CORR_MAX_TERMS], stderr_[AB_CORR_MAX_TERMS];
   double rms_angle_rad, delta_bic;
   double shape_x[DX_SHAPE_POINTS], shape_y[DX_SHAPE_POINTS]; /* its shape, for the report */
+  /* other families of its round that also came within adequate_excess of
+   * their floor, best first: forms the recording tells apart by BIC only */
+  int n_rivals;
+  const char *rival[DX_MAX_RIVALS];
+  double rival_bic_above[DX_MAX_RIVALS]; /* its BIC minus the chosen one's */
 } dx_generic;
 
 typedef struct dx_result {
@@ -255,6 +262,7 @@ struct dx_model {
   char params[AB_FIT_MAX_PARAMS][64];
   dx_model_stats stats;
   double floor_chi2;  /* chi^2 an adequate model would leave */
+  double misfit_chi2; /* of chi^2, what an effect could explain (dx_model_set_misfit) */
   int has[DX_N_EFFECTS];
   int generic;        /* correction family on, or AB_CORR_NONE */
 };
@@ -328,6 +336,9 @@ double dx_share_explained(const dx_model *current, double chi2);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);
+void dx_model_set_misfit(dx_model *m, const dx_mismatch *located);
+/* dx_locate of the model's fit into out, and its misfit from it. */
+int dx_model_locate(ab_ctx *ctx, dx_model *m, double adequate_excess, dx_mismatch *out);
 double dx_floor_chi2(const ab_fit *fit);
 
 /* Global scan of effect e's parameters on d (scan.c): sets d to the best

@@ -28,6 +28,7 @@ static int lobes_applicable(const ab_design *d) { return value(d, AB_KEY_LOBES_O
 static int ekman_applicable(const ab_design *d) { return value(d, AB_KEY_EKMAN_ON) == 0; }
 static int vm_applicable(const ab_design *d) { return value(d, AB_KEY_VM_ON) == 0; }
 static int bush_applicable(const ab_design *d) { return value(d, AB_KEY_BUSH_ON) == 0; }
+static int mark_applicable(const ab_design *d) { return value(d, AB_KEY_ROTOR_MARK_OFFSET) == 0; }
 
 /* Static rolling starts from a fitted rolling model's mu_r when there is
  * one (the model it contains), else a typical rolling resistance. */
@@ -164,6 +165,21 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .sets = {{"bushing_viscoelastic.enabled", "true"}},
      .start = bush_start,
      .params = {"bushing_viscoelastic.stiffness2_n_m", "bushing_viscoelastic.damping2_n_s_m"},
+     .nested = 1, .size = 0},
+    /* Not physics but the set-up: the recording's rotor angle is that of a
+     * mark the camera follows, and a real rig's mark is never exactly at
+     * the unbalance. psi is then off by a constant through the whole
+     * run-up. Without this candidate an offset of 0.03 rad on the bundled
+     * recording was taken by race_eccentricity and a slip_fluid correction
+     * (partly explained, 203 s). Linear in the residual: one fit from 0. */
+    {.name = "mark_offset",
+     .signature = "the whole run-up: psi is off by a constant, while the ball slips as in synchronous running "
+                  "(the mark the camera follows is not at the unbalance)",
+     .phase_weight = {0.5, 0.5, 0.5, 0.8, 1.0},
+     .applicable = mark_applicable,
+     .family = AB_CORR_NONE,
+     .refit_name = "mark_offset_values",
+     .params = {"rotor.mark_offset_rad"},
      .nested = 1, .size = 0},
 };
 

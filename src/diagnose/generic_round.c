@@ -178,11 +178,16 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
                100 * round->candidate[i].linear_gain, k);
 }
 
-/* Does a family fitted in full reach the floor? */
-static int any_at_floor(const dx_state *st, const dx_round *round) {
+/* Does a family fitted in full reach the floor: no systematic phase,
+ * window or whole (dx_locate), not merely chi^2 below 1.5 x the floor's
+ * sum, which a model can meet while missing one stretch by far? */
+static int any_at_floor(const dx_state *st, const dx_round *round, ab_fit *const *fits) {
   for (int i = 0; i < round->n_candidates; i++) {
     const dx_candidate *c = &round->candidate[i];
-    if (c->fitted && !c->screened && c->stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2) return 1;
+    if (!c->fitted || c->screened || !fits[i] || !(c->stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2))
+      continue;
+    dx_mismatch m;
+    if (dx_locate(st->ctx, fits[i], st->env.o->adequate_excess, &m) == AB_OK && m.adequate) return 1;
   }
   return 0;
 }
@@ -225,6 +230,31 @@ static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_
   }
 }
 
+/* The families of the round, other than the chosen one, that were fitted
+ * in full and came within adequate_excess of their own floor: a single
+ * run-up can leave two forms both near the noise (on Stribeck friction,
+ * rotor_speed reached the floor and beta_speed came near it, 323 higher
+ * in BIC), and the verdict names them beside the chosen one. */
+static void note_rivals(const dx_state *st, const dx_round *round, int best, dx_generic *g) {
+  const dx_candidate *chosen = &round->candidate[best];
+  g->n_rivals = 0;
+  for (;;) {
+    int next = -1;
+    for (int i = 0; i < round->n_candidates; i++) {
+      const dx_candidate *c = &round->candidate[i];
+      if (i == best || !c->fitted || c->screened || strcmp(c->effect, chosen->effect) == 0 ||
+          !(c->stats.chi2 <= st->env.o->adequate_excess * c->floor_chi2))
+        continue;
+      int seen = 0;
+      for (int k = 0; k < g->n_rivals; k++) seen |= strcmp(g->rival[k], c->effect) == 0;
+      if (!seen && (next < 0 || c->stats.bic < round->candidate[next].stats.bic)) next = i;
+    }
+    if (next < 0 || g->n_rivals == DX_MAX_RIVALS) return;
+    g->rival[g->n_rivals] = round->candidate[next].effect;
+    g->rival_bic_above[g->n_rivals++] = round->candidate[next].stats.bic - chosen->stats.bic;
+  }
+}
+
 /* The generic round: every correction family on the current model. */
 int dx_forward_generic(dx_state *st, int *status) {
   dx_round *round = dx_search_new_round(st, DX_GENERIC);
@@ -235,6 +265,7 @@ int dx_forward_generic(dx_state *st, int *status) {
    * have: each family is also tried on the base model, without them. */
   dx_model base = {0};
   dx_model_adopt(&base, st->r->base_fit, NULL);
+  dx_model_set_misfit(&base, &st->r->mismatch);
   int on_base = st->r->n_added > 0;
   for (int pass = 0; pass <= on_base; pass++)
     for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++) {
@@ -251,7 +282,7 @@ int dx_forward_generic(dx_state *st, int *status) {
   screen_best_by_gain(st, round, ch, fits);
   refit_best_screened(st, round, ch, fits);
   if (on_base) refit_on_base(st, round, ch, fits);
-  if (!any_at_floor(st, round)) refit_afresh(st, round, ch, fits);
+  if (!any_at_floor(st, round, fits)) refit_afresh(st, round, ch, fits);
   int best = dx_search_choose(st, round);
   if (best >= 0) {
     round->chosen = best;
@@ -262,6 +293,7 @@ int dx_forward_generic(dx_state *st, int *status) {
     st->cur.generic = ch[best].add;
     st->r->has_generic = 1;
     dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
+    note_rivals(st, round, best, &st->r->generic);
     dx_model_adopt(&st->cur, fits[best], st->r->base_fit);
     fits[best] = NULL;
     *status = dx_search_relocate(st);

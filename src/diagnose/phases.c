@@ -319,6 +319,27 @@ static int locate_phases(dx_mismatch *out, const frames *f, const int *phase, do
   return any;
 }
 
+/* chi^2 above the floor over the frames of the systematic phases and
+ * windows. A model can sit below its floor on the whole recording and miss
+ * one stretch by far: the floor is a sum, and where the drive's share is
+ * large (a ball near sticking) it is large everywhere. On Stribeck friction
+ * (through the test hook) a model stood at 0.10 of its floor with the 1-7 s
+ * window at 11.6 times its own; measured on the whole alone, no misfit was
+ * left and no correction was tried. */
+static double local_excess(const dx_mismatch *m, const frames *f) {
+  double sum = 0;
+  for (size_t i = 0; i < f->n; i++) {
+    if (!(f->count[i] > 0)) continue;
+    int in = 0;
+    for (int ph = 0; ph < DX_N_PHASES && !in; ph++)
+      in = m->phase[ph].systematic && f->t[i] >= m->phase[ph].t_start_s && f->t[i] <= m->phase[ph].t_end_s;
+    for (int w = 0; w < m->n_windows && !in; w++)
+      in = f->t[i] >= m->window[w].t_start_s && f->t[i] <= m->window[w].t_end_s;
+    if (in) sum += f->chi2[i] - f->floor[i];
+  }
+  return fmax(sum, 0);
+}
+
 int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out) {
   memset(out, 0, sizeof *out);
   ab_fit_summary sum;
@@ -345,6 +366,7 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
   int any = locate_phases(out, &f, phase, total, tolerance);
   locate_windows(out, &f, phase, total, tolerance);
   out->adequate = !any && out->n_windows == 0 && !is_systematic(&whole, tolerance, CHI2_P);
+  out->local_excess_chi2 = local_excess(out, &f);
   frames_free(&f), free(phase);
   return AB_OK;
 }

@@ -48,7 +48,7 @@ static double race_cost(const dx_candidate *c, double half_log_n) {
 
 void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, const int *order, const dx_change *ch,
                  dx_candidate *c, ab_fit **fits, const dx_round *so_far) {
-  double chi2 = cur->stats.chi2, excess = chi2 - cur->floor_chi2;
+  double chi2 = cur->stats.chi2, excess = cur->misfit_chi2;
   dx_race race = {.best = INFINITY, .half_log_n = 0.5 * log((double)cur->stats.n_residuals),
                   .max_cost = 0.5 * (chi2 - env->o->min_share * excess)};
   for (int i = 0; so_far && i < so_far->n_candidates; i++) /* those that finished before */

@@ -86,7 +86,7 @@ static double score_of(const dx_effect *e, const dx_mismatch *m) {
 }
 
 int dx_search_relocate(dx_state *st) {
-  return dx_locate(st->ctx, st->cur.fit, st->env.o->adequate_excess, &st->located);
+  return dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->located);
 }
 
 /* The refit of the current model: adopt it if it is better; in round 1 it
@@ -95,6 +95,16 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
   if (!refit->fitted || !(refit->stats.bic < st->cur.stats.bic)) return AB_OK;
   dx_model_adopt(&st->cur, *fit, st->r->base_fit);
   *fit = NULL;
+  int first = st->r->n_rounds == 1, status = AB_OK;
+  if (first) {
+    ab_fit_destroy(st->r->base_fit);
+    st->r->base_fit = st->cur.fit;
+    st->r->base = st->cur.stats;
+    status = dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->r->mismatch);
+    st->located = st->r->mismatch;
+  } else {
+    status = dx_search_relocate(st);
+  }
   for (int i = 0; i < round->n_candidates; i++) {
     dx_candidate *c = &round->candidate[i];
     if (!c->fitted) continue;
@@ -104,12 +114,6 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
     if (!isnan(c->lr_p_value) && df > 0) /* the p-value follows the new chi^2 gain */
       c->lr_p_value = gsl_cdf_chisq_Q(fmax(st->cur.stats.chi2 - c->stats.chi2, 0), df);
   }
-  if (st->r->n_rounds != 1) return dx_search_relocate(st);
-  ab_fit_destroy(st->r->base_fit);
-  st->r->base_fit = st->cur.fit;
-  st->r->base = st->cur.stats;
-  int status = dx_locate(st->ctx, st->cur.fit, st->env.o->adequate_excess, &st->r->mismatch);
-  st->located = st->r->mismatch;
   return status;
 }
 
@@ -273,6 +277,11 @@ static int backward(dx_state *st, int keep, int *status) {
     if (!fits[i]) continue;
     dx_model reduced = {0};
     dx_model_adopt(&reduced, fits[i], NULL);
+    dx_mismatch reduced_mismatch;
+    if (dx_model_locate(st->ctx, &reduced, st->env.o->adequate_excess, &reduced_mismatch) != AB_OK) {
+      reduced.fit = NULL;
+      continue;
+    }
     int slot = added_slot(st->r, who[i]), refit = slot >= 0 && st->r->added[slot].refit;
     dx_change as_added = {.kind = DX_NAMED, .add = who[i], .remove = -1, .refit = refit};
     memset(&against[i], 0, sizeof against[i]);
@@ -305,7 +314,7 @@ static int base_fit(dx_state *st, const ab_design *d) {
   st->cur.generic = AB_CORR_NONE;
   st->r->base_fit = base;
   st->r->base = st->cur.stats;
-  status = dx_locate(st->ctx, base, st->env.o->adequate_excess, &st->r->mismatch);
+  status = dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->r->mismatch);
   st->located = st->r->mismatch;
   for (int e = 0; e < DX_N_EFFECTS; e++) st->previous_delta[e] = -INFINITY;
   return status;

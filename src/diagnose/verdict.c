@@ -84,8 +84,12 @@ static void at_floor(const dx_mismatch *m, char *out, size_t n) {
 
 static void generic_sentence(const dx_result *r, char *out, size_t n) {
   if (!r->has_generic) return;
-  append(out, n, " A generic correction of the %s family (%s; delta BIC %+.1f) has the form of %s.",
-         r->generic.name, r->generic.acts_on, r->generic.delta_bic, r->generic.interpretation);
+  const dx_generic *g = &r->generic;
+  append(out, n, " A generic correction of the %s family (%s; delta BIC %+.1f) has the form of %s.", g->name,
+         g->acts_on, g->delta_bic, g->interpretation);
+  for (int k = 0; k < g->n_rivals; k++)
+    append(out, n, "%s%s (BIC higher by %.1f)%s", k ? ", " : " Other forms come near the floor too: ", g->rival[k],
+           g->rival_bic_above[k], k + 1 == g->n_rivals ? "; the recording tells them apart by BIC only." : "");
 }
 
 /* A model that answers the rotor angle's noise with jumps is fragile:

@@ -12,7 +12,13 @@
  *                   law is built of: Coulomb tanh(v / v_eps), viscous v / v_ref,
  *                   quadratic v |v| / v_ref^2, a break-away tanh(v / 0.01 v_ref)
  *                   and sign(v) sqrt(|v| / v_ref) (v_ref = R Omega_nom, the
- *                   largest slip of the run);
+ *                   largest slip of the run). The dry laws (Coulomb,
+ *                   break-away) scale with the ball's normal load N / N_ref,
+ *                   N_ref = m_e R Omega_nom^2, as dry friction does; the
+ *                   others are a film's or a wiper's and do not. Unscaled,
+ *                   a Stribeck law (mu falling with the slip, times the
+ *                   load, through the test hook) was taken by rotor_speed,
+ *                   whose splines in Omega follow the run-up's load;
  *   slip_fluid      the same laws of the slip against the fluid: a drag law;
  *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
  *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
@@ -150,12 +156,20 @@ static double harmonics(const double *c, int n_orders, double angle) {
   return s;
 }
 
-/* sum_j c_j L_j(v), the odd slip laws (see the top of the file). */
-static double slip_law(const mdl_params *p, double v) {
+/* sum_j c_j L_j(v), the odd slip laws (see the top of the file); the dry
+ * ones (Coulomb, break-away) times load, the share of the reference load
+ * (1 against the fluid, where no load presses the ball). */
+static double slip_law(const mdl_params *p, double v, double load) {
   double v_ref = fmax(p->ball[0].R * p->nominal, 10 * SLIP_V0_M_S), u = v / v_ref;
   const double *c = p->corr_c;
-  return c[0] * tanh(v / p->v_eps) + c[1] * u + c[2] * u * fabs(u) + c[3] * tanh(100 * u) +
+  return load * (c[0] * tanh(v / p->v_eps) + c[3] * tanh(100 * u)) + c[1] * u + c[2] * u * fabs(u) +
          c[4] * u / sqrt(fabs(u) + p->v_eps / v_ref);
+}
+
+/* The normal load of ball b turning with the rotor at the nominal speed,
+ * m_e R Omega_nom^2: the scale of the race's dry friction terms. */
+static double reference_load(const mdl_params *p, const mdl_ball *b) {
+  return fmax(b->m_e * b->R * p->nominal * p->nominal, 1e-9);
 }
 
 double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double phi, double omega, double psi) {
@@ -171,13 +185,12 @@ double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double 
 double corr_drag_force(const mdl_params *p, const mdl_ball *b, double v_rel) {
   (void)b;
   if (p->corr_family != AB_CORR_SLIP_FLUID) return 0.0;
-  return 1e-3 * slip_law(p, v_rel);
+  return 1e-3 * slip_law(p, v_rel, 1.0);
 }
 
-double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip) {
-  (void)b;
+double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip, double normal_n) {
   if (p->corr_family != AB_CORR_SLIP_RACE) return 0.0;
-  return -1e-3 * slip_law(p, v_slip);
+  return -1e-3 * slip_law(p, v_slip, normal_n / reference_load(p, b));
 }
 
 double corr_beta_factor(const mdl_params *p, double t, double omega) {
@@ -257,8 +270,8 @@ double corr_shape(const mdl_params *p, double x) {
   switch (p->corr_family) {
   case AB_CORR_ROTOR_HARMONIC: return harmonics(c, 4, x);
   case AB_CORR_LAB_HARMONIC: return harmonics(c, 2, x);
-  case AB_CORR_SLIP_RACE: return -slip_law(p, x);
-  case AB_CORR_SLIP_FLUID: return slip_law(p, x);
+  case AB_CORR_SLIP_RACE: return -slip_law(p, x, 1.0); /* at the reference load */
+  case AB_CORR_SLIP_FLUID: return slip_law(p, x, 1.0);
   case AB_CORR_ROTOR_SPEED: return spline_sum(p, x);
   case AB_CORR_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
   case AB_CORR_BETA_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);

@@ -31,7 +31,7 @@ double corr_ball_force(const mdl_params *p, const mdl_ball *b, double t, double 
 /* Extra drag on ball b (N, sign of v_rel = R (omega_fl - omega_b)): slip_fluid. */
 double corr_drag_force(const mdl_params *p, const mdl_ball *b, double v_rel);
 /* Extra friction on ball b (N) at slip v_slip = R (omega_b - Omega): slip_race. */
-double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip);
+double corr_friction_force(const mdl_params *p, const mdl_ball *b, double v_slip, double normal_n);
 /* Factor on the fluid's spin-up coefficient beta_fl: beta_time, beta_speed. */
 double corr_beta_factor(const mdl_params *p, double t, double omega);
 /* Force on the rotor in the rotor-fixed frame (N): rotor_side, support_law,

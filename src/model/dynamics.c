@@ -43,7 +43,9 @@ int mdl_state_size(const mdl_params *p) {
 
 void mdl_initial_state(const mdl_params *p, double *y) {
   memset(y, 0, sizeof(double) * (size_t)mdl_state_size(p));
-  for (int k = 0; k < p->n_balls; k++) y[mdl_psi_index(k)] = p->ball[k].start_psi;
+  /* the state is psi from the mark, as recorded; the physics adds the
+   * mark's offset back (begin_instant) */
+  for (int k = 0; k < p->n_balls; k++) y[mdl_psi_index(k)] = p->ball[k].start_psi - p->mark_offset;
 }
 
 /* The test-only extra force (params.h): per-ball and per-race terms, and
@@ -51,7 +53,8 @@ void mdl_initial_state(const mdl_params *p, double *y) {
 static double complex extra_forces(const mdl_params *p, double t, double phi, double omega, double alpha,
                                    const double *y, double *ball, double *fluid) {
   double psi[AB_MAX_BALLS], speed[AB_MAX_BALLS], fluid_speed[AB_MAX_BALLS];
-  for (int k = 0; k < p->n_balls; k++) psi[k] = y[mdl_psi_index(k)], speed[k] = y[mdl_ball_speed_index(k)];
+  for (int k = 0; k < p->n_balls; k++)
+    psi[k] = y[mdl_psi_index(k)] + p->mark_offset, speed[k] = y[mdl_ball_speed_index(k)];
   for (int j = 0; j < p->n_races; j++) fluid_speed[j] = y[mdl_fluid_index(p, j)];
   double complex turn = cexp(I * phi), w = y[0] + I * y[1], w_dot = y[2] + I * y[3];
   double complex z = w * turn, z_dot = (w_dot + I * omega * w) * turn;
@@ -98,7 +101,7 @@ static void begin_instant(const mdl_params *p, const mdl_drive *drive, double t,
               rotor_support_force(p, in->w, in->w_dot, in->sigma, omega) - p->M_tot * accel_known +
               corr_rotor_force(p, t, in->w, in->w_dot, in->phi, omega, alpha);
   for (int k = 0; k < p->n_balls; k++) {
-    in->psi[k] = y[mdl_psi_index(k)];
+    in->psi[k] = y[mdl_psi_index(k)] + p->mark_offset; /* from the unbalance */
     in->speed[k] = y[mdl_ball_speed_index(k)];
     in->cos_psi[k] = cos(in->psi[k]);
     in->sin_psi[k] = sin(in->psi[k]);
@@ -180,7 +183,7 @@ static int add_friction(const mdl_params *p, const instant *in, const double *y,
     friction[k] = 0;
     if (any) {
       double v_slip = b->R * (in->speed[k] - in->omega);
-      friction[k] = friction_force(p, normal[k], v_slip) + corr_friction_force(p, b, v_slip);
+      friction[k] = friction_force(p, normal[k], v_slip) + corr_friction_force(p, b, v_slip, normal[k]);
       b_rows[k] += friction[k];
     }
   }

@@ -64,7 +64,7 @@ int mdl_start_psi(const double *value, double *start_psi) {
   if (p.n_balls < 1 || p.n_balls > AB_MAX_BALLS || p.n_races < 1 || p.n_races > p.n_balls) return -1;
   p.rho_fl = value[AB_KEY_FLUID_DENSITY];
   build_balls(value, &p);
-  for (int k = 0; k < p.n_balls; k++) start_psi[k] = p.ball[k].start_psi;
+  for (int k = 0; k < p.n_balls; k++) start_psi[k] = p.ball[k].start_psi - value[AB_KEY_ROTOR_MARK_OFFSET];
   return p.n_balls;
 }
 
@@ -96,6 +96,7 @@ int mdl_params_build(const double *value, const mdl_drag_table *table, mdl_param
 
   p->M_r = value[AB_KEY_ROTOR_MASS];
   p->unbalance = 1e-6 * value[AB_KEY_ROTOR_UNBALANCE];
+  p->mark_offset = value[AB_KEY_ROTOR_MARK_OFFSET];
   p->M_tot = p->M_r;
   for (int j = 0; j < p->n_races; j++) p->M_tot += p->race[j].m_fl;
   for (int k = 0; k < p->n_balls; k++) p->M_tot += p->ball[k].m_b;

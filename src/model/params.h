@@ -45,6 +45,7 @@ typedef struct mdl_params {
   double M_r;       /* rotor mass without balls and fluid, kg */
   double M_tot;     /* translating mass M_r + m_fl + sum m_b, kg */
   double unbalance; /* m_u r_u, kg m */
+  double mark_offset; /* rad: the recorded rotor angle's mark, ahead of the unbalance */
   double k, c;      /* support stiffness N/m, damping N s/m */
 
   double rho_fl, nu; /* fluid density kg/m^3, kinematic viscosity m^2/s */
@@ -89,7 +90,8 @@ typedef struct mdl_extra_force {
 
 /* Build p from design values (indexed by key id). The table, if the law is
  * table, must outlive p. Returns 0, or -1 with a reason in err. */
-/* psi at t = 0 of every ball (start_psi: AB_MAX_BALLS entries), as
+/* psi at t = 0 of every ball as recorded, from the mark (start_psi -
+ * mark_offset; start_psi: AB_MAX_BALLS entries), as
  * mdl_params_build places them; returns the number of balls, or -1 when
  * ball.count and ball.races do not fit. Needs no drag table. */
 int mdl_start_psi(const double *value, double *start_psi);

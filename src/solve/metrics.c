@@ -9,7 +9,7 @@ static double positioning_error(const ab_sim *sim, size_t last) {
   const mdl_params *p = &sim->params;
   double sx = 0, sy = 0;
   for (int k = 0; k < p->n_balls; k++) {
-    double psi = sim->ball_psi[(size_t)k * sim->n_out + last];
+    double psi = sim->ball_psi[(size_t)k * sim->n_out + last] + p->mark_offset; /* from the unbalance */
     double cap = p->ball[k].m_e * p->ball[k].R;
     sx += cap * cos(psi), sy += cap * sin(psi);
   }
