@@ -538,7 +538,8 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
    * share of physics that is not theirs: on a tilted axis C_A took 82 % of
    * the misfit, on a viscous race film kappa and C_A entered beside the
    * eccentricity and no correction reached the floor. */
-  if (c->refit && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
+  int completes_only = c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
+  if (completes_only && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. */

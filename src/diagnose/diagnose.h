@@ -233,6 +233,9 @@ typedef struct dx_effect {
   int nested;                      /* the current model is this one with its size at 0 */
   int fresh;                       /* fit it as afresh (a different law, or a strong effect) */
   int size;                        /* index in params[] of its size, or -1 */
+  /* added only where it brings the model to the noise floor (within
+   * adequate_excess), like a refit of a design's values */
+  int completes_only;
   /* its own size test beyond the size parameter's (NULL: none) */
   int (*size_ok)(const dx_candidate *c, double sigmas);
   /* The correction family of its kind (AB_CORR_NONE: none). A model with

@@ -171,7 +171,12 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      * the unbalance. psi is then off by a constant through the whole
      * run-up. Without this candidate an offset of 0.03 rad on the bundled
      * recording was taken by race_eccentricity and a slip_fluid correction
-     * (partly explained, 203 s). Linear in the residual: one fit from 0. */
+     * (partly explained, 203 s). Linear in the residual: one fit from 0.
+     * A constant psi offset also takes a share of any misfit that shifts
+     * psi (a tilted axis, a viscous race film), and added there it was
+     * a detour (the same final model, 25 -> 61 s and 67 -> 179 s): as the
+     * set-up, not physics, it enters only where it completes a model at
+     * the floor, alone or beside the physics found before it. */
     {.name = "mark_offset",
      .signature = "the whole run-up: psi is off by a constant, while the ball slips as in synchronous running "
                   "(the mark the camera follows is not at the unbalance)",
@@ -180,7 +185,7 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .family = AB_CORR_NONE,
      .refit_name = "mark_offset_values",
      .params = {"rotor.mark_offset_rad"},
-     .nested = 1, .size = 0},
+     .nested = 1, .size = 0, .completes_only = 1},
 };
 
 int dx_effect_index(const char *name) {
