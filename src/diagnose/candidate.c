@@ -199,10 +199,13 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
      * critical-speed passage so far that LM on the whole recording at once
      * made no progress from 0 in 12 steps (RMS psi 0.448 rad), while a
      * family whose windows' optima extrapolate badly ends worse than it
-     * started and is refitted on the whole recording (dx_fit_change). */
+     * started and is refitted on the whole recording (dx_fit_change).
+     * Five steps a window, not ten: the same families won on the eight
+     * out-of-library cases, in 710 s instead of 838 s (the full fits go on
+     * from where the screening stopped). */
     fo.first_horizon_s = 8;
     fo.horizon_growth = 2;
-    fo.max_iterations = 10;
+    fo.max_iterations = 5;
     fo.drive_bootstrap = 0;
     fo.abandon_cost = 0;
   }

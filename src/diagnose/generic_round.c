@@ -232,9 +232,9 @@ static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_
 
 /* The families of the round, other than the chosen one, that were fitted
  * in full and came within adequate_excess of their own floor: a single
- * run-up can leave two forms both near the noise (on Stribeck friction,
- * rotor_speed reached the floor and beta_speed came near it, 323 higher
- * in BIC), and the verdict names them beside the chosen one. */
+ * run-up can leave two forms both near the noise (during one ramp the
+ * slip, the load and the time are all functions of the rotor speed), and
+ * the verdict names them beside the chosen one. */
 static void note_rivals(const dx_state *st, const dx_round *round, int best, dx_generic *g) {
   const dx_candidate *chosen = &round->candidate[best];
   g->n_rivals = 0;
