@@ -15,10 +15,11 @@
  *                   largest slip of the run). The dry laws (Coulomb,
  *                   break-away) scale with the ball's normal load N / N_ref,
  *                   N_ref = m_e R Omega_nom^2, as dry friction does; the
- *                   others are a film's or a wiper's and do not. Unscaled,
- *                   a Stribeck law (mu falling with the slip, times the
- *                   load, through the test hook) was taken by rotor_speed,
- *                   whose splines in Omega follow the run-up's load;
+ *                   others are a film's or a wiper's and do not. (Scaled
+ *                   or not, a Stribeck law through the test hook, mu
+ *                   falling with the slip times the load, was taken by
+ *                   rotor_speed: in one run-up slip and load are both
+ *                   functions of Omega);
  *   slip_fluid      the same laws of the slip against the fluid: a drag law;
  *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
  *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
