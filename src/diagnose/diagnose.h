@@ -236,6 +236,7 @@ typedef struct dx_effect {
   /* added only where it brings the model to the noise floor (within
    * adequate_excess), like a refit of a design's values */
   int completes_only;
+  const char *advice; /* said in the verdict when it is added (NULL: nothing) */
   /* its own size test beyond the size parameter's (NULL: none) */
   int (*size_ok)(const dx_candidate *c, double sigmas);
   /* The correction family of its kind (AB_CORR_NONE: none). A model with

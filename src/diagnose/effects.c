@@ -185,7 +185,9 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .family = AB_CORR_NONE,
      .refit_name = "mark_offset_values",
      .params = {"rotor.mark_offset_rad"},
-     .nested = 1, .size = 0, .completes_only = 1},
+     .nested = 1, .size = 0, .completes_only = 1,
+     .advice = "mark_offset is the set-up, not physics: the mark the recording's rotor angle follows is not at "
+               "the unbalance; the design can take the fitted rotor.mark_offset_rad."},
 };
 
 int dx_effect_index(const char *name) {

@@ -57,6 +57,9 @@ static int what_is_wrong(const dx_result *r, char *out, size_t n) {
   int n_added = names_of(r, 0, added, sizeof added), n_refit = names_of(r, 1, refitted, sizeof refitted);
   out[0] = '\0';
   if (n_added) append(out, n, "The base model leaves out %s.", added);
+  for (int i = 0; i < r->n_added; i++) /* what an effect of the set-up means for the design */
+    if (!r->added[i].refit && dx_effects[r->added[i].index].advice)
+      append(out, n, " %s", dx_effects[r->added[i].index].advice);
   if (n_refit) append(out, n, "%sThe design's values of %s do not match the recording.", n_added ? " " : "", refitted);
   return n_refit;
 }
