@@ -259,6 +259,22 @@ static void test_table_law_matches_wall(void **state) {
  * computed here from the design's numbers. The run starts with the ball
  * off the unbalance's side, so the whirl, which the law acts on, is
  * large through the critical speed. */
+/* Largest |psi_a + psi_shift - psi_b| and |amplitude_a - amplitude_b| over
+ * two runs on the same output grid, and b's largest amplitude. */
+static void run_differences(const ab_sim *a, const ab_sim *b, double psi_shift, double *psi_diff, double *amp_diff,
+                            double *amp_max) {
+  size_t n = ab_sim_n_samples(b);
+  assert_int_equal(ab_sim_n_samples(a), n);
+  const double *psi_a = ab_sim_column(a, AB_COL_PSI), *psi_b = ab_sim_column(b, AB_COL_PSI);
+  const double *amp_a = ab_sim_column(a, AB_COL_AMPLITUDE), *amp_b = ab_sim_column(b, AB_COL_AMPLITUDE);
+  *psi_diff = *amp_diff = *amp_max = 0;
+  for (size_t i = 0; i < n; i++) {
+    *psi_diff = fmax(*psi_diff, fabs(psi_a[i] + psi_shift - psi_b[i]));
+    *amp_diff = fmax(*amp_diff, fabs(amp_a[i] - amp_b[i]));
+    *amp_max = fmax(*amp_max, amp_b[i]);
+  }
+}
+
 static void test_support_law_linear_terms(void **state) {
   (void)state;
   ab_design *d = reference();
@@ -277,14 +293,8 @@ static void test_support_law_linear_terms(void **state) {
   set(d, "correction.c0=10");
   set(d, "correction.c2=20");
   ab_sim *law = run(d), *direct = run(stiffer);
-  size_t n = ab_sim_n_samples(law);
-  assert_int_equal(n, ab_sim_n_samples(direct));
-  double psi_diff = 0, amp_diff = 0, amp_max = 0;
-  for (size_t i = 0; i < n; i++) {
-    psi_diff = fmax(psi_diff, fabs(ab_sim_column(law, AB_COL_PSI)[i] - ab_sim_column(direct, AB_COL_PSI)[i]));
-    amp_diff = fmax(amp_diff, fabs(ab_sim_column(law, AB_COL_AMPLITUDE)[i] - ab_sim_column(direct, AB_COL_AMPLITUDE)[i]));
-    amp_max = fmax(amp_max, ab_sim_column(direct, AB_COL_AMPLITUDE)[i]);
-  }
+  double psi_diff, amp_diff, amp_max;
+  run_differences(law, direct, 0, &psi_diff, &amp_diff, &amp_max);
   ab_metrics plain;
   ab_design *unchanged = reference();
   ab_sim *base = run(unchanged);
@@ -314,15 +324,8 @@ static void test_mark_offset_shifts_psi_only(void **state) {
   set(marked, "solver.rtol=1e-9");
   set(marked, "rotor.mark_offset_rad=0.4");
   ab_sim *plain = run(d), *shifted = run(marked);
-  size_t n = ab_sim_n_samples(plain);
-  assert_int_equal(n, ab_sim_n_samples(shifted));
-  double psi_diff = 0, amp_diff = 0, amp_max = 0;
-  for (size_t i = 0; i < n; i++) {
-    double psi = ab_sim_column(plain, AB_COL_PSI)[i], recorded = ab_sim_column(shifted, AB_COL_PSI)[i];
-    psi_diff = fmax(psi_diff, fabs(recorded + offset_rad - psi));
-    amp_diff = fmax(amp_diff, fabs(ab_sim_column(plain, AB_COL_AMPLITUDE)[i] - ab_sim_column(shifted, AB_COL_AMPLITUDE)[i]));
-    amp_max = fmax(amp_max, ab_sim_column(plain, AB_COL_AMPLITUDE)[i]);
-  }
+  double psi_diff, amp_diff, amp_max;
+  run_differences(shifted, plain, offset_rad, &psi_diff, &amp_diff, &amp_max);
   ab_metrics a, b;
   ab_sim_metrics(plain, &a);
   ab_sim_metrics(shifted, &b);

@@ -89,19 +89,26 @@ int dx_search_relocate(dx_state *st) {
   return dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->located);
 }
 
+/* The current model becomes the base: its fit, statistics and mismatch
+ * (the base fit's, and round 1's refit when it is better). */
+static int become_base(dx_state *st) {
+  st->r->base_fit = st->cur.fit;
+  st->r->base = st->cur.stats;
+  int status = dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->r->mismatch);
+  st->located = st->r->mismatch;
+  return status;
+}
+
 /* The refit of the current model: adopt it if it is better; in round 1 it
  * becomes the base. */
 static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fit **fit) {
   if (!refit->fitted || !(refit->stats.bic < st->cur.stats.bic)) return AB_OK;
   dx_model_adopt(&st->cur, *fit, st->r->base_fit);
   *fit = NULL;
-  int first = st->r->n_rounds == 1, status = AB_OK;
-  if (first) {
+  int status;
+  if (st->r->n_rounds == 1) {
     ab_fit_destroy(st->r->base_fit);
-    st->r->base_fit = st->cur.fit;
-    st->r->base = st->cur.stats;
-    status = dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->r->mismatch);
-    st->located = st->r->mismatch;
+    status = become_base(st);
   } else {
     status = dx_search_relocate(st);
   }
@@ -312,10 +319,7 @@ static int base_fit(dx_state *st, const ab_design *d) {
   st->r->n_fits = 1;
   dx_model_adopt(&st->cur, base, NULL);
   st->cur.generic = AB_CORR_NONE;
-  st->r->base_fit = base;
-  st->r->base = st->cur.stats;
-  status = dx_model_locate(st->ctx, &st->cur, st->env.o->adequate_excess, &st->r->mismatch);
-  st->located = st->r->mismatch;
+  status = become_base(st);
   for (int e = 0; e < DX_N_EFFECTS; e++) st->previous_delta[e] = -INFINITY;
   return status;
 }
