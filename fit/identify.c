@@ -79,16 +79,17 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
 
 static int is_periodic(int key) { return (ab_keys[key].flags & AB_KF_PERIODIC) != 0; }
 
-/* Bounds on p: within the key's physical range, and a factor 50 of the
- * start for positive quantities (a start of 0 uses the range); a periodic
- * one a turn and a half either way: the starts cover the turn, and it has
- * no reason to wander further. Within the values that keep the design
- * valid too (des_key_limits: the ball stays denser than the fluid). */
-static void bounds_of(const ab_design *d, int key, double start, double *lo, double *hi) {
+/* Bounds on p: within the key's physical range, and a factor 50 of
+ * `centre` (the start, or its value in ab_fit_options.bounds_design) for
+ * positive quantities (0 uses the range); a periodic one a turn and a
+ * half either way of the start: the starts cover the turn, and it has no
+ * reason to wander further. Within the values that keep the design valid
+ * too (des_key_limits: the ball stays denser than the fluid). */
+static void bounds_of(const ab_design *d, int key, double start, double centre, double *lo, double *hi) {
   const ab_key_info *k = &ab_keys[key];
   *lo = k->lo, *hi = k->hi;
   if (is_periodic(key)) *lo = fmax(k->lo, start - 3 * M_PI), *hi = fmin(k->hi, start + 3 * M_PI);
-  else if (start > 0 && k->lo >= 0) *lo = fmax(k->lo, start / 50), *hi = fmin(k->hi, start * 50);
+  else if (centre > 0 && k->lo >= 0) *lo = fmax(k->lo, centre / 50), *hi = fmin(k->hi, centre * 50);
   des_key_limits(d, key, lo, hi);
 }
 
@@ -227,7 +228,8 @@ static int job_prepare(fit_job *job) {
     if (!(f->name[j] = strdup(o->params[j]))) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory");
     f->initial[j] = job->start[j];
     job->scale[j] = job->start[j] != 0 ? fabs(job->start[j]) : 1.0;
-    bounds_of(f->fitted, job->key[j], job->start[j], &f->lower[j], &f->upper[j]);
+    double centre = o->bounds_design ? o->bounds_design->value[job->key[j]] : NAN;
+    bounds_of(f->fitted, job->key[j], job->start[j], centre > 0 ? centre : job->start[j], &f->lower[j], &f->upper[j]);
     job->lower[j] = f->lower[j] / job->scale[j], job->upper[j] = f->upper[j] / job->scale[j];
   }
   job->n_starts = o->n_starts;
@@ -311,6 +313,29 @@ static int job_first_stage(fit_job *job) {
   return AB_OK;
 }
 
+/* One stage of the continuation. A window's optimum can extrapolate into a
+ * run the solver cannot finish on the longer window: a correction term
+ * grown large where the window does not see it (on a drag law outside the
+ * library, rotor_speed's fit from zero stopped on "more than
+ * solver.max_steps" at t = 12.4 s, on both models it was tried on). The
+ * stage then starts again from points back toward the fit's start, which
+ * ran: half, a quarter, none of the way. */
+static void continue_stage(fit_job *job, fit_eval *e, double horizon, stage_result *res) {
+  static const double toward[] = {0.5, 0.25, 0.0};
+  double from[AB_FIT_MAX_PARAMS];
+  memcpy(from, res->x, sizeof from);
+  solve_stage(job, e, horizon, res);
+  /* only a start that does not run: a solve that failed later has cost its iterations */
+  for (int i = 0; res->status == -1 && res->outcome.iterations <= 0 && i < (int)(sizeof toward / sizeof toward[0]);
+       i++) {
+    for (int j = 0; j < job->np; j++) {
+      double x0 = fmin(fmax(job->start[j] / job->scale[j], job->lower[j]), job->upper[j]);
+      res->x[j] = x0 + toward[i] * (from[j] - x0);
+    }
+    solve_stage(job, e, horizon, res);
+  }
+}
+
 /* Stage 3: each beam member on growing windows to the whole recording. */
 static int job_continue(fit_job *job) {
   int n_beam = job->n_beam, threads = job->n_threads < n_beam ? job->n_threads : n_beam;
@@ -323,7 +348,7 @@ static int job_continue(fit_job *job) {
     while (job->beam[k].status == 0 && h < job->t_end - 1e-9) {
       h = fmin(h * job->o->horizon_growth, job->t_end);
       if (job->t_end - h < 1.0) h = job->t_end; /* no sliver of a last stage */
-      solve_stage(job, e, h, &job->beam[k]);
+      continue_stage(job, e, h, &job->beam[k]);
       check_stage(job, h, &job->beam[k]); /* the last too: a loser needs no covariance */
       its[k] += job->beam[k].outcome.iterations;
       count++;

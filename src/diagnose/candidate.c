@@ -154,6 +154,11 @@ static int generic_off(ab_ctx *ctx, ab_design *d, plist *p) {
 static ab_fit_options change_options(const dx_env *env, const dx_change *ch, const dx_model *current) {
   ab_fit_options fo = env->o->fit;
   fo.progress = NULL;
+  /* Each candidate starts where the current model ended: bounded around
+   * the start, beta_fl crept by 50 a fit (0.00072 to 4500 by the generic
+   * round of a drag law outside the library) and every run took 3-4 times
+   * the steps. */
+  fo.bounds_design = env->design;
   /* every replicate of the base: the adopted candidate's floor and its
    * spread judge the final model (on rolling friction the 1-4 s window's
    * largest drive share lay in replicates 18-22) */
@@ -305,6 +310,7 @@ static int refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
                       const ab_design *from, int only_if_better, ab_fit **f) {
   ab_fit_options again = *fo;
   again.first_horizon_s = 0, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
+  again.bounds_design = NULL; /* re-centred on `from` */
   race_rearm(&again);
   ab_fit *g = NULL;
   int status = run_fit(ctx, env, from, p, &again, &g);
@@ -357,7 +363,7 @@ static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   for (int j = 0; s == AB_OK && j < base->n_params; j++) s = copy_key(ctx, fresh, env->design, base->params[j]);
   for (int j = 0; s == AB_OK && j < p->n; j++)
     if (strncmp(p->name[j], "correction.", 11) == 0) s = ab_design_set_number(ctx, fresh, p->name[j], 0.0);
-  ab_fit_options again = *fo;
+  ab_fit_options again = *fo; /* a screening afresh: without the bootstrap */
   again.first_horizon_s = base->first_horizon_s, again.horizon_growth = base->horizon_growth;
   again.max_iterations = base->max_iterations, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
   if (s == AB_OK) s = run_fit(ctx, env, fresh, p, &again, f);
@@ -487,6 +493,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) {
     dx_describe(current, ch, f, c);
     c->screened = ch->screen;
+    c->failure[0] = '\0'; /* a "not screened" of an earlier batch */
     *out = f;
   } else {
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");

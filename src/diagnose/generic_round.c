@@ -19,13 +19,14 @@
 #define DX_GENERIC_RANK_FACTOR 1.5 /* all whose predicted chi^2 is within this factor of the best */
 
 /* The screened candidates that promise most (by BIC), fitted in full. */
-static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+static void refit_best_screened(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int order[DX_MAX_CANDIDATES], n = round->n_candidates, k = 0;
   for (int i = 0; i < n; i++) order[i] = i;
   for (int i = 1; i < n; i++) /* insertion sort by screened delta BIC, failures last */
     for (int j = i; j > 0; j--) {
       const dx_candidate *a = &round->candidate[order[j - 1]], *b = &round->candidate[order[j]];
-      double da = a->fitted ? a->delta_bic : INFINITY, db = b->fitted ? b->delta_bic : INFINITY;
+      double da = a->fitted && a->screened ? a->delta_bic : INFINITY;
+      double db = b->fitted && b->screened ? b->delta_bic : INFINITY;
       if (db < da) k = order[j], order[j] = order[j - 1], order[j - 1] = k;
     }
   int top = 0;
@@ -34,7 +35,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, dx_change *ch, ab
   ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
   for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
     const dx_candidate *c = &round->candidate[order[i]];
-    if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
+    if (!c->fitted || !c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) break;
     full[top] = ch[order[i]], full[top].screen = 0, full[top].start = fits[order[i]];
     best[top] = *c;
     memset(&best[top].stats, 0, sizeof best[top].stats);
@@ -136,16 +137,26 @@ static int best_ranked(const dx_round *round, const dx_change *ch, const int *ta
   return best;
 }
 
+/* Screen the changes pick[0..k): a short fit each. */
+static void screen_batch(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, const int *pick, int k) {
+  dx_change sel_ch[DX_GENERIC_SCREENS] = {0};
+  dx_candidate sel[DX_GENERIC_SCREENS];
+  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
+  dx_search_fit_all(st, k, sel_ch, sel, sel_fits);
+  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
+}
+
 /* Rank the changes by their linear gain (one run each) and screen those
  * whose predicted chi^2 is within DX_GENERIC_RANK_FACTOR of the best (a
  * short fit each): at least the best of each model changed (the current
  * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
  * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
- * gain. A screening fit costs about ten runs: screening all 18 was most of
- * a diagnosis that needs a correction. Families that act alike come close
- * in the ranking (a viscous race film: slip against the race 95.0 %,
- * against the fluid 95.4 %, three others between): the screening and the
- * full fits decide among them. */
+ * gain. A screening fit costs about ten runs:
+ * screening all 18 was most of a diagnosis that needs a correction.
+ * Families that act alike come close in the ranking (a viscous race film:
+ * slip against the race 95.0 %, against the fluid 95.4 %, three others
+ * between): the screening and the full fits decide among them. */
 static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
@@ -164,18 +175,57 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
       break;
     taken[i] = 1, pick[k++] = i;
   }
-  dx_change sel_ch[DX_GENERIC_SCREENS];
-  dx_candidate sel[DX_GENERIC_SCREENS];
-  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
-  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
   progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
-  dx_search_fit_all(st, k, sel_ch, sel, sel_fits);
-  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
+  screen_batch(st, round, ch, fits, pick, k);
   for (int i = 0; i < n; i++)
     if (!taken[i])
       snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
                "not screened: one Gauss-Newton step removes %.1f %% of chi^2, ranked below the best %d",
                100 * round->candidate[i].linear_gain, k);
+}
+
+/* When no family fitted in full reaches the floor, the ranking and the
+ * screening may both have misled: one Gauss-Newton step is a poor guide to
+ * a misfit far above the floor, and the current optimum, bent to that
+ * misfit, a poor start. A ball drag in slip_fluid's own square-root law
+ * (the ball synchronised 2.7 s sooner) left the base fit with beta_fl 3.2
+ * and the ball's mass 1.4 times their values; slip_fluid ranked at 90.9 %
+ * against 97.6 % for rotor_speed, screened from there it removed 24 % of
+ * the misfit, and the diagnosis ended partly explained with race
+ * eccentricity and beta_speed, while one fit from the design's values
+ * reached the floor (6.6 s of one thread; screened afresh, five LM steps a
+ * window, it did not). So the best DX_GENERIC_SCREENS by rank not fitted
+ * in full are fitted in full afresh, from the design's values, as a race
+ * against the round's full fits: one that cannot win stops early. */
+static void race_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
+  int pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
+  for (int i = 0; i < round->n_candidates; i++)
+    taken[i] = round->candidate[i].fitted && !round->candidate[i].screened;
+  while (k < DX_GENERIC_SCREENS) {
+    int i = best_ranked(round, ch, taken, -1);
+    if (i < 0) break;
+    taken[i] = 1, pick[k++] = i;
+  }
+  if (k == 0) return;
+  dx_change again[DX_GENERIC_SCREENS];
+  dx_candidate c[DX_GENERIC_SCREENS];
+  ab_fit *refits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) {
+    again[j] = ch[pick[j]], again[j].screen = 0, again[j].afresh = 1;
+    c[j] = round->candidate[pick[j]], c[j].fitted = 0;
+  }
+  progress(st, "no family reaches the floor: fitting the %d ranked best again from the design's values", k);
+  dx_search_race_all(st, k, NULL, again, c, refits, round);
+  for (int j = 0; j < k; j++) {
+    dx_candidate *old = &round->candidate[pick[j]];
+    if (old->fitted && (!c[j].fitted || !(c[j].stats.chi2 < old->stats.chi2))) { /* its screening stays */
+      ab_fit_destroy(refits[j]);
+      continue;
+    }
+    *old = c[j];
+    ab_fit_destroy(fits[pick[j]]);
+    fits[pick[j]] = refits[j];
+  }
 }
 
 /* Does a family fitted in full reach the floor: no systematic phase,
@@ -196,7 +246,10 @@ static int any_at_floor(const dx_state *st, const dx_round *round, ab_fit *const
  * reaches the floor, the best DX_GENERIC_FULL_FITS of them are fitted again
  * afresh (dx_change.afresh: from the design's values, where the
  * screening's start may have led them astray) and the better fits kept.
- * Only then: each such fit costs 5-30 s of a thread. Tried after the
+ * Only then: each such fit costs 5-30 s of a thread, and they run as a
+ * race against the round's full fits (their own first ones among them):
+ * on a drag law far outside the library, where every run took 3-4 times
+ * the steps, one of them took over 250 s to lose. Tried after the
  * screening's full fits alone, it ran on the anisotropic support (where
  * rotor_side on the base reaches the floor next) and took 214 -> 309 s;
  * tried whenever one family stopped above the floor, it added 6-22 s to
@@ -217,7 +270,7 @@ static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_
     second[i] = round->candidate[pick[i]], second[i].fitted = 0;
   }
   progress(st, "no family reaches the floor: fitting the best %d again from the design's values", k);
-  dx_search_fit_all(st, k, again, second, refits);
+  dx_search_race_all(st, k, NULL, again, second, refits, round);
   for (int i = 0; i < k; i++) {
     dx_candidate *first = &round->candidate[pick[i]];
     if (!second[i].fitted || !(second[i].stats.chi2 < first->stats.chi2)) {
@@ -283,6 +336,7 @@ int dx_forward_generic(dx_state *st, int *status) {
   refit_best_screened(st, round, ch, fits);
   if (on_base) refit_on_base(st, round, ch, fits);
   if (!any_at_floor(st, round, fits)) refit_afresh(st, round, ch, fits);
+  if (!any_at_floor(st, round, fits)) race_afresh(st, round, ch, fits);
   int best = dx_search_choose(st, round);
   if (best >= 0) {
     round->chosen = best;
