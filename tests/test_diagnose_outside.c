@@ -10,7 +10,12 @@
  * critical speed splits; the base model's fit leaves 4.2 rad RMS), explained
  * since the families are also fitted on the base model from zero, and the
  * support's dry friction, a growing unbalance, turbulent spin-up and a
- * hardening support. */
+ * hardening support. The last case is no hook but a strong drag in one of
+ * the correction's own laws (slip_fluid's square root, 5.4 mN at the slip
+ * R Omega_nom: the ball synchronises 2.7 s sooner): the base fit bends so
+ * far (beta_fl 3.2 times its value) that the family is ranked low and
+ * screened from there in vain; it must still be found, from the design's
+ * values, and its size recovered. */
 #include "diagnose_cases.h"
 #include "extra_forces.h"
 
@@ -103,6 +108,9 @@ static const dx_case cases[] = {
      .generic = "fluid_slip", .must_explain = 1},
     {"hardening support (a cubic spring, 5 % at 1 mm)", .seed = 51, .noise = 0.004, .extra = hardening_support,
      .generic = "support_law", .must_explain = 1, .truth_key = {"correction.c1"}, .truth = {0.150288}},
+    {"a strong drag in slip_fluid's square-root law (5.4 mN)", .record = {"correction.family=slip_fluid",
+     "correction.c4=5.4"}, .seed = 61, .noise = 0.004, .generic = "slip_fluid", .must_explain = 1,
+     .truth_key = {"correction.c4"}, .truth = {5.4}},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

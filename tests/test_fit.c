@@ -119,6 +119,37 @@ static void test_stage_costs_bound_the_final(void **state) {
   ab_design_destroy(d);
 }
 
+/* ab_fit_options.bounds_design: positive parameters bounded to a factor 50
+ * of that design's value, not of the start. With beta_fl at 1e-5 there,
+ * the truth (720e-6) lies above the bound 5e-4: the fit ends on it and
+ * says so; from the same start without it, it stays free. */
+static void test_bounds_around_a_design(void **state) {
+  (void)state;
+  ab_design *d = load_reference(ctx), *centre = load_reference(ctx);
+  ab_recording *rec = synthetic(ctx, d, 720e-6, 1.5e-4, 0.004, 0, 109);
+  set_number(ctx, d, "fluid.beta_fl", 0.7 * 720e-6);
+  set_number(ctx, centre, "fluid.beta_fl", 1e-5);
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  o.drive_bootstrap = 0, o.geometry_tolerance = 0, o.n_starts = 1;
+  o.bounds_design = centre;
+  ab_fit *f = NULL;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &f), AB_OK);
+  printf("bounded around 1e-5: beta_fl %.6g, at bound %d\n", ab_fit_value(f, 0), ab_fit_at_bound(f, 0));
+  assert_true(ab_fit_at_bound(f, 0));
+  assert_true(fabs(ab_fit_value(f, 0) / 5e-4 - 1) < 1e-6);
+  ab_fit_destroy(f);
+  o.bounds_design = NULL;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &f), AB_OK);
+  printf("bounded around the start: beta_fl %.6g, at bound %d\n", ab_fit_value(f, 0), ab_fit_at_bound(f, 0));
+  assert_false(ab_fit_at_bound(f, 0));
+  assert_true(fabs(ab_fit_value(f, 0) / 720e-6 - 1) < 0.05);
+  ab_fit_destroy(f);
+  ab_recording_destroy(rec);
+  ab_design_destroy(centre);
+  ab_design_destroy(d);
+}
+
 static int setup(void **state) {
   (void)state;
   ctx = ab_ctx_create();
@@ -138,6 +169,7 @@ int main(void) {
       cmocka_unit_test(test_high_beta_low_mu),
       cmocka_unit_test(test_dropped_frames),
       cmocka_unit_test(test_stage_costs_bound_the_final),
+      cmocka_unit_test(test_bounds_around_a_design),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
