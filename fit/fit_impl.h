@@ -73,9 +73,6 @@ typedef struct fit_eval {
   size_t n_frames;       /* frames inside the current horizon */
   long n_sims, n_reused;
   double cvodes_time_s;
-  /* CVODES steps per second of recording of the first run that ran, and
-   * the design's own step limit (residuals.c: a trial point's budget) */
-  double steps_per_s, max_steps;
   /* The last run of each kind (0: residuals only, 1: with the Jacobian):
    * its point, horizon and rows (residuals.c). */
   struct fit_eval_run {

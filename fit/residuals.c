@@ -34,7 +34,6 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
   if (status == AB_OK) status = ab_sim_set_force_columns(e->sim, 0);
   if (status == AB_OK)
     status = ab_sim_use_drive(e->sim, data->drive);
-  if (status == AB_OK) status = ab_sim_get_value(e->sim, "solver.max_steps", -1, &e->max_steps);
   return status;
 }
 
@@ -131,19 +130,14 @@ void fit_eval_forget(fit_eval *e) { e->last[0].have = e->last[1].have = 0; }
 
 /* Simulate at x (NULL: at the sim's values as they stand) and fill r and,
  * if jacobian != NULL, the Jacobian. Returns 0, or 1 if x does not simulate. */
-/* A trial point's step budget: FIT_STEP_BUDGET times the steps the
- * evaluator's first run took per second of recording, at least
- * FIT_STEP_FLOOR, at most the design's own limit. Levenberg-Marquardt
- * tries points far out (a correction term of 1e5, a ball of 0.7 g), where
- * the run grows stiff: on a shear-thinning drag through the test hook the
- * screening of five correction families made 23 runs that stopped at the
- * design's 100 000 steps (18 times the reference rig's 5 487) and 49 of
- * 15 000-85 000, 269 s where it had taken 10. A point that needs that many
- * steps is refused like one that does not run: Ceres shrinks its step. */
-#define FIT_STEP_BUDGET 6.0
-#define FIT_STEP_FLOOR 20000.0
-static double horizon_of(const fit_eval *e) { return e->data->grid[e->n_frames + e->data->offset - 1]; }
-
+/* Tried and not kept: a trial point's step budget of 6 times the steps
+ * per second of the evaluator's first run (at least 20 000). On a
+ * shear-thinning drag through the test hook the screening of five
+ * correction families had made 23 runs to the design's 100 000 steps
+ * (18 times the reference rig's 5 487) and took 269 s, with the budget
+ * 72 s; but the anisotropic support then ended partly explained, its
+ * rotor_side fit on the base model no longer reaching the floor. The
+ * correction's coefficient bounds (keys.def) keep the worst points out. */
 static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   const fit_data *data = e->data;
   ab_ctx_clear(e->ctx); /* fit_eval_last_failure tells only this call's failure */
@@ -151,17 +145,12 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   for (int j = 0; x && j < e->n_params; j++)
     if (ab_sim_set_value(e->sim, e->names[j], -1, x[j] * e->scale[j]) != AB_OK) return 1;
   if (ab_sim_set_sensitivity(e->sim, jacobian ? e->n_params : 0, e->names) != AB_OK) return 1;
-  if (e->steps_per_s > 0) {
-    double budget = fmax(FIT_STEP_FLOOR, FIT_STEP_BUDGET * e->steps_per_s * horizon_of(e));
-    if (ab_sim_set_value(e->sim, "solver.max_steps", -1, floor(fmin(budget, e->max_steps))) != AB_OK) return 1;
-  }
   int status = ab_sim_run(e->sim);
   e->n_sims++;
   if (status != AB_OK) return 1; /* infeasible step: Ceres shrinks it */
   ab_metrics m;
   ab_sim_metrics(e->sim, &m);
   e->cvodes_time_s += m.wall_time_s;
-  if (!(e->steps_per_s > 0) && horizon_of(e) > 0) e->steps_per_s = (double)m.steps / horizon_of(e);
 
   size_t np = (size_t)e->n_params;
   for (int k = 0; k < data->n_balls; k++) {
