@@ -25,8 +25,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, const dx_change *
   for (int i = 1; i < n; i++) /* insertion sort by screened delta BIC, failures last */
     for (int j = i; j > 0; j--) {
       const dx_candidate *a = &round->candidate[order[j - 1]], *b = &round->candidate[order[j]];
-      double da = a->fitted && a->screened ? a->delta_bic : INFINITY;
-      double db = b->fitted && b->screened ? b->delta_bic : INFINITY;
+      double da = a->fitted ? a->delta_bic : INFINITY, db = b->fitted ? b->delta_bic : INFINITY;
       if (db < da) k = order[j], order[j] = order[j - 1], order[j - 1] = k;
     }
   int top = 0;
@@ -35,7 +34,7 @@ static void refit_best_screened(dx_state *st, dx_round *round, const dx_change *
   ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
   for (int i = 0; i < n && top < DX_GENERIC_FULL_FITS; i++) {
     const dx_candidate *c = &round->candidate[order[i]];
-    if (!c->fitted || !c->screened || !(c->delta_bic < -st->env.o->bic_threshold)) break;
+    if (!c->fitted || !(c->delta_bic < -st->env.o->bic_threshold)) break;
     full[top] = ch[order[i]], full[top].screen = 0, full[top].start = fits[order[i]];
     best[top] = *c;
     memset(&best[top].stats, 0, sizeof best[top].stats);
@@ -137,26 +136,16 @@ static int best_ranked(const dx_round *round, const dx_change *ch, const int *ta
   return best;
 }
 
-/* Screen the changes pick[0..k): a short fit each. */
-static void screen_batch(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, const int *pick, int k) {
-  dx_change sel_ch[DX_GENERIC_SCREENS] = {0};
-  dx_candidate sel[DX_GENERIC_SCREENS];
-  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
-  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
-  dx_search_fit_all(st, k, sel_ch, sel, sel_fits);
-  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
-}
-
 /* Rank the changes by their linear gain (one run each) and screen those
  * whose predicted chi^2 is within DX_GENERIC_RANK_FACTOR of the best (a
  * short fit each): at least the best of each model changed (the current
  * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
  * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
- * gain. A screening fit costs about ten runs:
- * screening all 18 was most of a diagnosis that needs a correction.
- * Families that act alike come close in the ranking (a viscous race film:
- * slip against the race 95.0 %, against the fluid 95.4 %, three others
- * between): the screening and the full fits decide among them. */
+ * gain. A screening fit costs about ten runs: screening all 18 was most of
+ * a diagnosis that needs a correction. Families that act alike come close
+ * in the ranking (a viscous race film: slip against the race 95.0 %,
+ * against the fluid 95.4 %, three others between): the screening and the
+ * full fits decide among them. */
 static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
   int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
@@ -175,8 +164,13 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
       break;
     taken[i] = 1, pick[k++] = i;
   }
+  dx_change sel_ch[DX_GENERIC_SCREENS];
+  dx_candidate sel[DX_GENERIC_SCREENS];
+  ab_fit *sel_fits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
   progress(st, "screening the %d correction families a Gauss-Newton step ranks best", k);
-  screen_batch(st, round, ch, fits, pick, k);
+  dx_search_fit_all(st, k, sel_ch, sel, sel_fits);
+  for (int j = 0; j < k; j++) round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
   for (int i = 0; i < n; i++)
     if (!taken[i])
       snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure,
