@@ -129,8 +129,9 @@ static int reserve(struct fit_eval_run *run, size_t n_res, size_t np, int with_j
 void fit_eval_forget(fit_eval *e) { e->last[0].have = e->last[1].have = 0; }
 
 /* Simulate at x (NULL: at the sim's values as they stand) and fill r and,
- * if jacobian != NULL, the Jacobian. Returns 0, or 1 if x does not simulate. */
-/* Tried and not kept: a trial point's step budget of 6 times the steps
+ * if jacobian != NULL, the Jacobian. Returns 0, or 1 if x does not simulate.
+ *
+ * Tried and not kept: a trial point's step budget of 6 times the steps
  * per second of the evaluator's first run (at least 20 000). On a
  * shear-thinning drag through the test hook the screening of five
  * correction families had made 23 runs to the design's 100 000 steps

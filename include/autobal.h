@@ -351,9 +351,9 @@ typedef struct ab_fit_options {
   const char *no_spread[AB_FIT_MAX_PARAMS];
   int max_balls;          /* fit the first max_balls balls of the recording (default 0: every ball) */
   /* Positive parameters are bounded to a factor 50 of their value in this
-   * design where it is positive (NULL, or 0 there: of their start). A chain of fits, each starting where the
-   * last ended, then keeps the first one's bounds instead of moving them by
-   * 50 each time. */
+   * design where it is positive (NULL, or 0 there: of their start). A
+   * chain of fits, each starting where the last ended, then keeps the first
+   * one's bounds instead of moving them by 50 each time. */
   const ab_design *bounds_design;
   ab_progress_fn progress;
   void *progress_user;

@@ -363,7 +363,7 @@ static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   for (int j = 0; s == AB_OK && j < base->n_params; j++) s = copy_key(ctx, fresh, env->design, base->params[j]);
   for (int j = 0; s == AB_OK && j < p->n; j++)
     if (strncmp(p->name[j], "correction.", 11) == 0) s = ab_design_set_number(ctx, fresh, p->name[j], 0.0);
-  ab_fit_options again = *fo; /* a screening afresh: without the bootstrap */
+  ab_fit_options again = *fo;
   again.first_horizon_s = base->first_horizon_s, again.horizon_growth = base->horizon_growth;
   again.max_iterations = base->max_iterations, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
   if (s == AB_OK) s = run_fit(ctx, env, fresh, p, &again, f);
@@ -493,7 +493,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (status == AB_OK) {
     dx_describe(current, ch, f, c);
     c->screened = ch->screen;
-    c->failure[0] = '\0'; /* a "not screened" of an earlier batch */
+    c->failure[0] = '\0'; /* a "not screened" the ranking left, fitted afresh after all */
     *out = f;
   } else {
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");

@@ -178,6 +178,33 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
                100 * round->candidate[i].linear_gain, k);
 }
 
+/* The changes pick[0..k) fitted again afresh (from the design's values;
+ * from_own_fit: with their own fits as the start), as a race against the
+ * round's fits; a slot takes the new fit where its old one did not run or
+ * ends worse. */
+static void race_again_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, const int *pick,
+                              int k, int from_own_fit) {
+  dx_change again[DX_GENERIC_SCREENS] = {0};
+  dx_candidate c[DX_GENERIC_SCREENS];
+  ab_fit *refits[DX_GENERIC_SCREENS] = {0};
+  for (int j = 0; j < k; j++) {
+    again[j] = ch[pick[j]], again[j].screen = 0, again[j].afresh = 1;
+    if (from_own_fit) again[j].start = fits[pick[j]];
+    c[j] = round->candidate[pick[j]], c[j].fitted = 0;
+  }
+  dx_search_race_all(st, k, NULL, again, c, refits, round);
+  for (int j = 0; j < k; j++) {
+    dx_candidate *old = &round->candidate[pick[j]];
+    if (old->fitted && (!c[j].fitted || !(c[j].stats.chi2 < old->stats.chi2))) { /* the old fit stays */
+      ab_fit_destroy(refits[j]);
+      continue;
+    }
+    *old = c[j];
+    ab_fit_destroy(fits[pick[j]]);
+    fits[pick[j]] = refits[j];
+  }
+}
+
 /* When no family fitted in full reaches the floor, the ranking and the
  * screening may both have misled: one Gauss-Newton step is a poor guide to
  * a misfit far above the floor, and the current optimum, bent to that
@@ -201,25 +228,8 @@ static void race_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_f
     taken[i] = 1, pick[k++] = i;
   }
   if (k == 0) return;
-  dx_change again[DX_GENERIC_SCREENS];
-  dx_candidate c[DX_GENERIC_SCREENS];
-  ab_fit *refits[DX_GENERIC_SCREENS] = {0};
-  for (int j = 0; j < k; j++) {
-    again[j] = ch[pick[j]], again[j].screen = 0, again[j].afresh = 1;
-    c[j] = round->candidate[pick[j]], c[j].fitted = 0;
-  }
   progress(st, "no family reaches the floor: fitting the %d ranked best again from the design's values", k);
-  dx_search_race_all(st, k, NULL, again, c, refits, round);
-  for (int j = 0; j < k; j++) {
-    dx_candidate *old = &round->candidate[pick[j]];
-    if (old->fitted && (!c[j].fitted || !(c[j].stats.chi2 < old->stats.chi2))) { /* its screening stays */
-      ab_fit_destroy(refits[j]);
-      continue;
-    }
-    *old = c[j];
-    ab_fit_destroy(fits[pick[j]]);
-    fits[pick[j]] = refits[j];
-  }
+  race_again_afresh(st, round, ch, fits, pick, k, 0);
 }
 
 /* Does a family fitted in full reach the floor: no systematic phase,
@@ -256,25 +266,8 @@ static void refit_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_
     taken[best] = 1, pick[k++] = best;
   }
   if (k == 0) return;
-  dx_change again[DX_GENERIC_FULL_FITS];
-  dx_candidate second[DX_GENERIC_FULL_FITS];
-  ab_fit *refits[DX_GENERIC_FULL_FITS] = {0};
-  for (int i = 0; i < k; i++) {
-    again[i] = ch[pick[i]], again[i].screen = 0, again[i].afresh = 1, again[i].start = fits[pick[i]];
-    second[i] = round->candidate[pick[i]], second[i].fitted = 0;
-  }
   progress(st, "no family reaches the floor: fitting the best %d again from the design's values", k);
-  dx_search_race_all(st, k, NULL, again, second, refits, round);
-  for (int i = 0; i < k; i++) {
-    dx_candidate *first = &round->candidate[pick[i]];
-    if (!second[i].fitted || !(second[i].stats.chi2 < first->stats.chi2)) {
-      ab_fit_destroy(refits[i]);
-      continue;
-    }
-    *first = second[i];
-    ab_fit_destroy(fits[pick[i]]);
-    fits[pick[i]] = refits[i];
-  }
+  race_again_afresh(st, round, ch, fits, pick, k, 1);
 }
 
 /* The families of the round, other than the chosen one, that were fitted
