@@ -21,6 +21,10 @@
 #include "model/params.h"
 
 #define WINDOW_S 1.0
+/* n Var(sigma^2 estimate / sigma^2 the recording holds) of fit_noise_sigma
+ * on n frames: 3.9 % in sigma on 625 frames, 40 recordings of a correct
+ * model (the fourth differences overlap, so it is not 2) */
+#define NOISE_LEVEL_VAR 4.0
 #define CHI2_P 1e-4     /* a phase (or the whole) is systematic below this chi-square p-value */
 #define WINDOWS_P 1e-3  /* the windows together: each below WINDOWS_P / their number */
 #define RUNS_Z (-4.0)   /* or with a runs-test z below this */
@@ -62,6 +66,7 @@ typedef struct frames {
   const double *psi[AB_MAX_BALLS]; /* fitted psi of ball k, rad */
   double *r[AB_MAX_BALLS];         /* residual of ball k in its sigmas, owned */
   double sigma[AB_MAX_BALLS];
+  double level_var[AB_MAX_BALLS]; /* relative variance of sigma[k]^2 as estimated (fit_noise_sigma) */
   const double *drive_rep; /* the drive bootstrap's replicates (ab_fit_drive_replicates) */
   int n_rep;
   const double *geom_dev; /* the geometry tolerance's (ab_fit_geometry_deviations) */
@@ -87,6 +92,7 @@ static int frames_of(const ab_fit *fit, frames *f) {
     ab_fit_get_ball(fit, k, &b);
     const double *res = ab_fit_ball_series(fit, k, AB_FS_PSI_RESIDUAL);
     f->sigma[k] = b.sigma_psi_rad;
+    f->level_var[k] = b.n_frames > 0 ? NOISE_LEVEL_VAR / (double)b.n_frames : 0;
     f->psi[k] = ab_fit_ball_series(fit, k, AB_FS_PSI_FIT);
     if (!(f->r[k] = malloc(f->n * sizeof(double)))) return AB_ERR_NOMEM;
     for (size_t i = 0; i < f->n; i++) f->r[k][i] = res[i] / f->sigma[k];
@@ -97,7 +103,8 @@ static int frames_of(const ab_fit *fit, frames *f) {
 /* Statistics over frames [lo, hi): chi2 and floor of every residual
  * (count), the frames with any; floor_var the variance of chi2 for a
  * correct model: the noise's 2 count plus the spread of the drive's share
- * across the bootstrap's replicates and of the geometry tolerance's. */
+ * across the bootstrap's replicates, of the geometry tolerance's and of the
+ * noise level's own error. */
 typedef struct stretch {
   double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor, floor_var, p_value;
   long count, frames;
@@ -131,6 +138,20 @@ static double geometry_spread(const frames *f, size_t lo, size_t hi) {
         if (f->count[i] > 0) gab += da[i] * db[i];
       var += 2 * gab * gab;
     }
+  return var;
+}
+
+/* Variance of chi2 over [lo, hi) from the noise level's own error: each
+ * ball's residuals are counted in a sigma estimated from the recording, and
+ * an error e in sigma^2 scales that ball's count of chi2 by (1 - e) at
+ * every frame at once. */
+static double level_spread(const frames *f, size_t lo, size_t hi) {
+  double var = 0;
+  for (int k = 0; k < f->n_balls; k++) {
+    double seen = 0;
+    for (size_t i = lo; i < hi; i++) seen += isfinite(f->r[k][i]);
+    var += f->level_var[k] * seen * seen;
+  }
   return var;
 }
 
@@ -189,7 +210,8 @@ static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, do
   }
   st->chi2_per_frame = st->count ? st->chi2 / (double)st->count : NAN;
   st->floor_per_frame = st->count ? st->floor / (double)st->count : NAN;
-  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi) + geometry_spread(f, lo, hi);
+  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi) + geometry_spread(f, lo, hi) +
+                  level_spread(f, lo, hi);
   /* chi2 as a scaled chi-square with the floor's mean and variance
    * (Satterthwaite: g chi2_h, g = V / 2 mu, h = 2 mu^2 / V) */
   double g = st->floor_var / (2 * st->floor), h = 2 * st->floor * st->floor / st->floor_var;
