@@ -18,7 +18,6 @@
  * frame where one ball is NAN (occluded, or swapped with another so that
  * the tracker could not tell them apart) is missing for that ball alone.
  */
-#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
@@ -36,24 +35,6 @@
 #include "solve/smooth.h"
 
 #define SPEED_KNOT_DT_S 0.2 /* speeds for the paper's C_D*(Re*): finer than the drive */
-
-/* RMS of the sorted |d| up to clip_sigmas times sigma, as the sigma of a
- * Gaussian (the truncated normal's variance factor undone). The median's
- * absolute deviation alone is a poor estimate of the level: on 25 s at
- * 25 fps it misses the noise the recording holds by 5.3 % (one sigma), the
- * RMS within 3 of its sigmas by 3.9 % (40 recordings each), and a
- * chi-square against a level 14 % low is 1.3 times too large everywhere.
- * The clip keeps the median's robustness: a tracker's outliers and the
- * signal's own fourth differences (fast psi on a spindle) beyond it go; a
- * wider clip (5 sigma) let the spindle's signal in, 24 % high. */
-static double truncated_rms_sigma(const double *sorted_abs, size_t m, double sigma, double clip_sigmas) {
-  double sum2 = 0, clip = clip_sigmas * sigma;
-  size_t kept = 0;
-  for (; kept < m && sorted_abs[kept] <= clip; kept++) sum2 += sorted_abs[kept] * sorted_abs[kept];
-  double c = clip_sigmas;
-  double factor = 1 - 2 * c * gsl_ran_ugaussian_pdf(c) / (2 * gsl_cdf_ugaussian_P(c) - 1);
-  return kept >= 10 ? sqrt(sum2 / (double)kept / factor) : NAN;
-}
 
 double fit_noise_sigma(size_t n, const double *t, const double *y) {
   if (n < 6) return NAN;
@@ -74,9 +55,7 @@ double fit_noise_sigma(size_t n, const double *t, const double *y) {
     gsl_sort(d4, 1, m);
     /* white noise: Var(fourth difference) = 70 sigma^2; MAD -> sigma of a
      * Gaussian by 1.4826 */
-    double robust = 1.4826 * gsl_stats_median_from_sorted_data(d4, 1, m);
-    sigma = truncated_rms_sigma(d4, m, robust, 3) / sqrt(70.0);
-    if (!(sigma > 0)) sigma = robust / sqrt(70.0);
+    sigma = 1.4826 * gsl_stats_median_from_sorted_data(d4, 1, m) / sqrt(70.0);
   }
   free(d4);
   return sigma;

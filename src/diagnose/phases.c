@@ -22,9 +22,10 @@
 
 #define WINDOW_S 1.0
 /* n Var(sigma^2 estimate / sigma^2 the recording holds) of fit_noise_sigma
- * on n frames: 3.9 % in sigma on 625 frames, 40 recordings of a correct
- * model (the fourth differences overlap, so it is not 2) */
-#define NOISE_LEVEL_VAR 4.0
+ * on n frames: it misses the noise a recording holds by 5.3 % in sigma on
+ * 625 frames (40 recordings of a correct model; the fourth differences
+ * overlap, and a median is not a mean), n (2 x 0.053)^2 = 7 */
+#define NOISE_LEVEL_VAR 7.0
 #define CHI2_P 1e-4     /* a phase (or the whole) is systematic below this chi-square p-value */
 #define WINDOWS_P 1e-3  /* the windows together: each below WINDOWS_P / their number */
 #define RUNS_Z (-4.0)   /* or with a runs-test z below this */
