@@ -17,6 +17,11 @@ static const dx_case cases[] = {
      .record = {"friction.model=static_rolling", "friction.mu_r=1e-3", "friction.mu_s=6e-3"},
      .expect = {"static_rolling_friction"}, .truth_key = {"friction.mu_r", "friction.mu_s"}, .truth = {1e-3, 6e-3},
      .noise = 0.006, .seed = 15, .dropout = 0.08, .geometry_off = 1},
+    /* the noise level's estimate from this recording reads 0.0035 rad
+     * against the 0.00407 it holds: without its error in the floor's
+     * variance the acceleration came out 1.66x its floor (p 4e-6) and the
+     * diagnosis ended unexplained */
+    {"nothing hidden, the noise level read 14 % low (seed 44)", .noise = 0.004, .seed = 44},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }
