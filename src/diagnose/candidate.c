@@ -11,6 +11,9 @@
  * around its start). A parameter still on such a bound is not identified.
  */
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_linalg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -377,6 +380,41 @@ double dx_share_explained(const dx_model *current, double chi2) {
   return excess > 0 ? (current->stats.chi2 - chi2) / excess : NAN;
 }
 
+/* The correction's coefficients tested together: the Wald statistic
+ * c' S^-1 c on their covariance (correlations and standard errors that
+ * hold the drive's share), as the normal z of the same p-value. One
+ * coefficient at a time can miss a term the recording bears out: on an
+ * unbalance growing during the run, unbalance_time took chi^2 from 962 to
+ * 640, and its clearest coefficient was 34.7 +- 55.9 (the powers of t are
+ * nearly collinear). NAN where the covariance is not positive definite. */
+static double correction_joint_z(const ab_fit *f) {
+  int idx[AB_FIT_MAX_PARAMS], k = 0;
+  for (int j = 0; j < ab_fit_n_params(f); j++)
+    if (strncmp(ab_fit_param_name(f, j), "correction.", 11) == 0) idx[k++] = j;
+  if (k == 0) return NAN;
+  gsl_matrix *cov = gsl_matrix_alloc((size_t)k, (size_t)k);
+  gsl_vector *x = gsl_vector_alloc((size_t)k), *y = gsl_vector_alloc((size_t)k);
+  double z = NAN;
+  if (cov && x && y) {
+    for (int a = 0; a < k; a++) {
+      gsl_vector_set(x, (size_t)a, ab_fit_value(f, idx[a]));
+      for (int b = 0; b < k; b++)
+        gsl_matrix_set(cov, (size_t)a, (size_t)b,
+                       ab_fit_correlation(f, idx[a], idx[b]) * ab_fit_stderr(f, idx[a]) * ab_fit_stderr(f, idx[b]));
+    }
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    if (gsl_linalg_cholesky_decomp1(cov) == GSL_SUCCESS && gsl_linalg_cholesky_solve(cov, x, y) == GSL_SUCCESS) {
+      double wald;
+      gsl_blas_ddot(x, y, &wald);
+      double p = gsl_cdf_chisq_Q(wald, k);
+      z = p > 0 ? gsl_cdf_ugaussian_Qinv(0.5 * p) : sqrt(wald);
+    }
+    gsl_set_error_handler(old);
+  }
+  gsl_matrix_free(cov), gsl_vector_free(x), gsl_vector_free(y);
+  return z;
+}
+
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
@@ -416,6 +454,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
     if (ch->kind == DX_GENERIC && strncmp(name, "correction.", 11) == 0 && z > best_z) best_z = z, c->magnitude = j;
   }
   if (isfinite(c->scan_cost)) c->fit_cost = cost_until(f, c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY);
+  c->joint_z = ch->kind == DX_GENERIC ? correction_joint_z(f) : NAN;
 }
 
 /* The design and parameter list of the change. */
@@ -438,7 +477,11 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
     if (ch->refit) free_values(e, p);
     else s = switch_on(ctx, d, e, p);
     c->scan_horizon_s = e->scan_horizon_s;
-    if (s == AB_OK && !ch->refit) c->scan_cost = dx_scan(env, e, ctx, d, runner_up);
+    if (s == AB_OK && !ch->refit) {
+      dx_scan_params sp = {.n = p->n};
+      for (int j = 0; j < p->n; j++) sp.names[j] = p->name[j];
+      c->scan_cost = dx_scan(env, e, ctx, d, &sp, runner_up);
+    }
   }
   return s;
 }
@@ -557,7 +600,10 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   if (c->magnitude >= 0) {
     int j = c->magnitude;
     double moved = fabs(c->param_value[j] - c->magnitude_origin);
-    if (!(moved > o->magnitude_sigmas * c->param_stderr[j])) return 0;
+    /* or, for a correction, its coefficients together (correction_joint_z) */
+    if (!(moved > o->magnitude_sigmas * c->param_stderr[j]) &&
+        !(c->kind == DX_GENERIC && c->joint_z > o->magnitude_sigmas))
+      return 0;
     /* a design value a few per cent off, beside another change, is not
      * borne out by the recording (options: refit_min_change) */
     if (c->refit && !(moved > o->refit_min_change * fabs(c->magnitude_origin))) return 0;

@@ -117,6 +117,7 @@ typedef struct dx_candidate {
   int n_params;
   int magnitude;           /* index of the effect's size parameter (nested), or -1 */
   double magnitude_origin; /* the size the current model has: 0, or a refit's design value */
+  double joint_z;          /* a correction's coefficients together, as a normal z (NAN: not one) */
   int refit;               /* the values of an effect the design has on, fitted (not switched on) */
   double floor_chi2;       /* the noise floor of its own fit */
   char param_name[AB_FIT_MAX_PARAMS][64];
@@ -345,13 +346,24 @@ void dx_model_set_misfit(dx_model *m, const dx_mismatch *located);
 int dx_model_locate(ab_ctx *ctx, dx_model *m, double adequate_excess, dx_mismatch *out);
 double dx_floor_chi2(const ab_fit *fit);
 
+/* The parameters a candidate's fit will free (names[n], at their values in
+ * the design scanned), for a scan that ranks its points by one
+ * Gauss-Newton step; horizon_s is the scan's own. */
+typedef struct dx_scan_params {
+  int n;
+  const char *names[AB_FIT_MAX_PARAMS];
+  double horizon_s;
+} dx_scan_params;
+
 /* Global scan of effect e's parameters on d (scan.c): sets d to the best
  * point, returns its 1/2 chi^2 (NAN: no scan or none simulated). If the
- * scan has an axis the fit does not move (a lobe order) and runner_up is
- * not NULL, *runner_up becomes a copy of d at the best point with another
- * value on that axis, when its cost is within DX_RUNNER_UP_RATIO of the
- * best (else NULL; the caller destroys it). */
-double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, ab_design **runner_up);
+ * scan has an axis the fit does not move (a lobe order) and runner_up and
+ * sp are not NULL, the best point of each value on that axis within
+ * DX_RUNNER_UP_RATIO of the best cost is ranked by one Gauss-Newton step
+ * over sp's parameters: d goes to the first, *runner_up becomes a copy of
+ * d at the second (else NULL; the caller destroys it). */
+double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
+               ab_design **runner_up);
 #define DX_RUNNER_UP_RATIO 3.0
 
 /* The verdict (verdict.c). */

@@ -12,8 +12,9 @@
  * fit does not move (the lobe order) is where a coarse grid misleads
  * most: at 20 um of n = 3 lobes, the grid's nearest phase (16 degrees off)
  * cost more than the best n = 4 point, and n = 4 fitted to 39 times the
- * floor. So the best point of another value on such an axis is offered
- * too (runner_up), and the candidate is fitted from both.
+ * floor. So on such an axis the best point of each value is ranked by
+ * one Gauss-Newton step (rank_by_step), the fit starts from the first
+ * and a runner_up from the second: the candidate is fitted from both.
  */
 #include <math.h>
 #include <stdio.h>
@@ -49,16 +50,55 @@ static void set_point(ab_ctx *ctx, ab_design *d, int axes, const char *const *ke
   }
 }
 
-/* The best point that differs from point `best` on a fixed axis. */
-static size_t runner_up_of(const double *grid, const double *cost, size_t points, int axes, const int *fixed,
-                           size_t best) {
-  size_t at = points;
-  for (size_t k = 0; k < points; k++) {
-    int differs = 0;
-    for (int a = 0; a < axes; a++) differs |= fixed[a] && grid[k * (size_t)axes + a] != grid[best * (size_t)axes + a];
-    if (differs && isfinite(cost[k]) && (at == points || cost[k] < cost[at])) at = k;
+static int same_fixed(const double *grid, int axes, const int *fixed, size_t j, size_t k) {
+  int same = 1;
+  for (int a = 0; a < axes; a++) same &= !fixed[a] || grid[j * (size_t)axes + a] == grid[k * (size_t)axes + a];
+  return same;
+}
+
+/* Is point k the cheapest of the points that share its values on the
+ * fixed axes (the first of equals)? */
+static int best_of_its_values(const double *grid, const double *cost, size_t points, int axes, const int *fixed,
+                              size_t k) {
+  if (!isfinite(cost[k])) return 0;
+  for (size_t j = 0; j < points; j++) {
+    int same = 1;
+    for (int a = 0; a < axes; a++) same &= !fixed[a] || grid[j * (size_t)axes + a] == grid[k * (size_t)axes + a];
+    if (same && isfinite(cost[j]) && (cost[j] < cost[k] || (cost[j] == cost[k] && j < k))) return 0;
   }
-  return at;
+  return 1;
+}
+
+/* On fixed axes the grid's costs mislead: a lobe order's cost at the grid's
+ * nearest amplitude and phase says little of what that order reaches. On
+ * 30 um of 3 lobes the whole recording's costs of the best point of each
+ * order lay within 5 % (order 6 first, 3 second and 5 third as the base
+ * fit moved by 0.1 %), and the runner-up fitted from order 5 to 150 times
+ * the floor. One Gauss-Newton step over the candidate's parameters from
+ * each order's best point predicts what is left after the local fit far
+ * better (order 3 then leaves 8.1e4 against 9.5e4 for 4 and 1.4e5 for 6,
+ * and its fit reaches the floor). So the best point of each value within
+ * DX_RUNNER_UP_RATIO of the best cost is ranked by that step: *first and
+ * *second the two it puts best (points where none). */
+static void rank_by_step(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp, int axes,
+                         const char *const *keys, const int *fixed, const double *grid, const double *cost,
+                         size_t points, double best, size_t *first, size_t *second) {
+  double step_first = INFINITY, step_second = INFINITY;
+  *first = *second = points;
+  for (size_t k = 0; k < points; k++) {
+    if (!(cost[k] <= DX_RUNNER_UP_RATIO * best) || !best_of_its_values(grid, cost, points, axes, fixed, k)) continue;
+    set_point(ctx, d, axes, keys, grid + k * (size_t)axes);
+    double now, step;
+    if (ab_fit_linear_gain(ctx, d, env->m, sp->horizon_s, sp->n, sp->names, &now, &step) != AB_OK || !isfinite(step))
+      continue;
+    if (step < step_first) {
+      *second = *first, step_second = step_first;
+      *first = k, step_first = step;
+    } else if (step < step_second) {
+      *second = k, step_second = step;
+    }
+  }
+  ab_ctx_clear(ctx);
 }
 
 /* The grid, mixed radix with axis 0 fastest. */
@@ -68,7 +108,8 @@ static void fill_grid(const dx_effect *e, int axes, size_t points, double *grid)
       grid[k * (size_t)axes + a] = e->scan[a].value[rest % (size_t)e->scan[a].n];
 }
 
-double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, ab_design **runner_up) {
+double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
+               ab_design **runner_up) {
   int axes = n_axes(e), fixed[3];
   if (runner_up) *runner_up = NULL;
   if (axes == 0) return NAN;
@@ -81,18 +122,27 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
   const char *keys[3];
   for (int a = 0; a < axes; a++) keys[a] = e->scan[a].key;
   double best = NAN;
-  size_t at = 0;
+  size_t at = 0, second = points;
+  double horizon = e->scan_horizon_s > 0 ? e->scan_horizon_s : INFINITY;
   if (grid && cost) {
     fill_grid(e, axes, points, grid);
-    double horizon = e->scan_horizon_s > 0 ? e->scan_horizon_s : INFINITY;
     if (ab_fit_cost_points(ctx, d, env->m, horizon, axes, keys, points, grid, cost) == AB_OK)
       for (size_t k = 0; k < points; k++)
         if (isfinite(cost[k]) && !(cost[k] >= best)) best = cost[k], at = k;
   }
+  if (isfinite(best) && runner_up && sp && fixed_axes(e, axes, fixed)) {
+    dx_scan_params at_horizon = *sp;
+    at_horizon.horizon_s = horizon;
+    size_t first;
+    rank_by_step(env, ctx, d, &at_horizon, axes, keys, fixed, grid, cost, points, best, &first, &second);
+    if (getenv("DBG_PRIMARY") && first < points) at = first;
+    else if (first < points && !same_fixed(grid, axes, fixed, first, at)) second = first; /* the grid's best stays first */
+    else if (second < points && same_fixed(grid, axes, fixed, second, at)) second = points;
+  }
   if (isfinite(best)) {
+    best = cost[at];
     set_point(ctx, d, axes, keys, grid + at * (size_t)axes);
-    size_t second = runner_up && fixed_axes(e, axes, fixed) ? runner_up_of(grid, cost, points, axes, fixed, at) : points;
-    if (second < points && cost[second] <= DX_RUNNER_UP_RATIO * best && ab_design_copy(ctx, d, runner_up) == AB_OK)
+    if (second < points && ab_design_copy(ctx, d, runner_up) == AB_OK)
       set_point(ctx, *runner_up, axes, keys, grid + second * (size_t)axes);
   }
   ab_ctx_clear(ctx);
