@@ -360,8 +360,9 @@ typedef struct dx_scan_params {
  * scan has an axis the fit does not move (a lobe order) and runner_up and
  * sp are not NULL, the best point of each value on that axis within
  * DX_RUNNER_UP_RATIO of the best cost is ranked by one Gauss-Newton step
- * over sp's parameters: d goes to the first, *runner_up becomes a copy of
- * d at the second (else NULL; the caller destroys it). */
+ * over sp's parameters: d stays at the grid's best, *runner_up becomes a
+ * copy of d at the best-ranked other value (else NULL; the caller destroys
+ * it). */
 double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
                ab_design **runner_up);
 #define DX_RUNNER_UP_RATIO 3.0

@@ -13,8 +13,9 @@
  * most: at 20 um of n = 3 lobes, the grid's nearest phase (16 degrees off)
  * cost more than the best n = 4 point, and n = 4 fitted to 39 times the
  * floor. So on such an axis the best point of each value is ranked by
- * one Gauss-Newton step (rank_by_step), the fit starts from the first
- * and a runner_up from the second: the candidate is fitted from both.
+ * one Gauss-Newton step (rank_by_step): the fit starts from the grid's
+ * best, and the runner_up is the value the step puts first (second, if
+ * that is the grid's own): the candidate is fitted from both.
  */
 #include <math.h>
 #include <stdio.h>
@@ -62,9 +63,7 @@ static int best_of_its_values(const double *grid, const double *cost, size_t poi
                               size_t k) {
   if (!isfinite(cost[k])) return 0;
   for (size_t j = 0; j < points; j++) {
-    int same = 1;
-    for (int a = 0; a < axes; a++) same &= !fixed[a] || grid[j * (size_t)axes + a] == grid[k * (size_t)axes + a];
-    if (same && isfinite(cost[j]) && (cost[j] < cost[k] || (cost[j] == cost[k] && j < k))) return 0;
+    if (same_fixed(grid, axes, fixed, j, k) && isfinite(cost[j]) && (cost[j] < cost[k] || (cost[j] == cost[k] && j < k))) return 0;
   }
   return 1;
 }
@@ -135,8 +134,7 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
     at_horizon.horizon_s = horizon;
     size_t first;
     rank_by_step(env, ctx, d, &at_horizon, axes, keys, fixed, grid, cost, points, best, &first, &second);
-    if (getenv("DBG_PRIMARY") && first < points) at = first;
-    else if (first < points && !same_fixed(grid, axes, fixed, first, at)) second = first; /* the grid's best stays first */
+    if (first < points && !same_fixed(grid, axes, fixed, first, at)) second = first; /* the grid's best stays first */
     else if (second < points && same_fixed(grid, axes, fixed, second, at)) second = points;
   }
   if (isfinite(best)) {
