@@ -368,6 +368,48 @@ static int job_continue(fit_job *job) {
   job->f->summary.converged = job->best.outcome.converged;
   ab_progressf(job->o->progress, job->o->progress_user, "best of %d continued starts: cost %.4g",
                n_beam, job->best.outcome.cost_final);
+  return AB_OK;
+}
+
+static double cost_at(fit_eval *e, const double *x, double *r) {
+  if (fit_eval_residuals(e, x, r, NULL) != 0) return NAN;
+  double cost = 0;
+  for (size_t i = 0; i < fit_eval_n_residuals(e); i++) cost += 0.5 * r[i] * r[i];
+  return cost;
+}
+
+/* Stage 3b: the start against the continuation's end, on the whole
+ * recording. The windows can lead away from a start that was already near
+ * the whole recording's optimum: where a short window hardly sees a
+ * parameter (the unbalance and the ball mass of the two-ball spindle with
+ * a race eccentricity, started at that fit's own optimum: 1/2 chi^2 669),
+ * its first windows moved it off and the continuation ended in another
+ * valley (1459). So a start that costs less on the whole recording than
+ * where the continuation ended is fitted on the whole recording from
+ * there too (one stage, Levenberg-Marquardt only goes down), and the
+ * better of the two kept. It costs one run when the continuation won. */
+static int job_against_start(fit_job *job) {
+  fit_eval *e = &job->evals[0];
+  if (fit_eval_set_horizon(e, job->t_end) != AB_OK) return ab_fail(job->ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(e->ctx));
+  double *r = malloc(fit_eval_n_residuals(e) * sizeof *r);
+  if (!r) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: residuals");
+  stage_result from_start;
+  memset(&from_start, 0, sizeof from_start);
+  for (int j = 0; j < job->np; j++)
+    from_start.x[j] = fmin(fmax(job->start[j] / job->scale[j], job->lower[j]), job->upper[j]);
+  job->f->summary.cost_initial = cost_at(e, from_start.x, r);
+  free(r);
+  if (job->f->summary.cost_initial < job->best.outcome.cost_final) {
+    ab_progressf(job->o->progress, job->o->progress_user, "the start costs less (%.4g): fitted from it on the whole recording",
+                 job->f->summary.cost_initial);
+    solve_stage(job, e, job->t_end, &from_start);
+    job->f->summary.iterations += from_start.outcome.iterations;
+    if (from_start.status == 0 && from_start.outcome.cost_final < job->best.outcome.cost_final) {
+      job->best = from_start;
+      job->f->summary.cost_final = from_start.outcome.cost_final;
+      job->f->summary.converged = from_start.outcome.converged;
+    }
+  }
   if (!job->best.outcome.covariance_ok)
     return ab_fail(job->ctx, AB_ERR_FIT, "fit converged but its covariance is singular: "
                    "the parameters are not identifiable from this recording");
@@ -411,22 +453,13 @@ static int job_covariance(fit_job *job) {
   return AB_OK;
 }
 
-static double cost_at(fit_eval *e, const double *x, double *r) {
-  if (fit_eval_residuals(e, x, r, NULL) != 0) return NAN;
-  double cost = 0;
-  for (size_t i = 0; i < fit_eval_n_residuals(e); i++) cost += 0.5 * r[i] * r[i];
-  return cost;
-}
-
-/* Stage 5: cost at the start, the fitted run, its series. */
+/* Stage 5: the fitted run, its series. */
 static int job_finish(fit_job *job) {
   fit_eval *e = &job->evals[0];
   ab_fit *f = job->f;
   if (fit_eval_set_horizon(e, job->t_end) != AB_OK) return ab_fail(job->ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(e->ctx));
-  double *r = malloc(fit_eval_n_residuals(e) * sizeof *r), x1[AB_FIT_MAX_PARAMS];
+  double *r = malloc(fit_eval_n_residuals(e) * sizeof *r);
   if (!r) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: residuals");
-  for (int j = 0; j < job->np; j++) x1[j] = job->start[j] / job->scale[j];
-  f->summary.cost_initial = cost_at(e, x1, r);
   fit_eval_forget(e); /* the series below read the sim: it must hold this run */
   int bad = isnan(cost_at(e, job->best.x, r));
   free(r);
@@ -458,6 +491,7 @@ int ab_fit_run_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m
   if (status == AB_OK) status = job_prepare(&job);
   if (status == AB_OK) status = job_first_stage(&job);
   if (status == AB_OK) status = job_continue(&job);
+  if (status == AB_OK) status = job_against_start(&job);
   if (status == AB_OK) status = job_covariance(&job);
   if (status == AB_OK) status = job_finish(&job);
   job_free(&job);

@@ -55,11 +55,11 @@ foreach(entry test_diagnose_friction:6:0,1,4,5 test_diagnose_geometry:8:0,6,7 te
   endforeach()
 endforeach()
 # Fits on every ball, one CTest a case (Release, 2 cores shared: two balls
-# 50 s, three balls 90 s, hidden frames 30 s): statistical fits like
+# 50 s, three balls 90 s, hidden frames 30 s, not worse than the start 25 s): statistical fits like
 # test_fit, so slow (the sanitizer run skips them; tests/cli/fit_balls.sh
 # fits the bundled two-ball recording in every run).
 # The three-ball case (1) is in the proof set, to hold the suite's time.
-foreach(i RANGE 2)
+foreach(i RANGE 3)
   set(label slow)
   if(i EQUAL 1)
     set(label proof)

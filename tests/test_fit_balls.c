@@ -7,7 +7,8 @@
  * residuals.
  *
  * Run all, or the tests whose indices are given (0 two balls, 1 three
- * balls, 2 hidden frames), as tests/CMakeLists.txt registers them. */
+ * balls, 2 hidden frames, 3 a fit not worse than its start), as
+ * tests/CMakeLists.txt registers them. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -174,6 +175,40 @@ static void test_hidden_frames(void **state) {
   free(a), free(b);
 }
 
+/* A fit never ends worse on the whole recording than where it started. On
+ * the two-ball spindle with a 20 um race eccentricity, psi is so sensitive
+ * where the balls approach synchronisation that 1e-6 of the ball mass
+ * moves 1/2 chi^2 between 1400 and 4800; started at the optimum of beta,
+ * mu and the eccentricity (1/2 chi^2 669) with the unbalance and the ball
+ * mass freed as well, the growing windows led the fit into another valley
+ * (1459) until the start was checked against the continuation's end. */
+static void test_not_worse_than_start(void **state) {
+  (void)state;
+  ab_design *d = spindle("race_eccentricity.enabled=true");
+  set_number(ctx, d, "race_eccentricity.eps_um", 20);
+  set_number(ctx, d, "race_eccentricity.theta_rad", 4);
+  ab_recording *rec = synthetic(ctx, d, BETA, MU, 0.004, 0, 17);
+  const double start[] = {1.498897e-3, 1.5081e-4, 300, 5, 19.915, 4.00419};
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  const char *names[] = {"fluid.beta_fl", "friction.mu", "rotor.unbalance_g_mm", "ball.mass_g",
+                         "race_eccentricity.eps_um", "race_eccentricity.theta_rad"};
+  o.n_params = 6;
+  for (int j = 0; j < 6; j++) o.params[j] = names[j], set_number(ctx, d, names[j], start[j]);
+  o.n_starts = 1;
+  ab_fit *f = NULL;
+  if (ab_fit_run(ctx, d, rec, &o, &f) != AB_OK) fail_msg("fit: %s", ab_ctx_errmsg(ctx));
+  ab_fit_summary s;
+  ab_fit_get_summary(f, &s);
+  printf("1/2 chi^2 %.6g at the start, %.6g at the fit; eccentricity %.4g +- %.2g um\n", s.cost_initial,
+         s.cost_final, ab_fit_value(f, 4), ab_fit_stderr(f, 4));
+  assert_true(s.cost_final <= s.cost_initial);
+  assert_true(fabs(ab_fit_value(f, 4) - 20) <= 3 * ab_fit_stderr(f, 4));
+  ab_fit_destroy(f);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+}
+
 static int setup(void **state) {
   (void)state;
   ctx = ab_ctx_create();
@@ -191,10 +226,11 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_two_balls),
       cmocka_unit_test(test_three_balls),
       cmocka_unit_test(test_hidden_frames),
+      cmocka_unit_test(test_not_worse_than_start),
   };
-  struct CMUnitTest chosen[3];
+  struct CMUnitTest chosen[4];
   size_t n = 0;
-  for (size_t i = 0; i < 3; i++) {
+  for (size_t i = 0; i < 4; i++) {
     int take = argc <= 1;
     for (int a = 1; a < argc; a++) take |= (size_t)atoi(argv[a]) == i;
     if (take) chosen[n++] = all[i];
