@@ -17,6 +17,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "diagnose/diagnose.h"
 #include "fit_helpers.h"
 
 #define BETA 1.5e-3 /* the spindle's own values */
@@ -181,7 +182,8 @@ static void test_hidden_frames(void **state) {
  * moves 1/2 chi^2 between 1400 and 4800; started at the optimum of beta,
  * mu and the eccentricity (1/2 chi^2 669) with the unbalance and the ball
  * mass freed as well, the growing windows led the fit into another valley
- * (1459) until the start was checked against the continuation's end. */
+ * (1459) until the start was checked against the continuation's end.
+ * That stretch is the one the diagnosis calls sensitive. */
 static void test_not_worse_than_start(void **state) {
   (void)state;
   ab_design *d = spindle("race_eccentricity.enabled=true");
@@ -204,6 +206,15 @@ static void test_not_worse_than_start(void **state) {
          s.cost_final, ab_fit_value(f, 4), ab_fit_stderr(f, 4));
   assert_true(s.cost_final <= s.cost_initial);
   assert_true(fabs(ab_fit_value(f, 4) - 20) <= 3 * ab_fit_stderr(f, 4));
+  /* and the diagnosis says where: the approach to nominal speed, whose
+   * floor (the drive's share) is many times the camera's noise */
+  dx_mismatch m;
+  assert_int_equal(dx_locate(ctx, f, 1.5, &m), AB_OK);
+  for (int p = 0; p < DX_N_PHASES; p++)
+    printf("  %s: floor %.3g per frame%s\n", dx_phase_name(p), m.phase[p].floor_per_frame,
+           dx_phase_sensitive(&m.phase[p]) ? ", sensitive" : "");
+  assert_true(dx_phase_sensitive(&m.phase[DX_APPROACH]));
+  assert_false(dx_phase_sensitive(&m.phase[DX_ACCELERATION]));
   ab_fit_destroy(f);
   ab_recording_destroy(rec);
   ab_design_destroy(d);

@@ -64,6 +64,7 @@ static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
     json_number(w, "runs_z", s->runs_z);
     json_number(w, "p_value", s->p_value);
     json_bool(w, "systematic", s->systematic);
+    json_bool(w, "sensitive", dx_phase_sensitive(s));
     json_end_object(w);
   }
   json_end_array(w);

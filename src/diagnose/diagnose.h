@@ -30,6 +30,9 @@ enum dx_phase {
   DX_N_PHASES
 };
 const char *dx_phase_name(int phase);
+/* Is psi over this stretch so sensitive that its noise floor is many times
+ * the camera's (the drive's share DX_SENSITIVE_FLOOR - 1 times or more)? */
+#define DX_SENSITIVE_FLOOR 5.0
 
 /* What the final model is, in one word (JSON verdict_class). */
 enum dx_verdict_class {
@@ -70,6 +73,7 @@ typedef struct dx_phase_stats {
   double harmonic[6];    /* amplitude of the residual on sin/cos(n psi), n = 1..6, rad */
   int systematic;        /* above the floor by a chi-square test and in size */
 } dx_phase_stats;
+int dx_phase_sensitive(const dx_phase_stats *s);
 
 typedef struct dx_mismatch {
   dx_phase_stats phase[DX_N_PHASES];
@@ -166,7 +170,7 @@ typedef struct dx_result {
   int has_generic;
   dx_generic generic;
   int verdict_class;
-  char verdict[1024];
+  char verdict[2048];
   ab_fit *base_fit, *final_fit; /* owned */
   double wall_time_s;
   long n_fits;

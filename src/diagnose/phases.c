@@ -38,6 +38,14 @@ const char *dx_phase_name(int phase) {
   return phase >= 0 && phase < DX_N_PHASES ? names[phase] : "?";
 }
 
+/* The floor is 1 + the drive's share per frame: 1.0-3.4 on every phase of
+ * the reference rig's recordings and cases (with and without effects),
+ * 19.4 where the two-ball spindle with a race eccentricity approaches
+ * nominal speed. There psi answers 1e-6 of the ball mass with 1/2 chi^2
+ * anywhere between 1400 and 4800: fits end in one of many optima of
+ * nearly the same chi^2, and what rests on that stretch is fragile. */
+int dx_phase_sensitive(const dx_phase_stats *s) { return s->n_frames > 0 && s->floor_per_frame >= DX_SENSITIVE_FLOOR; }
+
 void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s) {
   ab_fit_summary sum;
   ab_fit_get_summary(fit, &sum);

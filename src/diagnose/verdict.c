@@ -104,6 +104,24 @@ static void fragile_sentence(const dx_mismatch *m, char *out, size_t n) {
          "the floor leaves those replicates out.", m->drive_flipped, m->drive_replicates);
 }
 
+/* Stretches where psi depends on the rotor angle's noise many times more
+ * than on the camera's (dx_phase_sensitive): the same sensitivity to the
+ * parameters makes the fit's optimum one of many there. */
+static void sensitive_sentence(const dx_mismatch *m, char *out, size_t n) {
+  int shown = 0;
+  for (int p = 0; p < DX_N_PHASES; p++) {
+    const dx_phase_stats *s = &m->phase[p];
+    if (!dx_phase_sensitive(s)) continue;
+    append(out, n, "%s%s (%.1f-%.1f s, floor %.1f per frame)", shown++ ? ", " : " In ", dx_phase_name(p),
+           s->t_start_s, s->t_end_s, s->floor_per_frame);
+  }
+  if (shown)
+    append(out, n, " psi is so sensitive that the rotor angle's own noise, through the drive, moves it more than "
+           "four times as much as the camera's noise does: fits from other starts can end in other optima of nearly "
+           "the same chi^2 there, and what rests on %s is uncertain beyond its standard errors.",
+           shown > 1 ? "those stretches" : "that stretch");
+}
+
 void dx_write_verdict(dx_result *r) {
   const dx_mismatch *f = &r->final_mismatch;
   int added = r->n_added > 0 || r->has_generic;
@@ -160,4 +178,5 @@ void dx_write_verdict(dx_result *r) {
     generic_sentence(r, v, n);
   }
   fragile_sentence(added ? f : &r->mismatch, v, n);
+  sensitive_sentence(added ? f : &r->mismatch, v, n);
 }

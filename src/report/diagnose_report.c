@@ -129,7 +129,7 @@ static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
     snprintf(cells[p][6], 64, "%.2f", s->floor_per_frame);
     snprintf(cells[p][7], 64, "%.2g", s->p_value);
     snprintf(cells[p][8], 64, "%.1f", s->runs_z);
-    snprintf(cells[p][9], 64, "%s", s->systematic ? "systematic" : "noise");
+    snprintf(cells[p][9], 64, "%s%s", s->systematic ? "systematic" : "noise", dx_phase_sensitive(s) ? ", sensitive" : "");
     for (int c = 0; c < COLS; c++) ptr[p * COLS + c] = cells[p][c];
   }
   rp_html_table(h, caption, COLS, header, DX_N_PHASES, ptr);
