@@ -41,8 +41,10 @@ static const char *help =
     "   model and on the base model: ranked by one Gauss-Newton step, those near the best\n"
     "   screened, the three most promising fitted in full; add the best significant one;\n"
     "7. judge the final model with the same tests as the base.\n"
-    "--json prints base, mismatch, added, removed, generic (with rivals: other families near their\n"
-    "floor), final, remaining, verdict_class\n"
+    "--json prints base, mismatch, phases, added, removed, generic (with rivals: other families near\n"
+    "their floor), final (with base: statistics and params, the fitted values with their standard\n"
+    "errors), remaining, final_phases (a phase is sensitive where its noise floor is 5 per frame or\n"
+    "more), verdict_class\n"
     "(adequate, explained, partly_explained, unexplained) and verdict; --report DIR writes\n"
     "DIR/index.html (a folder that cannot be written is reported before the work starts);\n"
     "--no-generic skips step 6; --no-nuisance fits the base parameters alone (by default\n"
@@ -89,6 +91,13 @@ static void print_text(const dx_result *r) {
       printf(" %s = %.4g +- %.2g;", r->generic.term_name[j], r->generic.value[j], r->generic.stderr_[j]);
     printf("\n");
   }
+  printf("final model's parameters:");
+  for (int j = 0; r->final_fit && j < ab_fit_n_params(r->final_fit); j++) {
+    const ab_fit *f = r->final_fit;
+    if (ab_fit_at_bound(f, j)) printf(" %s = %.6g (at bound);", ab_fit_param_name(f, j), ab_fit_value(f, j));
+    else printf(" %s = %.6g +- %.2g;", ab_fit_param_name(f, j), ab_fit_value(f, j), ab_fit_stderr(f, j));
+  }
+  printf("\n");
   printf("final model: %s (chi^2 %.3g x the noise floor)\n", r->final_mismatch.adequate ? "adequate" : "NOT adequate",
          r->final_mismatch.excess);
   printf("verdict (%s): %s\n", dx_verdict_class_name(r->verdict_class), r->verdict);

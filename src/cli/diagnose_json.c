@@ -4,7 +4,9 @@
  * floor; mismatch / remaining: the systematic windows of the base and the
  * final model; added / removed: named effects (with the round a removed one
  * went in); generic: null or the correction family; verdict_class: adequate,
- * explained, partly_explained or unexplained. A parameter on a bound has
+ * explained, partly_explained or unexplained. base and final also hold
+ * their fitted parameters (the final model's values are the diagnosis's
+ * answer: with every effect it kept). A parameter on a bound has
  * "at_bound": true and a null standard error.
  */
 #include <math.h>
@@ -14,8 +16,26 @@
 #include "diagnose/diagnose.h"
 #include "io/json.h"
 
-static void json_model(json_writer *w, const char *key, const dx_model_stats *s, const dx_mismatch *m) {
+/* A fit's parameters: name, value, stderr (null on a bound), at_bound. */
+static void json_fit_params(json_writer *w, const ab_fit *f) {
+  json_begin_array(w, "params");
+  for (int j = 0; f && j < ab_fit_n_params(f); j++) {
+    int at_bound = ab_fit_at_bound(f, j);
+    json_begin_object(w, NULL);
+    json_string(w, "name", ab_fit_param_name(f, j));
+    json_number(w, "value", ab_fit_value(f, j));
+    if (at_bound) json_null(w, "stderr");
+    else json_number(w, "stderr", ab_fit_stderr(f, j));
+    json_bool(w, "at_bound", at_bound);
+    json_end_object(w);
+  }
+  json_end_array(w);
+}
+
+static void json_model(json_writer *w, const char *key, const dx_model_stats *s, const dx_mismatch *m,
+                       const ab_fit *f) {
   json_begin_object(w, key);
+  json_fit_params(w, f);
   json_number(w, "rms_angle_rad", s->rms_angle_rad);
   json_number(w, "rms_speed_rad_s", s->rms_speed_rad_s);
   json_number(w, "bic", s->bic);
@@ -146,7 +166,7 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
   json_begin_object(&w, NULL);
   json_string(&w, "design", design);
   json_string(&w, "recording", recording);
-  json_model(&w, "base", &r->base, &r->mismatch);
+  json_model(&w, "base", &r->base, &r->mismatch, r->base_fit);
   json_windows(&w, "mismatch", &r->mismatch);
   json_phases(&w, "phases", &r->mismatch);
   json_begin_array(&w, "added");
@@ -169,7 +189,7 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
     json_end_array(&w);
   }
   json_end_array(&w);
-  json_model(&w, "final", &r->final, &r->final_mismatch);
+  json_model(&w, "final", &r->final, &r->final_mismatch, r->final_fit);
   json_windows(&w, "remaining", &r->final_mismatch);
   json_phases(&w, "final_phases", &r->final_mismatch);
   json_string(&w, "verdict_class", dx_verdict_class_name(r->verdict_class));

@@ -112,6 +112,24 @@ static void generic_section(rp_html *h, const dx_result *r) {
   rp_html_table(h, "Coefficients of the correction", 4, header, g->n_terms, ptr);
 }
 
+/* The final model's fitted values: the diagnosis's answer. */
+static void params_table(rp_html *h, const ab_fit *f) {
+  enum { COLS = 3 };
+  static const char *header[COLS] = {"parameter", "value", "standard error"};
+  int n = f ? ab_fit_n_params(f) : 0;
+  char cells[AB_FIT_MAX_PARAMS][COLS][64];
+  const char *ptr[AB_FIT_MAX_PARAMS * COLS];
+  for (int j = 0; j < n; j++) {
+    snprintf(cells[j][0], 64, "%s", ab_fit_param_name(f, j));
+    snprintf(cells[j][1], 64, "%.6g", ab_fit_value(f, j));
+    if (ab_fit_at_bound(f, j)) snprintf(cells[j][2], 64, "at a bound: not identified");
+    else snprintf(cells[j][2], 64, "%.2g", ab_fit_stderr(f, j));
+    for (int c = 0; c < COLS; c++) ptr[j * COLS + c] = cells[j][c];
+  }
+  rp_html_table(h, "The final model's fitted values (standard errors with the drive's and the geometry's shares)",
+                COLS, header, n, ptr);
+}
+
 static void phase_table(rp_html *h, const dx_mismatch *m, const char *caption) {
   enum { COLS = 10 };
   static const char *header[COLS] = {"phase", "from [s]", "to [s]", "frames", "share of residual",
@@ -210,6 +228,7 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
   snprintf(text, sizeof text, "Design %s, recording %s.", design_path, recording_path);
   rp_html_paragraph(h, text);
   rp_html_paragraph(h, r->verdict);
+  params_table(h, r->final_fit);
 
   rp_html_heading(h, 2, "Where the mismatch is");
   add_svg(h, residual_plot(r),
