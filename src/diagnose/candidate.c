@@ -173,7 +173,7 @@ static ab_fit_options change_options(const dx_env *env, const dx_change *ch, con
    * bushing, race lobes, then fitted afresh, took 14 s of one thread to a
    * delta BIC of +7.5; from their scan's point 5 s, +7.0) */
   int near_floor = current->stats.chi2 <= env->o->adequate_excess * current->floor_chi2;
-  if (e && e->fresh && !ch->refit && !near_floor) {
+  if (e && e->fresh && (!ch->refit || !e->applicable) && !near_floor) {
     /* A different law (drag, friction, spin-up) leaves the base
      * parameters far from the candidate's optimum: fit it as afresh, from
      * the acceleration phase on, with the base fit's starts and a beam of
@@ -415,6 +415,12 @@ static double correction_joint_z(const ab_fit *f) {
   return z;
 }
 
+static int is_effect_param(const dx_effect *e, const char *name) {
+  for (int k = 0; k < 3 && e->params[k]; k++)
+    if (strcmp(e->params[k], name) == 0) return 1;
+  return 0;
+}
+
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
@@ -448,6 +454,13 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
     if (size_key && strcmp(name, size_key) == 0) {
       c->magnitude = j;
       if (ch->refit) c->magnitude_origin = ab_fit_design(current->fit)->value[des_key_id(name)];
+    }
+    /* a refit of several values: the one that moved most */
+    if (e && e->size_any && ch->refit && c->magnitude >= 0 && j != c->magnitude && is_effect_param(e, name)) {
+      double origin = ab_fit_design(current->fit)->value[des_key_id(name)];
+      double z = fabs(c->param_value[j] - origin) / c->param_stderr[j];
+      double z_now = fabs(c->param_value[c->magnitude] - c->magnitude_origin) / c->param_stderr[c->magnitude];
+      if (z > z_now) c->magnitude = j, c->magnitude_origin = origin;
     }
     /* a correction's size: its clearest coefficient */
     double z = fabs(c->param_value[j] / c->param_stderr[j]);
@@ -606,7 +619,9 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
       return 0;
     /* a design value a few per cent off, beside another change, is not
      * borne out by the recording (options: refit_min_change) */
-    if (c->refit && !(moved > o->refit_min_change * fabs(c->magnitude_origin))) return 0;
+    double min_change = c->index >= 0 && dx_effects[c->index].min_change > 0 ? dx_effects[c->index].min_change
+                                                                               : o->refit_min_change;
+    if (c->refit && !(moved > min_change * fabs(c->magnitude_origin))) return 0;
   }
   if (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].size_ok &&
       !dx_effects[c->index].size_ok(c, o->magnitude_sigmas))

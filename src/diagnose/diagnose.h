@@ -46,7 +46,7 @@ const char *dx_verdict_class_name(int c);
 #define DX_MAX_WINDOWS 32
 #define DX_MAX_ADDED 4
 #define DX_MAX_ROUNDS 8
-#define DX_N_EFFECTS 9
+#define DX_N_EFFECTS 10
 #define DX_MAX_CANDIDATES (2 * AB_N_CORR_FAMILIES) /* correction families on the current and the base model */
 #define DX_SHAPE_POINTS 96
 #define DX_MAX_RIVALS 3
@@ -228,7 +228,7 @@ typedef struct dx_effect {
   const char *signature;
   double phase_weight[DX_N_PHASES]; /* acceleration .. synchronous */
   int harmonic_evidence;           /* shows as a harmonic of psi */
-  int (*applicable)(const ab_design *d);
+  int (*applicable)(const ab_design *d); /* NULL: always in the model, only its values refitted */
   dx_setting sets[3];              /* switched on with these (generic start values) */
   int (*start)(ab_ctx *ctx, ab_design *d); /* start values derived from the design, or NULL */
   const char *params[3];           /* parameters it adds to the fit */
@@ -252,6 +252,14 @@ typedef struct dx_effect {
    * (NULL: it has none to fit): a design's virtual-mass coefficient, an
    * eccentricity or a wall-law constant can be off as much as missing. */
   const char *refit_name;
+  /* NULL, or whether the design has what this effect's values describe
+   * (a candidate only then) */
+  int (*available)(const ab_design *d);
+  /* a refit's size: its parameter that moved most in standard errors
+   * (else params[size], or params[0]), and the least relative move that
+   * calls the design's value off (0: dx_options.refit_min_change) */
+  int size_any;
+  double min_change;
   dx_axis scan[3];                 /* global scan before the local fit (key NULL: none) */
   double scan_horizon_s;           /* over t <= this (0: the whole recording) */
 } dx_effect;

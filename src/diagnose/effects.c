@@ -29,6 +29,12 @@ static int ekman_applicable(const ab_design *d) { return value(d, AB_KEY_EKMAN_O
 static int vm_applicable(const ab_design *d) { return value(d, AB_KEY_VM_ON) == 0; }
 static int bush_applicable(const ab_design *d) { return value(d, AB_KEY_BUSH_ON) == 0; }
 static int mark_applicable(const ab_design *d) { return value(d, AB_KEY_ROTOR_MARK_OFFSET) == 0; }
+/* The support is given as natural frequency and damping ratio (not as
+ * stiffness and damping in N/m and N s/m, which take precedence). */
+static int support_by_ratio(const ab_design *d) {
+  return isnan(value(d, AB_KEY_ROTOR_STIFFNESS)) && isfinite(value(d, AB_KEY_ROTOR_NATFREQ)) &&
+         isnan(value(d, AB_KEY_ROTOR_DAMPING));
+}
 
 /* Static rolling starts from a fitted rolling model's mu_r when there is
  * one (the model it contains), else a typical rolling resistance. */
@@ -166,6 +172,30 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .start = bush_start,
      .params = {"bushing_viscoelastic.stiffness2_n_m", "bushing_viscoelastic.damping2_n_s_m"},
      .nested = 1, .size = 0},
+    /* Not an effect but the rig: a real support is never exactly the
+     * design's (a stiffer mount, another bearing, other damping), and the
+     * rotor is in every model, so this is always a refit of the design's
+     * values. On a support 10 % stiffer (omega_1 52.5 rad/s against the
+     * design's 50) the diagnosis without it named bushing_viscoelastic (a
+     * Maxwell branch stiffens the support at whirl frequency) and added a
+     * rotor_harmonic correction (244 s); the rotor's two values fitted from
+     * the design's reach the floor in 3.3 s (omega_1 52.4995 +- 0.005).
+     * A damping ratio 1.5x the design's went to a support_law correction.
+     * From the current model's optimum (beta_fl and the nuisance values
+     * bent to the wrong support) the refit stopped short of the floor
+     * (damping ratio 0.0823 +- 0.0001 against 0.08): it is fitted as
+     * afresh, a law of its own. Either value may be the one that is off
+     * (size_any); 1 % of omega_1
+     * moves the critical-speed passage by seconds of psi at 25 fps. */
+    {.name = "rotor_support",
+     .signature = "the passage of the critical speed: where and how sharply the rotor resonates (the "
+                  "support's natural frequency and damping ratio are not the design's)",
+     .phase_weight = {0.3, 1.0, 0.6, 0.3, 0.2},
+     .available = support_by_ratio, /* always in the model: applicable NULL */
+     .family = AB_CORR_ROTOR_SIDE,
+     .refit_name = "rotor_support_values",
+     .params = {"rotor.natural_frequency_rad_s", "rotor.damping_ratio"},
+     .nested = 1, .fresh = 1, .size = 0, .size_any = 1, .min_change = 0.01},
     /* Not physics but the set-up: the recording's rotor angle is that of a
      * mark the camera follows, and a real rig's mark is never exactly at
      * the unbalance. psi is then off by a constant through the whole
