@@ -153,7 +153,8 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
  * each key's change of ball 0's psi residual at each frame, in sigma, left
  * after the step: what a fit cannot absorb of a one-sigma geometry error. */
 int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
-                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom);
+                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom,
+                            int *n_flipped);
 
 /* The result handle (identify.c fills it, fit_result.c reads it). */
 struct ab_fit {

@@ -58,21 +58,40 @@ static int geometry_of(const ab_design *d, const fit_drive_setup *s, const char 
   return ng;
 }
 
+/* A geometry change whose run is left with more than GEOMETRY_FLIP_CHI2
+ * sigma^2 per frame after the Gauss-Newton step was not a small change:
+ * the run went another way (the drive bootstrap's DRIVE_FLIP_CHI2). On the
+ * reference rig with its support 10 % stiffer than designed and the
+ * natural frequency and damping ratio fitted, the track radius 0.1 % up
+ * moved psi by radians from the positioning phase on; its step gave mu a
+ * standard error of 93 % and a floor of 7.3e4 per frame there (3.3
+ * without the geometry), and every model of it was called at its floor.
+ * A step of a jump is not the parameters' change: it is left out of the
+ * covariance and the floor, and counted (n_geometry_flipped). */
+#define GEOMETRY_FLIP_CHI2 100.0
+
 /* cov_geom += dx dx^T for the residual change dr of one key; dev = what
- * the step leaves of dr on ball 0's psi rows. */
-static void accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr, const double *J, const double *dr,
-                       double *cov_geom, double *dev) {
+ * the step leaves of dr on ball 0's psi rows. Returns 1 (dev 0, nothing
+ * added) where the change flipped the run. */
+static int accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr, const double *J, const double *dr,
+                      double *cov_geom, double *dev) {
   int np = s->n_params;
-  double dx[AB_FIT_MAX_PARAMS];
+  double dx[AB_FIT_MAX_PARAMS], sum = 0;
   fit_gauss_newton_step(np, nr, J, dr, NULL, s->cov_x, dx);
-  for (int i = 0; i < np; i++)
-    for (int j = 0; j < np; j++) cov_geom[i * np + j] += dx[i] * dx[j];
-  for (size_t i = 0; dev && i < data->n; i++) {
+  for (size_t i = 0; i < data->n; i++) {
     size_t row = fit_row(data, i, 0, 0);
     double left = dr[row];
     for (int j = 0; j < np; j++) left += J[row * (size_t)np + j] * dx[j];
     dev[i] = isfinite(left) ? left : 0;
+    sum += dev[i] * dev[i];
   }
+  if (sum > GEOMETRY_FLIP_CHI2 * (double)data->n) {
+    memset(dev, 0, data->n * sizeof *dev);
+    return 1;
+  }
+  for (int i = 0; i < np; i++)
+    for (int j = 0; j < np; j++) cov_geom[i * np + j] += dx[i] * dx[j];
+  return 0;
 }
 
 /* An evaluator of the fitted keys and the geometry's, on the whole recording. */
@@ -83,8 +102,10 @@ static int evaluator(fit_eval *e, const ab_design *d, const fit_data *data, int 
 }
 
 int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
-                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom) {
+                            double rel_tol, double *cov_geom, double *applied, double **geom_dev, int *n_geom,
+                            int *n_flipped) {
   int np = s->n_params;
+  *n_flipped = 0;
   memset(cov_geom, 0, (size_t)(np * np) * sizeof *cov_geom);
   *applied = 0;
   *geom_dev = NULL, *n_geom = 0;
@@ -110,7 +131,7 @@ int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *dat
     if (fit_eval_residuals(&eg, x, rg, NULL) != 0) status = AB_ERR_FIT;
     x[np + k] = 1;
     for (size_t i = 0; status == AB_OK && i < nr; i++) rg[i] -= r0[i];
-    if (status == AB_OK) accumulate(s, data, nr, J, rg, cov_geom, dev + (size_t)k * data->n);
+    if (status == AB_OK) *n_flipped += accumulate(s, data, nr, J, rg, cov_geom, dev + (size_t)k * data->n);
   }
   if (status == AB_OK) *geom_dev = dev, *n_geom = ng, dev = NULL;
   if (status != AB_OK)

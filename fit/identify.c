@@ -434,7 +434,8 @@ static int job_covariance(fit_job *job) {
                                     job->drive_var, &f->drive_rep, &f->n_drive_rep, &f->summary.n_drive_flipped);
   if (status == AB_OK)
     status = fit_geometry_covariance(job->ctx, f->fitted, &job->data, &setup, job->o->geometry_tolerance, cov_geom,
-                                     &f->summary.geometry_tolerance, &f->geom_dev, &f->n_geom);
+                                     &f->summary.geometry_tolerance, &f->geom_dev, &f->n_geom,
+                                     &f->summary.n_geometry_flipped);
   if (status != AB_OK) return status;
   for (int k = 0; k < np * np; k++) cov[k] += cov_drive[k] + cov_geom[k];
   for (int j = 0; j < np; j++) {

@@ -376,6 +376,8 @@ typedef struct ab_fit_summary {
                                       not applied to several balls, see geometry_tolerance.c) */
   int n_drive_flipped;             /* drive-bootstrap replicates the model answered with a jump, not a
                                       small change (left out of the floor: the model is fragile) */
+  int n_geometry_flipped;          /* geometry keys whose tolerance made the run jump (left out of the
+                                      standard errors and the floor: the model is fragile) */
   int iterations;                  /* Levenberg-Marquardt iterations, all stages */
   int converged;
   long n_simulations;

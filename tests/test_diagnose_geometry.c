@@ -1,6 +1,7 @@
 /* test_diagnose_geometry.c -- hidden race eccentricity and lobes, Ekman
- * spin-up, virtual mass and bushing viscoelasticity, and a virtual-mass
- * coefficient other than the design's (see diagnose_cases.h), recorded from
+ * spin-up, virtual mass and bushing viscoelasticity, a virtual-mass
+ * coefficient other than the design's, the camera's mark off the unbalance
+ * and a support stiffer than designed (see diagnose_cases.h), recorded from
  * a geometry 0.1 % off the design's. */
 #include "diagnose_cases.h"
 
@@ -33,6 +34,11 @@ static const dx_case cases[] = {
     {"mark_offset: the rotor's mark 0.035 rad ahead of the unbalance", .record = {"rotor.mark_offset_rad=0.035"},
      .expect = {"mark_offset"}, .truth_key = {"rotor.mark_offset_rad"}, .truth = {0.035}, .noise = 0.004, .seed = 27,
      .geometry_off = 1},
+    /* the rig, not an effect: its support 10 % stiffer than the design's
+     * (omega_1 52.5 rad/s where the design says 50) */
+    {"rotor_support: the support 10 % stiffer (omega_1 52.5 rad/s, the design's 50)",
+     .record = {"rotor.natural_frequency_rad_s=52.5"}, .expect = {"rotor_support_values"},
+     .truth_key = {"rotor.natural_frequency_rad_s"}, .truth = {52.5}, .noise = 0.004, .seed = 28, .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

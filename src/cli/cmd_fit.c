@@ -52,6 +52,7 @@ static const char *help =
     "                   rms_speed_rad_s, sigma_psi_rad, geometry_tolerance, sigma_speed_rad_s\n"
     "                   (every ball's, pooled), drive_replicates_flipped (drive-bootstrap\n"
     "                   replicates the fitted model answered with a jump: it is fragile),\n"
+    "                   geometry_flipped (geometry keys whose tolerance made it jump),\n"
     "                   n_frames, n_residuals, balls (one object a ball: rms_psi_rad,\n"
     "                   sigma_psi_rad, rms_speed_rad_s, n_frames),\n"
     "                   iterations, converged, stages, n_simulations, cvodes_time_s\n"
@@ -125,6 +126,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
   json_number(&w, "geometry_tolerance", s->geometry_tolerance);
   json_number(&w, "sigma_speed_rad_s", s->sigma_speed_rad_s);
   json_int(&w, "drive_replicates_flipped", s->n_drive_flipped);
+  json_int(&w, "geometry_flipped", s->n_geometry_flipped);
   json_int(&w, "n_frames", s->n_frames);
   json_int(&w, "n_residuals", s->n_residuals);
   json_begin_array(&w, "balls");
@@ -183,6 +185,10 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
   if (s->n_drive_flipped > 0)
     printf("\n  %d drive-bootstrap replicates made the fitted model jump (a ball near a friction threshold):\n"
            "  its prediction is fragile to the rotor angle's noise\n", s->n_drive_flipped);
+  if (s->n_geometry_flipped > 0)
+    printf("\n  %d geometry key%s moved by the tolerance made the fitted model jump: left out of the standard\n"
+           "  errors; its prediction is fragile to the rig's geometry\n", s->n_geometry_flipped,
+           s->n_geometry_flipped == 1 ? "" : "s");
   if (np == 2) {
     printf("\n  correlation %s / %s: %+.3f\n", ab_fit_param_name(fit, 0), ab_fit_param_name(fit, 1),
            ab_fit_correlation(fit, 0, 1));

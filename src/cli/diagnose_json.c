@@ -49,6 +49,7 @@ static void json_model(json_writer *w, const char *key, const dx_model_stats *s,
   json_number(w, "p_value", m->p_value);
   json_number(w, "noise_sigma_rad", m->sigma_psi);
   json_int(w, "drive_replicates_flipped", m->drive_flipped);
+  json_int(w, "geometry_flipped", m->geometry_flipped);
   json_end_object(w);
 }
 

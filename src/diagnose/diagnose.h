@@ -88,6 +88,7 @@ typedef struct dx_mismatch {
   double local_excess_chi2; /* chi^2 above the floor over the systematic phases and windows */
   int drive_flipped;      /* drive replicates the model answered with a jump (left out of the floor) */
   int drive_replicates;   /* replicates simulated, flipped included */
+  int geometry_flipped;   /* geometry keys whose tolerance made the model jump (left out) */
 } dx_mismatch;
 
 typedef struct dx_model_stats {

@@ -380,6 +380,7 @@ int dx_locate(ab_ctx *ctx, const ab_fit *fit, double tolerance, dx_mismatch *out
   ab_fit_drive_replicates(fit, &kept);
   out->drive_flipped = sum.n_drive_flipped;
   out->drive_replicates = kept + sum.n_drive_flipped;
+  out->geometry_flipped = sum.n_geometry_flipped;
   frames f;
   int *phase = malloc((ab_fit_n_series(fit) + 1) * sizeof *phase);
   if (frames_of(fit, &f) != AB_OK || !phase) {

@@ -98,10 +98,14 @@ static void generic_sentence(const dx_result *r, char *out, size_t n) {
 /* A model that answers the rotor angle's noise with jumps is fragile:
  * its floor leaves those replicates out, and the verdict says so. */
 static void fragile_sentence(const dx_mismatch *m, char *out, size_t n) {
-  if (m->drive_flipped == 0) return;
-  append(out, n, " %d of the %d drive-bootstrap replicates made this model jump (a ball near a friction "
-         "threshold sticks or slips for longer): its prediction is fragile to the rotor angle's noise, and "
-         "the floor leaves those replicates out.", m->drive_flipped, m->drive_replicates);
+  if (m->drive_flipped > 0)
+    append(out, n, " %d of the %d drive-bootstrap replicates made this model jump (a ball near a friction "
+           "threshold sticks or slips for longer): its prediction is fragile to the rotor angle's noise, and "
+           "the floor leaves those replicates out.", m->drive_flipped, m->drive_replicates);
+  if (m->geometry_flipped > 0)
+    append(out, n, " Moved by its tolerance, %d of the rig's geometry values made this model's run go another "
+           "way: its prediction is fragile to the geometry, and the standard errors and the floor leave %s out.",
+           m->geometry_flipped, m->geometry_flipped > 1 ? "those changes" : "that change");
 }
 
 /* Stretches where psi depends on the rotor angle's noise many times more
