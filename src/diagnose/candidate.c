@@ -415,12 +415,6 @@ static double correction_joint_z(const ab_fit *f) {
   return z;
 }
 
-static int is_effect_param(const dx_effect *e, const char *name) {
-  for (int k = 0; k < 3 && e->params[k]; k++)
-    if (strcmp(e->params[k], name) == 0) return 1;
-  return 0;
-}
-
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
@@ -456,7 +450,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
       if (ch->refit) c->magnitude_origin = ab_fit_design(current->fit)->value[des_key_id(name)];
     }
     /* a refit of several values: the one that moved most */
-    if (e && e->size_any && ch->refit && c->magnitude >= 0 && j != c->magnitude && is_effect_param(e, name)) {
+    if (e && e->size_any && ch->refit && c->magnitude >= 0 && j != c->magnitude && dx_effect_has_param(e, name)) {
       double origin = ab_fit_design(current->fit)->value[des_key_id(name)];
       double z = fabs(c->param_value[j] - origin) / c->param_stderr[j];
       double z_now = fabs(c->param_value[c->magnitude] - c->magnitude_origin) / c->param_stderr[c->magnitude];

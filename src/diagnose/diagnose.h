@@ -266,6 +266,7 @@ typedef struct dx_effect {
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
 int dx_effect_index(const char *name);
+int dx_effect_has_param(const dx_effect *e, const char *key); /* is key one of e->params? */
 /* 1 if design d has effect e on as the effect's settings switch it on
  * (its parameters at any value), 0 if not, or an error code below 0. */
 int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e);

@@ -226,7 +226,7 @@ int dx_effect_index(const char *name) {
   return -1;
 }
 
-static int is_param(const dx_effect *e, const char *key) {
+int dx_effect_has_param(const dx_effect *e, const char *key) {
   for (int j = 0; j < 3 && e->params[j]; j++)
     if (strcmp(e->params[j], key) == 0) return 1;
   return 0;
@@ -237,7 +237,7 @@ int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e) {
   ab_design *probe = NULL;
   int s = ab_design_copy(ctx, d, &probe), on = 1;
   for (int k = 0; s == AB_OK && k < 3 && fx->sets[k].key; k++) {
-    if (is_param(fx, fx->sets[k].key)) continue; /* a start value, not a switch */
+    if (dx_effect_has_param(fx, fx->sets[k].key)) continue; /* a start value, not a switch */
     int key = des_key_id(fx->sets[k].key);
     s = ab_design_set(ctx, probe, fx->sets[k].key, fx->sets[k].value);
     if (s == AB_OK && key >= 0) on &= probe->value[key] == d->value[key];
