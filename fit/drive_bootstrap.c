@@ -80,7 +80,7 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
   return used;
 }
 
-/* A replicate whose psi changes by more than DRIVE_FLIP_CHI2 sigma^2 per
+/* A replicate whose psi changes by more than FIT_FLIP_CHI2 sigma^2 per
  * residual on average, after the Gauss-Newton step, did not answer the
  * drive's noise with a small change: the model flipped (a ball held by
  * static friction near its threshold sticks or slips for seconds longer).
@@ -91,7 +91,6 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
  * noise), and it was called at its floor. Such a replicate says the model
  * is fragile, not that the data may lie far from it: it is left out of the
  * floor and kept in the covariance. */
-#define DRIVE_FLIP_CHI2 100.0
 
 static int flipped(const fit_data *base, const double *r0, const double *r) {
   double sum = 0;
@@ -102,7 +101,7 @@ static int flipped(const fit_data *base, const double *r0, const double *r) {
       double dr = r[row] - r0[row];
       if (isfinite(dr)) sum += dr * dr, rows++;
     }
-  return rows > 0 && sum > DRIVE_FLIP_CHI2 * (double)rows;
+  return rows > 0 && sum > FIT_FLIP_CHI2 * (double)rows;
 }
 
 /* Mean square residual change per ball and frame (psi rows only), in that

@@ -132,6 +132,13 @@ typedef struct fit_drive_setup {
 void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, const double *r0,
                            const double *cov_x, double *dx);
 
+/* A replicate (drive bootstrap) or geometry change that leaves more than
+ * FIT_FLIP_CHI2 sigma^2 per residual after its Gauss-Newton step made the
+ * run jump, not move a little: it is left out of the floor (and, for the
+ * geometry, the covariance) and counted. See drive_bootstrap.c and
+ * geometry_tolerance.c for the cases that set it. */
+#define FIT_FLIP_CHI2 100.0
+
 /* Covariance of x caused by the rotor angle's noise through the drive
  * (drive_bootstrap.c); e0 evaluates the original recording. drive_var, if
  * not NULL (n_balls x n), receives per ball and frame the mean square

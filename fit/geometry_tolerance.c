@@ -58,9 +58,9 @@ static int geometry_of(const ab_design *d, const fit_drive_setup *s, const char 
   return ng;
 }
 
-/* A geometry change whose run is left with more than GEOMETRY_FLIP_CHI2
+/* A geometry change whose run is left with more than FIT_FLIP_CHI2
  * sigma^2 per frame after the Gauss-Newton step was not a small change:
- * the run went another way (the drive bootstrap's DRIVE_FLIP_CHI2). On the
+ * the run went another way (as a flipped drive-bootstrap replicate). On the
  * reference rig with its support 10 % stiffer than designed and the
  * natural frequency and damping ratio fitted, the track radius 0.1 % up
  * moved psi by radians from the positioning phase on; its step gave mu a
@@ -68,7 +68,6 @@ static int geometry_of(const ab_design *d, const fit_drive_setup *s, const char 
  * without the geometry), and every model of it was called at its floor.
  * A step of a jump is not the parameters' change: it is left out of the
  * covariance and the floor, and counted (n_geometry_flipped). */
-#define GEOMETRY_FLIP_CHI2 100.0
 
 /* cov_geom += dx dx^T for the residual change dr of one key; dev = what
  * the step leaves of dr on ball 0's psi rows. Returns 1 (dev 0, nothing
@@ -85,7 +84,7 @@ static int accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr,
     dev[i] = isfinite(left) ? left : 0;
     sum += dev[i] * dev[i];
   }
-  if (sum > GEOMETRY_FLIP_CHI2 * (double)data->n) {
+  if (sum > FIT_FLIP_CHI2 * (double)data->n) {
     memset(dev, 0, data->n * sizeof *dev);
     return 1;
   }

@@ -135,6 +135,11 @@ typedef struct fit_job {
   double *drive_var; /* n_balls x frames */
 } fit_job;
 
+/* The fit's start of parameter j, scaled and within its bounds. */
+static double start_scaled(const fit_job *job, int j) {
+  return fmin(fmax(job->start[j] / job->scale[j], job->lower[j]), job->upper[j]);
+}
+
 static void solve_stage(fit_job *job, fit_eval *e, double horizon, stage_result *res) {
   res->status = fit_eval_set_horizon(e, horizon) == AB_OK ? 0 : -1;
   if (res->status != 0) {
@@ -329,7 +334,7 @@ static void continue_stage(fit_job *job, fit_eval *e, double horizon, stage_resu
   for (int i = 0; res->status == -1 && res->outcome.iterations <= 0 && i < (int)(sizeof toward / sizeof toward[0]);
        i++) {
     for (int j = 0; j < job->np; j++) {
-      double x0 = fmin(fmax(job->start[j] / job->scale[j], job->lower[j]), job->upper[j]);
+      double x0 = start_scaled(job, j);
       res->x[j] = x0 + toward[i] * (from[j] - x0);
     }
     solve_stage(job, e, horizon, res);
@@ -395,8 +400,7 @@ static int job_against_start(fit_job *job) {
   if (!r) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: residuals");
   stage_result from_start;
   memset(&from_start, 0, sizeof from_start);
-  for (int j = 0; j < job->np; j++)
-    from_start.x[j] = fmin(fmax(job->start[j] / job->scale[j], job->lower[j]), job->upper[j]);
+  for (int j = 0; j < job->np; j++) from_start.x[j] = start_scaled(job, j);
   job->f->summary.cost_initial = cost_at(e, from_start.x, r);
   free(r);
   if (job->f->summary.cost_initial < job->best.outcome.cost_final) {
