@@ -1,7 +1,8 @@
 /* test_diagnose_geometry.c -- hidden race eccentricity and lobes, Ekman
  * spin-up, virtual mass and bushing viscoelasticity, a virtual-mass
  * coefficient other than the design's, the camera's mark off the unbalance
- * and a support stiffer than designed (see diagnose_cases.h), recorded from
+ * and a support stiffer than designed, as omega_1 and in N/m (see
+ * diagnose_cases.h), recorded from
  * a geometry 0.1 % off the design's. */
 #include "diagnose_cases.h"
 
@@ -39,6 +40,17 @@ static const dx_case cases[] = {
     {"rotor_support: the support 10 % stiffer (omega_1 52.5 rad/s, the design's 50)",
      .record = {"rotor.natural_frequency_rad_s=52.5"}, .expect = {"rotor_support_values"},
      .truth_key = {"rotor.natural_frequency_rad_s"}, .truth = {52.5}, .noise = 0.004, .seed = 28, .geometry_off = 1},
+    /* the same, for a design that gives its support in N/m and N s/m (the
+     * reference rig's k = M_tot omega_1^2 = 7383 N/m, c = 23.63 N s/m):
+     * those are the values refitted. The rig's damping keeps its ratio
+     * (24.81 N s/m): with c unchanged the ratio fell to 0.076, and from the
+     * positioning phase on psi then answered the geometry's 0.1 % so
+     * strongly that the true model, fitted from the truth without the
+     * track radius, stayed at 0.051 rad RMS (0.0044 with it fitted) */
+    {"rotor_support in N/m: the support 10 % stiffer (8140 N/m, the design's 7383)",
+     .record = {"rotor.stiffness_n_m=8140", "rotor.damping_n_s_m=24.81"},
+     .diagnose = {"rotor.stiffness_n_m=7383", "rotor.damping_n_s_m=23.63"}, .expect = {"rotor_support_values"},
+     .truth_key = {"rotor.stiffness_n_m"}, .truth = {8140}, .noise = 0.004, .seed = 29, .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

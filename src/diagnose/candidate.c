@@ -110,7 +110,7 @@ static int switch_on(ab_ctx *ctx, ab_design *d, const dx_effect *e, plist *p) {
   int s = e->start ? e->start(ctx, d) : AB_OK;
   for (int k = 0; k < 3 && e->sets[k].key && s == AB_OK; k++) s = ab_design_set(ctx, d, e->sets[k].key, e->sets[k].value);
   for (int k = 0; k < 2; k++) plist_drop(p, e->drops[k]);
-  for (int k = 0; k < 3; k++) plist_add(p, e->params[k]);
+  for (int k = 0; k < 3; k++) plist_add(p, dx_effect_param(e, d, k));
   return s;
 }
 
@@ -120,8 +120,9 @@ static int switch_off(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_eff
   int s = AB_OK;
   for (int k = 0; k < 3 && e->sets[k].key && s == AB_OK; k++) s = copy_key(ctx, d, env->design, e->sets[k].key);
   for (int k = 0; k < 3 && e->params[k]; k++) {
-    if (s == AB_OK) s = copy_key(ctx, d, env->design, e->params[k]);
-    plist_drop(p, e->params[k]);
+    const char *key = dx_effect_param(e, env->design, k);
+    if (s == AB_OK) s = copy_key(ctx, d, env->design, key);
+    plist_drop(p, key);
   }
   /* an effect the design has on dropped nothing: its values were refitted */
   int refitted = e->refit_name && dx_effect_on(ctx, env->design, (int)(e - dx_effects)) == 1;
@@ -132,8 +133,8 @@ static int switch_off(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_eff
 }
 
 /* The values of an effect the design has on join the fit, as they are. */
-static void free_values(const dx_effect *e, plist *p) {
-  for (int k = 0; k < 3; k++) plist_add(p, e->params[k]);
+static void free_values(const dx_effect *e, const ab_design *d, plist *p) {
+  for (int k = 0; k < 3; k++) plist_add(p, dx_effect_param(e, d, k));
 }
 
 static int generic_on(ab_ctx *ctx, ab_design *d, int family, plist *p) {
@@ -437,7 +438,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
   c->refit = ch->refit;
   /* a refit's size is how far its first value moved from the design's */
   int size_at = e ? (e->size >= 0 ? e->size : ch->refit ? 0 : -1) : -1;
-  const char *size_key = size_at >= 0 ? e->params[size_at] : NULL;
+  const char *size_key = size_at >= 0 ? dx_effect_param(e, ab_fit_design(f), size_at) : NULL;
   double best_z = -1;
   for (int j = 0; j < c->n_params; j++) {
     const char *name = ab_fit_param_name(f, j);
@@ -481,7 +482,7 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
      * LM only goes down: a grid point there could be worse than the model
      * it extends (on the bushing recording the wall law's kappa from its
      * scan ended 3x worse on the scan's window than the scan) */
-    if (ch->refit) free_values(e, p);
+    if (ch->refit) free_values(e, d, p);
     else s = switch_on(ctx, d, e, p);
     c->scan_horizon_s = e->scan_horizon_s;
     if (s == AB_OK && !ch->refit) {

@@ -233,6 +233,10 @@ typedef struct dx_effect {
   dx_setting sets[3];              /* switched on with these (generic start values) */
   int (*start)(ab_ctx *ctx, ab_design *d); /* start values derived from the design, or NULL */
   const char *params[3];           /* parameters it adds to the fit */
+  /* the key that stands for params[j] where the design gives it (NULL:
+   * none): a support given in N/m and N s/m rather than as omega_1 and a
+   * damping ratio (dx_effect_param) */
+  const char *given[3];
   const char *drops[2];            /* fitted parameters of the law it replaces */
   const char *contains;            /* an effect it contains as a special case */
   const char *retires[2];          /* alternatives it replaces when added */
@@ -266,7 +270,10 @@ typedef struct dx_effect {
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
 int dx_effect_index(const char *name);
-int dx_effect_has_param(const dx_effect *e, const char *key); /* is key one of e->params? */
+int dx_effect_has_param(const dx_effect *e, const char *key); /* is key one of e->params or e->given? */
+/* the key of e's parameter j in design d: e->given[j] where d gives it,
+ * else e->params[j] (NULL past the last) */
+const char *dx_effect_param(const dx_effect *e, const ab_design *d, int j);
 /* 1 if design d has effect e on as the effect's settings switch it on
  * (its parameters at any value), 0 if not, or an error code below 0. */
 int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e);

@@ -29,13 +29,6 @@ static int ekman_applicable(const ab_design *d) { return value(d, AB_KEY_EKMAN_O
 static int vm_applicable(const ab_design *d) { return value(d, AB_KEY_VM_ON) == 0; }
 static int bush_applicable(const ab_design *d) { return value(d, AB_KEY_BUSH_ON) == 0; }
 static int mark_applicable(const ab_design *d) { return value(d, AB_KEY_ROTOR_MARK_OFFSET) == 0; }
-/* The support is given as natural frequency and damping ratio (not as
- * stiffness and damping in N/m and N s/m, which take precedence). */
-static int support_by_ratio(const ab_design *d) {
-  return isnan(value(d, AB_KEY_ROTOR_STIFFNESS)) && isfinite(value(d, AB_KEY_ROTOR_NATFREQ)) &&
-         isnan(value(d, AB_KEY_ROTOR_DAMPING));
-}
-
 /* Static rolling starts from a fitted rolling model's mu_r when there is
  * one (the model it contains), else a typical rolling resistance. */
 static int static_start(ab_ctx *ctx, ab_design *d) {
@@ -191,10 +184,11 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .signature = "the passage of the critical speed: where and how sharply the rotor resonates (the "
                   "support's natural frequency and damping ratio are not the design's)",
      .phase_weight = {0.3, 1.0, 0.6, 0.3, 0.2},
-     .available = support_by_ratio, /* always in the model: applicable NULL */
+     /* always in the model (applicable NULL), in the design's own terms */
      .family = AB_CORR_ROTOR_SIDE,
      .refit_name = "rotor_support_values",
      .params = {"rotor.natural_frequency_rad_s", "rotor.damping_ratio"},
+     .given = {"rotor.stiffness_n_m", "rotor.damping_n_s_m"},
      .nested = 1, .fresh = 1, .size = 0, .size_any = 1, .min_change = 0.01},
     /* Not physics but the set-up: the recording's rotor angle is that of a
      * mark the camera follows, and a real rig's mark is never exactly at
@@ -228,8 +222,14 @@ int dx_effect_index(const char *name) {
 
 int dx_effect_has_param(const dx_effect *e, const char *key) {
   for (int j = 0; j < 3 && e->params[j]; j++)
-    if (strcmp(e->params[j], key) == 0) return 1;
+    if (strcmp(e->params[j], key) == 0 || (e->given[j] && strcmp(e->given[j], key) == 0)) return 1;
   return 0;
+}
+
+const char *dx_effect_param(const dx_effect *e, const ab_design *d, int j) {
+  if (j < 0 || j >= 3 || !e->params[j]) return NULL;
+  int given = e->given[j] ? des_key_id(e->given[j]) : -1;
+  return given >= 0 && d && isfinite(d->value[given]) ? e->given[j] : e->params[j];
 }
 
 int dx_effect_on(ab_ctx *ctx, const ab_design *d, int e) {

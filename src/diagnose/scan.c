@@ -36,8 +36,7 @@ static int n_axes(const dx_effect *e) {
 static int fixed_axes(const dx_effect *e, int axes, int *fixed) {
   int any = 0;
   for (int a = 0; a < axes; a++) {
-    fixed[a] = 1;
-    for (int j = 0; j < 3 && e->params[j]; j++) fixed[a] &= strcmp(e->params[j], e->scan[a].key) != 0;
+    fixed[a] = !dx_effect_has_param(e, e->scan[a].key);
     any |= fixed[a];
   }
   return any;
