@@ -474,8 +474,11 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   if (ch->remove >= 0) s = switch_off(env, ctx, d, &dx_effects[ch->remove], p);
   if (s == AB_OK && ch->remove_generic) s = generic_off(ctx, d, p);
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch->add, p);
+  /* the start's values of the parameters this change fits (a value it
+   * fixes stays the design's) */
   for (int j = 0; s == AB_OK && ch->start && j < ab_fit_n_params(ch->start); j++)
-    s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
+    if (plist_find(p, ab_fit_param_name(ch->start, j)) >= 0)
+      s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
     const dx_effect *e = &dx_effects[ch->add];
     /* A refit starts at the design's values, the current optimum, where
@@ -588,6 +591,12 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
  * share, which chi^2 alone does not see. The positioning phase is
  * sensitive enough that a sub-micron eccentricity can absorb the drive's
  * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
+int dx_size_unmoved(const dx_candidate *c) {
+  if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
+  double moved = fabs(c->param_value[c->magnitude] - c->magnitude_origin);
+  return !(moved > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
+}
+
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
   if (!c->fitted || c->screened || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
   /* Far above the floor every extra freedom lowers BIC: an effect must
@@ -602,6 +611,11 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   int completes_only = c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
   if (completes_only && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
+  /* An effect whose size stayed where it started (0, or a refit's design
+   * value) let the other parameters find a better optimum: that is not
+   * the effect, however far chi^2 fell (select.c refits the current model
+   * from there). */
+  if (dx_size_unmoved(c)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. */
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;

@@ -359,6 +359,14 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
 /* The share of current's chi^2 above its floor that a model of chi^2 chi2
  * removes (NAN when current is at its floor). */
 double dx_share_explained(const dx_model *current, double chi2);
+/* Did named candidate c leave its size within DX_UNMOVED_SIGMAS standard
+ * errors of where it started (0 for a new effect, the design's value for a
+ * refit)? 0 for a correction or an effect without a size. On the two-ball
+ * spindle with a 20 um race eccentricity, race lobes at 0.04 +- 0.12 um
+ * and virtual_mass_values at C_A 2.002 +- 0.048 (the design's 2) each
+ * lowered BIC by 1.7e4-1.9e4 by moving the eccentricity, and were added. */
+#define DX_UNMOVED_SIGMAS 2.0
+int dx_size_unmoved(const dx_candidate *c);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);

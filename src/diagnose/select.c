@@ -124,6 +124,34 @@ static int adopt_refit(dx_state *st, dx_round *round, dx_candidate *refit, ab_fi
   return status;
 }
 
+/* A named candidate whose size stayed where it started but whose fit
+ * ended far below the current model found another optimum of the current
+ * model's parameters, not the effect (dx_size_unmoved). The current model
+ * is fitted once more from that fit's values (the candidate's own keep the
+ * design's) and adopted if better, as its plain refit would be. */
+static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
+  const dx_options *o = st->env.o;
+  int from = -1;
+  for (int i = 0; i < round->n_candidates; i++) {
+    const dx_candidate *c = &round->candidate[i];
+    if (!c->fitted || c->screened || !fits[i] || !dx_size_unmoved(c) ||
+        !(c->stats.bic < st->cur.stats.bic - o->bic_threshold))
+      continue;
+    if (from < 0 || c->stats.bic < round->candidate[from].stats.bic) from = i;
+  }
+  if (from < 0) return AB_OK;
+  progress(st, "%s ended %.1f below in BIC with its size unchanged: the current model, refitted from there",
+           round->candidate[from].effect, st->cur.stats.bic - round->candidate[from].stats.bic);
+  dx_change ch = {.kind = DX_NAMED, .add = -1, .remove = -1, .start = fits[from]};
+  dx_candidate again;
+  memset(&again, 0, sizeof again);
+  ab_fit *fit = NULL;
+  dx_search_fit_all(st, 1, &ch, &again, &fit);
+  int status = adopt_refit(st, round, &again, &fit);
+  ab_fit_destroy(fit);
+  return status;
+}
+
 /* Among significant candidates the best by BIC; an effect that contains
  * another (static rolling contains rolling) must beat that one as an
  * effect beats the model. */
@@ -204,6 +232,41 @@ static int misfit_left(dx_state *st) {
   return 0;
 }
 
+/* A model just extended that still misses is fitted once more as the base
+ * model was: several starts around its values, on windows growing from
+ * the start of the run-up, and kept if better. A candidate's fit is local
+ * (one start, from its scan's point, a few steps a window), and where psi
+ * is sensitive it can stop in a poor valley: on the two-ball spindle with
+ * a 20 um race eccentricity the eccentricity's candidate ended at RMS psi
+ * 0.0173 rad (eps 22.2 um), where a fit of the same parameters from
+ * generic starts reaches the floor (0.0042 rad, eps 19.94 +- 0.21 um); the
+ * next rounds then added race lobes of 0.04 um, or a rotor_harmonic
+ * correction in the eccentricity's place. A failed fit changes nothing. */
+static int polish(dx_state *st) {
+  if (st->located.adequate) return AB_OK;
+  ab_fit_options o = with_nuisance(st->env.o);
+  o.n_threads = st->n_threads;
+  o.progress = NULL;
+  o.bounds_design = st->env.design;
+  o.n_params = st->cur.n_params;
+  for (int j = 0; j < o.n_params; j++) o.params[j] = st->cur.params[j];
+  progress(st, "the model still misses: fitting it again from %d starts", o.n_starts);
+  ab_fit *f = NULL;
+  ab_ctx *quiet = ab_ctx_create();
+  int status = quiet ? ab_fit_run_prepared(quiet, ab_fit_design(st->cur.fit), st->env.m, &o, &f) : AB_ERR_NOMEM;
+  ab_ctx_destroy(quiet);
+  st->r->n_fits++;
+  dx_model_stats stats;
+  if (status == AB_OK) dx_model_stats_of(f, &stats);
+  if (status != AB_OK || !(stats.bic < st->cur.stats.bic)) {
+    ab_fit_destroy(f);
+    return AB_OK;
+  }
+  progress(st, "  refitted: BIC %.1f lower", st->cur.stats.bic - stats.bic);
+  dx_model_adopt(&st->cur, f, st->r->base_fit);
+  return dx_search_relocate(st);
+}
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
@@ -242,6 +305,7 @@ static int forward_named(dx_state *st, int *status) {
   dx_search_race_all(st, n + 1, order, ch, all, fits, NULL);
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
+  if (*status == AB_OK) *status = refit_from_unmoved(st, round, fits);
   /* Next round, a candidate that made the fit worse is not tried again
    * (adding an effect does not rescue it), except a law fitted afresh, once:
    * with another effect missing it can land in a valley far worse than
@@ -259,6 +323,7 @@ static int forward_named(dx_state *st, int *status) {
     round->chosen = best;
     take_named(st, &round->candidate[best], &fits[best]);
     *status = dx_search_relocate(st);
+    if (*status == AB_OK) *status = polish(st);
   }
   for (int i = 0; i <= n; i++) ab_fit_destroy(fits[i]);
   return best >= 0;
