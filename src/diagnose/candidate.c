@@ -583,6 +583,12 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
   ab_ctx_destroy(ctx);
 }
 
+int dx_size_unmoved(const dx_candidate *c) {
+  if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
+  double moved = fabs(c->param_value[c->magnitude] - c->magnitude_origin);
+  return !(moved > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
+}
+
 /* Added only if BIC falls by more than the threshold, a nested effect's
  * likelihood-ratio test rejects the smaller model, no parameter sits on an
  * arbitrary bound, it explains at least min_share (20 %) of the misfit above
@@ -591,12 +597,6 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
  * share, which chi^2 alone does not see. The positioning phase is
  * sensitive enough that a sub-micron eccentricity can absorb the drive's
  * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
-int dx_size_unmoved(const dx_candidate *c) {
-  if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
-  double moved = fabs(c->param_value[c->magnitude] - c->magnitude_origin);
-  return !(moved > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
-}
-
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
   if (!c->fitted || c->screened || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
   /* Far above the floor every extra freedom lowers BIC: an effect must
