@@ -36,13 +36,30 @@
 
 #define SPEED_KNOT_DT_S 0.2 /* speeds for the paper's C_D*(Re*): finer than the drive */
 
+/* The frame interval: the median of the intervals within 1.5 times the
+ * shortest. Dropped frames only lengthen intervals, so neither the first
+ * interval nor the median of all of them will do: on a 50 fps recording
+ * with a fifth of the frames dropped the first interval was 0.06 s, no
+ * five frames were that far apart, and the noise read as 0 (so the floor
+ * as 1e-6 rad and the true model as 5e6 times it). */
+static double frame_interval(size_t n, const double *t, double *scratch) {
+  size_t m = 0;
+  double shortest = INFINITY;
+  for (size_t i = 1; i < n; i++)
+    if (t[i] - t[i - 1] > 0 && t[i] - t[i - 1] < shortest) shortest = t[i] - t[i - 1];
+  for (size_t i = 1; i < n; i++)
+    if (t[i] - t[i - 1] > 0 && t[i] - t[i - 1] <= 1.5 * shortest) scratch[m++] = t[i] - t[i - 1];
+  if (m == 0) return NAN;
+  gsl_sort(scratch, 1, m);
+  return gsl_stats_median_from_sorted_data(scratch, 1, m);
+}
+
 double fit_noise_sigma(size_t n, const double *t, const double *y) {
   if (n < 6) return NAN;
   double *d4 = malloc(n * sizeof *d4);
   if (!d4) return NAN;
   size_t m = 0;
-  double dt_ref = NAN;
-  for (size_t i = 1; i < n && isnan(dt_ref); i++) dt_ref = t[i] - t[i - 1];
+  double dt_ref = frame_interval(n, t, d4);
   for (size_t i = 0; i + 4 < n; i++) {
     int ok = 1;
     for (size_t k = i; k <= i + 4; k++) ok &= isfinite(y[k]);
@@ -170,16 +187,29 @@ static int prepare_speeds(ab_ctx *ctx, ab_measurement *m) {
  * unbroken stretches for an estimate takes another ball's (the same camera
  * saw them); a noise-free recording is weighted by floor_value instead of
  * dividing by 0. */
-static void ball_noise(const ab_measurement *m, const double *series, double floor_value, double *sigma) {
+static int ball_noise(const ab_measurement *m, const double *series, double floor_value, double *sigma) {
   double other = NAN;
+  int estimated = 0;
   for (int k = 0; k < m->n_balls; k++) {
     sigma[k] = fit_noise_sigma(m->n, m->t, series + (size_t)k * m->n);
     if (isnan(other) && isfinite(sigma[k])) other = sigma[k];
+    estimated += isfinite(sigma[k]);
   }
   for (int k = 0; k < m->n_balls; k++) {
     if (isnan(sigma[k])) sigma[k] = other;
     if (!(sigma[k] > 0)) sigma[k] = floor_value;
   }
+  return estimated;
+}
+
+/* The weights and the floor rest on the noise levels: a recording with
+ * too few unbroken stretches to estimate them is refused, not weighted as
+ * if it were noise-free. */
+static int noise_fail(ab_ctx *ctx, const ab_measurement *m, const char *what) {
+  return ab_fail(ctx, AB_ERR_RECORDING,
+                 "%s: the noise of the %s cannot be estimated: it needs at least 10 runs of five frames "
+                 "in a row at the frame interval, and too many frames are missing",
+                 m->source, what);
 }
 
 static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, double knot_dt_s, int n_boot) {
@@ -205,8 +235,9 @@ static int prepare(ab_ctx *ctx, ab_measurement *m, const ab_recording *rec, doub
     seen += m->n_valid[k];
   }
   if (seen == 0) return ab_fail(ctx, AB_ERR_RECORDING, "%s: recording has no frame with the rotor and a ball", m->source);
-  ball_noise(m, m->psi, 1e-6, m->sigma_psi);
+  if (ball_noise(m, m->psi, 1e-6, m->sigma_psi) == 0) return noise_fail(ctx, m, "ball angles");
   m->sigma_rotor = fit_noise_sigma(n, t, m->rotor_angle);
+  if (isnan(m->sigma_rotor)) return noise_fail(ctx, m, "rotor angle");
   status = prepare_speeds(ctx, m);
   ball_noise(m, m->ball_speed, 1e-4, m->sigma_speed);
   return status == AB_OK ? prepare_replicates(ctx, m, n_boot) : status;

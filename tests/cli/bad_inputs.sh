@@ -25,7 +25,7 @@ expect_exit "camera names without a map" 1 "rec-camera-names.csv:2: unknown colu
 expect_exit "column map to an unknown name" 1 "column map 'time=clock': 'clock' is not a recording column" -- "$AUTOBAL" fit "$D" "$B/rec-camera-names.csv" --columns time=clock
 expect_exit "column map from a missing name" 1 "rec-camera-names.csv:2: column map 'stamp=t_s': the header has no column 'stamp'" -- "$AUTOBAL" diagnose "$D" "$B/rec-camera-names.csv" --columns stamp=t_s,time=note_time,disc=rotor_angle_rad,marble=ball_angle_rad
 # The map reads the file (it then reaches the solver, whose reason is carried into the message).
-expect_exit "column map, then CVODES's reason through Ceres" 1 "fit on t <= 0.40 s failed" "solver.max_steps = 10" -- \
+expect_exit "column map, then CVODES's reason through Ceres" 1 "fit on t <= 0.76 s failed" "solver.max_steps = 10" -- \
   "$AUTOBAL" fit "$D" "$B/rec-camera-names.csv" --columns time=t_s,disc=rotor_angle_rad,marble=ball_angle_rad --set solver.max_steps=10
 for f in ok-rec-cr-only ok-rec-semicolon-crlf ok-rec-tab; do
   expect_exit "$f is read (reaches the solver)" 1 "solver.max_steps = 10" -- "$AUTOBAL" fit "$D" "$B/$f.csv" --set solver.max_steps=10
