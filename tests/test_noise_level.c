@@ -38,11 +38,14 @@ static size_t recording(double keep, double *t, double *y) {
   return n;
 }
 
-static void assert_noise(double keep) {
+/* jitter: timestamps moved by up to this, in s (well inside the 1e-3
+ * frame tolerance) */
+static void assert_noise(double keep, double jitter_s) {
   double *t = malloc(N_FRAMES * sizeof *t), *y = malloc(N_FRAMES * sizeof *y);
   assert_non_null(t);
   assert_non_null(y);
   size_t n = recording(keep, t, y);
+  for (size_t i = 0; i < n; i++) t[i] += jitter_s * sin(3.0 * i);
   double sigma = fit_noise_sigma(n, t, y);
   /* MAD of the fourth differences: about 6.4 % spread on 625 runs, so
    * under 2 % on the 60 000 x keep^5 runs here; 6 % is 3 of those */
@@ -53,31 +56,25 @@ static void assert_noise(double keep) {
 /* only the second frame missing: the first interval is two frames */
 static void second_dropped(void **state) {
   (void)state;
-  assert_noise(1.0);
+  assert_noise(1.0, 0);
 }
 
 /* 20 % dropped, the second frame among them: a third of the runs remain */
 static void a_fifth_dropped(void **state) {
   (void)state;
-  assert_noise(0.8);
+  assert_noise(0.8, 0);
 }
 
 /* half dropped: 3 % of the runs remain, still over a thousand */
 static void half_dropped(void **state) {
   (void)state;
-  assert_noise(0.5);
+  assert_noise(0.5, 0);
 }
 
 /* Timestamps with jitter well inside the tolerance still make runs. */
 static void jittered_times(void **state) {
   (void)state;
-  double *t = malloc(N_FRAMES * sizeof *t), *y = malloc(N_FRAMES * sizeof *y);
-  assert_non_null(t);
-  assert_non_null(y);
-  size_t n = recording(0.8, t, y);
-  for (size_t i = 0; i < n; i++) t[i] += 1e-7 * sin(3.0 * i);
-  assert_true(fabs(fit_noise_sigma(n, t, y) / SIGMA - 1) < 0.06);
-  free(t), free(y);
+  assert_noise(0.8, 1e-7);
 }
 
 int main(void) {
