@@ -381,6 +381,11 @@ double dx_share_explained(const dx_model *current, double chi2) {
   return excess > 0 ? (current->stats.chi2 - chi2) / excess : NAN;
 }
 
+/* How far c's size moved from where it started (c->magnitude >= 0). */
+static double size_moved(const dx_candidate *c) {
+  return fabs(c->param_value[c->magnitude] - c->magnitude_origin);
+}
+
 /* The correction's coefficients tested together: the Wald statistic
  * c' S^-1 c on their covariance (correlations and standard errors that
  * hold the drive's share), as the normal z of the same p-value. One
@@ -454,7 +459,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
     if (e && e->size_any && ch->refit && c->magnitude >= 0 && j != c->magnitude && dx_effect_has_param(e, name)) {
       double origin = ab_fit_design(current->fit)->value[des_key_id(name)];
       double z = fabs(c->param_value[j] - origin) / c->param_stderr[j];
-      double z_now = fabs(c->param_value[c->magnitude] - c->magnitude_origin) / c->param_stderr[c->magnitude];
+      double z_now = size_moved(c) / c->param_stderr[c->magnitude];
       if (z > z_now) c->magnitude = j, c->magnitude_origin = origin;
     }
     /* a correction's size: its clearest coefficient */
@@ -585,8 +590,7 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
 
 int dx_size_unmoved(const dx_candidate *c) {
   if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
-  double moved = fabs(c->param_value[c->magnitude] - c->magnitude_origin);
-  return !(moved > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
+  return !(size_moved(c) > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
 }
 
 /* Added only if BIC falls by more than the threshold, a nested effect's
@@ -621,7 +625,7 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
-    double moved = fabs(c->param_value[j] - c->magnitude_origin);
+    double moved = size_moved(c);
     /* or, for a correction, its coefficients together (correction_joint_z) */
     if (!(moved > o->magnitude_sigmas * c->param_stderr[j]) &&
         !(c->kind == DX_GENERIC && c->joint_z > o->magnitude_sigmas))

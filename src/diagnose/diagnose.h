@@ -257,9 +257,6 @@ typedef struct dx_effect {
    * (NULL: it has none to fit): a design's virtual-mass coefficient, an
    * eccentricity or a wall-law constant can be off as much as missing. */
   const char *refit_name;
-  /* NULL, or whether the design has what this effect's values describe
-   * (a candidate only then) */
-  int (*available)(const ab_design *d);
   /* a refit's size: its parameter that moved most in standard errors
    * (else params[size], or params[0]), and the least relative move that
    * calls the design's value off (0: dx_options.refit_min_change) */

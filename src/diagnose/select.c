@@ -277,7 +277,6 @@ static int forward_named(dx_state *st, int *status) {
   if (!round) return 0;
   for (int e = 0; e < DX_N_EFFECTS; e++) {
     if (st->cur.has[e] || st->retired[e] || !(st->previous_delta[e] < 0)) continue;
-    if (dx_effects[e].available && !dx_effects[e].available(d)) continue;
     /* an effect the design has on is a candidate too, at other values */
     int refit = !dx_effects[e].applicable || !dx_effects[e].applicable(d); /* NULL: always in the model */
     if (refit && !(dx_effects[e].refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1)) continue;
