@@ -105,8 +105,8 @@ static int flipped(const fit_data *base, const double *r0, const double *r) {
 }
 
 /* Mean square residual change per ball and frame (psi rows only), in that
- * ball's sigma^2; and, into rep (n_used x n, if not NULL), each replicate's
- * squared change per frame summed over the balls. Replicates marked in
+ * ball's sigma^2; and, into rep ((n_used x n_balls) x n, if not NULL), each
+ * replicate's signed change of each ball's residual. Replicates marked in
  * failed (failed or flipped) are left out. */
 static void drive_floor(const fit_data *base, size_t nr, const double *r0, const double *rb,
                         const int *failed, int n_boot, double *drive_var, double *rep) {
@@ -119,7 +119,7 @@ static void drive_floor(const fit_data *base, size_t nr, const double *r0, const
         if (failed[b]) continue;
         double dr = rb[(size_t)b * nr + row] - r0[row];
         if (!isfinite(dr)) dr = 0;
-        if (rep) rep[(size_t)used * base->n + i] += dr * dr;
+        if (rep) rep[((size_t)used * base->n_balls + k) * base->n + i] = dr;
         sum += dr * dr, used++;
       }
       if (drive_var) drive_var[(size_t)k * base->n + i] = used ? sum / used : 0;
@@ -159,7 +159,7 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
   for (int b = 0; status == AB_OK && b < n_boot; b++)
     if (!failed[b] && flipped(base, r0, rb + (size_t)b * nr)) failed[b] = 1, flips++, used--;
   if (n_flipped) *n_flipped = flips;
-  double *rep = status == AB_OK && drive_rep ? calloc((size_t)used * base->n, sizeof *rep) : NULL;
+  double *rep = status == AB_OK && drive_rep ? calloc((size_t)used * base->n_balls * base->n, sizeof *rep) : NULL;
   if (status == AB_OK && drive_rep && !rep) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive replicates");
   if (status == AB_OK) drive_floor(base, nr, r0, rb, failed, n_boot, drive_var, rep);
   if (rep) *drive_rep = rep, *n_rep = used;

@@ -144,9 +144,10 @@ void fit_gauss_newton_step(int np, size_t nr, const double *J, const double *r, 
  * not NULL (n_balls x n), receives per ball and frame the mean square
  * change of the psi residual (in that ball's sigma^2) across replicates:
  * the floor the drive's noise adds; drive_rep, if not NULL, receives a
- * malloc'd n_rep x n matrix (caller frees): replicate b's squared change at
- * each frame, summed over the balls, in sigma^2 (the floor's spread: the
- * drive's share is correlated over seconds and heavy-tailed). Replicates
+ * malloc'd (n_rep x n_balls) x n matrix (caller frees): replicate b's
+ * signed change of ball k's residual at each frame, in sigma, in row
+ * b n_balls + k (the floor's spread: the drive's share is correlated over
+ * seconds and heavy-tailed). Replicates
  * the model answers with a jump are left out of both; their count goes to
  * *n_flipped. */
 int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, fit_eval *e0,
@@ -181,7 +182,7 @@ struct ab_fit {
   /* series[k]: ball k's; the series that are not per ball (fit_series_per_ball)
    * exist for k = 0 only */
   double *series[AB_MAX_BALLS][AB_N_FIT_SERIES];
-  double *drive_rep; /* n_drive_rep x n_series (fit_drive_covariance), owned */
+  double *drive_rep; /* (n_drive_rep x n_balls) x n_series (fit_drive_covariance), owned */
   int n_drive_rep;
   double *geom_dev; /* n_geom x n_series (fit_geometry_covariance), owned */
   int n_geom;

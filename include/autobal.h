@@ -449,11 +449,13 @@ enum ab_fit_series {
 };
 size_t ab_fit_n_series(const ab_fit *f);
 const double *ab_fit_series(const ab_fit *f, int which);
-/* The drive bootstrap's replicates, row b of n_replicates (0 without the
- * bootstrap), n = ab_fit_n_series each: replicate b's squared change of the
- * psi residual at each frame, summed over the balls, in sigma^2. Their mean
- * is PSI_FLOOR - PSI_COUNT; their spread says how far a correct model's
- * chi^2 over a stretch may stray above it. Owned by the fit. */
+/* The drive bootstrap's replicates (n_replicates, 0 without the
+ * bootstrap): row b * ab_fit_n_balls + k, n = ab_fit_n_series long, is
+ * replicate b's change of ball k's psi residual at each frame, signed, in
+ * that ball's sigma (0 where the ball is not seen). The mean of their
+ * squares, summed over the balls, is PSI_FLOOR - PSI_COUNT; how they
+ * correlate over a stretch says how far a correct model's chi^2 there may
+ * stray above it. Owned by the fit. */
 const double *ab_fit_drive_replicates(const ab_fit *f, int *n_replicates);
 /* The geometry tolerance's share (ab_fit_options.geometry_tolerance): row g
  * of n_keys (0 where none was applied), n = ab_fit_n_series each: ball 0's

@@ -210,6 +210,25 @@ void dx_result_free(dx_result *r);
 /* Phases, systematic windows and adequacy of a fit's psi residual against
  * the noise floor (phases.c); adequate_excess as in dx_options. */
 int dx_locate(ab_ctx *ctx, const ab_fit *fit, double adequate_excess, dx_mismatch *out);
+/* A weighted sum of chi-squares, sum_j weight_j chi2(dof_j), plus a
+ * zero-mean normal of variance normal_var: what a correct model's chi^2
+ * over a stretch is (floor_tail.c). Terms past cap are dropped. */
+typedef struct dx_chi2_mix {
+  int n, cap;
+  double *weight, *dof;
+  double normal_var;
+} dx_chi2_mix;
+int dx_mix_init(dx_chi2_mix *q, int cap); /* 0, or -1 out of memory */
+void dx_mix_free(dx_chi2_mix *q);
+void dx_mix_add(dx_chi2_mix *q, double weight, double dof);
+/* The eigenvalues of scale * gram (m x m, overwritten) as one-dof terms. */
+int dx_mix_add_gram(dx_chi2_mix *q, int m, double *gram, double scale);
+double dx_mix_mean(const dx_chi2_mix *q);
+double dx_mix_var(const dx_chi2_mix *q);
+/* P(Q > x): Imhof's inversion; the scaled chi-square of the same mean and
+ * variance where that is below 1e-14 or Imhof's digits run out. */
+double dx_mix_tail(const dx_chi2_mix *q, double x);
+
 /* RMS, chi^2, BIC and AICc of a fit. */
 void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s);
 

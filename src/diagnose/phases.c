@@ -80,10 +80,14 @@ typedef struct frames {
   int n_rep;
   const double *geom_dev; /* the geometry tolerance's (ab_fit_geometry_deviations) */
   int n_geom;
+  double *gram;   /* scratch: a stretch's Gram matrix of replicates or deviations */
+  dx_chi2_mix mix; /* scratch: a stretch's floor as a sum of chi-squares */
 } frames;
 
 static void frames_free(frames *f) {
   for (int k = 0; k < f->n_balls; k++) free(f->r[k]);
+  free(f->gram);
+  dx_mix_free(&f->mix);
 }
 
 static int frames_of(const ab_fit *fit, frames *f) {
@@ -96,6 +100,9 @@ static int frames_of(const ab_fit *fit, frames *f) {
   f->count = ab_fit_series(fit, AB_FS_PSI_COUNT);
   f->drive_rep = ab_fit_drive_replicates(fit, &f->n_rep);
   f->geom_dev = ab_fit_geometry_deviations(fit, &f->n_geom);
+  int side = f->n_rep > f->n_geom ? f->n_rep : f->n_geom;
+  f->gram = malloc(((size_t)side * (size_t)side + 1) * sizeof *f->gram);
+  if (!f->gram || dx_mix_init(&f->mix, 1 + f->n_rep + f->n_geom) != 0) return AB_ERR_NOMEM;
   for (int k = 0; k < f->n_balls; k++) {
     ab_fit_ball b;
     ab_fit_get_ball(fit, k, &b);
@@ -111,43 +118,49 @@ static int frames_of(const ab_fit *fit, frames *f) {
 
 /* Statistics over frames [lo, hi): chi2 and floor of every residual
  * (count), the frames with any; floor_var the variance of chi2 for a
- * correct model: the noise's 2 count plus the spread of the drive's share
- * across the bootstrap's replicates, of the geometry tolerance's and of the
- * noise level's own error. */
+ * correct model, p_value its chance to reach chi2 (floor_tail.c: the
+ * noise's chi-square, the drive's share from the bootstrap's replicates,
+ * the geometry tolerance's and the noise level's own error). */
 typedef struct stretch {
   double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor, floor_var, p_value;
   long count, frames;
 } stretch;
 
-/* Variance across replicates of the drive's share of chi2 over [lo, hi). */
-static double drive_spread(const frames *f, size_t lo, size_t hi) {
-  if (f->n_rep < 2) return 0;
-  double sum = 0, sum2 = 0;
-  for (int b = 0; b < f->n_rep; b++) {
-    const double *rep = f->drive_rep + (size_t)b * f->n;
-    double d = 0;
-    for (size_t i = lo; i < hi; i++)
-      if (f->count[i] > 0) d += rep[i];
-    sum += d, sum2 += d * d;
-  }
-  double mean = sum / f->n_rep;
-  return fmax(sum2 / f->n_rep - mean * mean, 0) * f->n_rep / (f->n_rep - 1);
+/* The drive's share over [lo, hi) as sum_j lambda_j chi2_1: lambda the
+ * eigenvalues of the replicates' Gram matrix over the stretch over their
+ * number (the covariance of the residual change the drive's noise causes,
+ * as the replicates sample it). */
+static void drive_terms(frames *f, size_t lo, size_t hi) {
+  int nb = f->n_rep, rows = f->n_balls;
+  if (nb < 2) return;
+  for (int a = 0; a < nb; a++)
+    for (int b = 0; b <= a; b++) {
+      double kab = 0;
+      for (int k = 0; k < rows; k++) {
+        const double *da = f->drive_rep + ((size_t)a * rows + k) * f->n;
+        const double *db = f->drive_rep + ((size_t)b * rows + k) * f->n;
+        for (size_t i = lo; i < hi; i++)
+          if (f->count[i] > 0) kab += da[i] * db[i];
+      }
+      f->gram[a * nb + b] = f->gram[b * nb + a] = kab;
+    }
+  dx_mix_add_gram(&f->mix, nb, f->gram, 1.0 / nb);
 }
 
-/* Variance of the geometry's share of chi2 over [lo, hi): with the keys'
- * errors independent one-sigma normals z, the share is |sum_g z_g d_g|^2,
- * of variance 2 tr(G^2), G the Gram matrix of the deviations d_g. */
-static double geometry_spread(const frames *f, size_t lo, size_t hi) {
-  double var = 0;
-  for (int a = 0; a < f->n_geom; a++)
-    for (int b = 0; b < f->n_geom; b++) {
+/* The geometry's share over [lo, hi): with the keys' errors independent
+ * one-sigma normals z, it is |sum_g z_g d_g|^2 = z' G z, G the Gram matrix
+ * of the deviations d_g: sum_j mu_j chi2_1 over G's eigenvalues. */
+static void geometry_terms(frames *f, size_t lo, size_t hi) {
+  int ng = f->n_geom;
+  for (int a = 0; a < ng; a++)
+    for (int b = 0; b <= a; b++) {
       const double *da = f->geom_dev + (size_t)a * f->n, *db = f->geom_dev + (size_t)b * f->n;
       double gab = 0;
       for (size_t i = lo; i < hi; i++)
         if (f->count[i] > 0) gab += da[i] * db[i];
-      var += 2 * gab * gab;
+      f->gram[a * ng + b] = f->gram[b * ng + a] = gab;
     }
-  return var;
+  dx_mix_add_gram(&f->mix, ng, f->gram, 1.0);
 }
 
 /* Variance of chi2 over [lo, hi) from the noise level's own error: each
@@ -210,7 +223,7 @@ static void stretch_form(const frames *f, size_t lo, size_t hi, stretch *st, dou
     harmonic[m] = st->count ? 2 * hypot(hs[m], hc[m]) / (double)st->count : NAN;
 }
 
-static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, double *harmonic) {
+static void stretch_stats(frames *f, size_t lo, size_t hi, stretch *st, double *harmonic) {
   memset(st, 0, sizeof *st);
   for (size_t i = lo; i < hi; i++) {
     if (!(f->count[i] > 0)) continue;
@@ -219,12 +232,14 @@ static void stretch_stats(const frames *f, size_t lo, size_t hi, stretch *st, do
   }
   st->chi2_per_frame = st->count ? st->chi2 / (double)st->count : NAN;
   st->floor_per_frame = st->count ? st->floor / (double)st->count : NAN;
-  st->floor_var = 2 * (double)st->count + drive_spread(f, lo, hi) + geometry_spread(f, lo, hi) +
-                  level_spread(f, lo, hi);
-  /* chi2 as a scaled chi-square with the floor's mean and variance
-   * (Satterthwaite: g chi2_h, g = V / 2 mu, h = 2 mu^2 / V) */
-  double g = st->floor_var / (2 * st->floor), h = 2 * st->floor * st->floor / st->floor_var;
-  st->p_value = st->floor > 0 ? gsl_cdf_chisq_Q(st->chi2 / g, h) : NAN;
+  dx_chi2_mix *q = &f->mix;
+  q->n = 0;
+  q->normal_var = level_spread(f, lo, hi);
+  dx_mix_add(q, 1, (double)st->count);
+  drive_terms(f, lo, hi);
+  geometry_terms(f, lo, hi);
+  st->floor_var = dx_mix_var(q);
+  st->p_value = st->floor > 0 && st->count > 0 ? dx_mix_tail(q, st->chi2) : NAN;
   stretch_form(f, lo, hi, st, harmonic);
 }
 
@@ -309,7 +324,7 @@ static size_t window_end(const double *t, size_t n, size_t lo) {
  * length: at 1e-4 a window, a bushing model fitted to its own recording
  * kept one window of noise at p 4e-5 (other noise seeds: none), and a
  * two-minute recording would raise one false window in a hundred. */
-static void locate_windows(dx_mismatch *out, const frames *f, const int *phase, double total, double tolerance) {
+static void locate_windows(dx_mismatch *out, frames *f, const int *phase, double total, double tolerance) {
   size_t lo = 0, n = f->n;
   const double *t = f->t;
   double count = 0;
@@ -326,7 +341,7 @@ static void locate_windows(dx_mismatch *out, const frames *f, const int *phase, 
 }
 
 /* The statistics of each phase (its frames are contiguous). */
-static int locate_phases(dx_mismatch *out, const frames *f, const int *phase, double total, double tolerance) {
+static int locate_phases(dx_mismatch *out, frames *f, const int *phase, double total, double tolerance) {
   int any = 0;
   size_t n = f->n;
   for (int ph = 0; ph < DX_N_PHASES; ph++) {
