@@ -93,10 +93,12 @@ static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
 
 /* confirmed: 1 or 0 for an added effect (is it part of a final model at
  * the noise floor?), -1 for a round's candidate (not written). */
-static void json_candidate(json_writer *w, const dx_candidate *c, int confirmed) {
+static void json_candidate(json_writer *w, const dx_candidate *c, int confirmed, int size_unsure) {
   json_begin_object(w, NULL);
   json_string(w, "effect", c->effect);
   if (confirmed >= 0) json_bool(w, "confirmed", confirmed);
+  /* the recording shows the effect but not its size (dx_size_unsure) */
+  if (confirmed >= 0) json_bool(w, "size_unsure", size_unsure);
   json_string(w, "kind", c->kind == DX_GENERIC ? "generic" : "named");
   /* the values of an effect the design has on, fitted: which effect */
   json_bool(w, "refit", c->refit);
@@ -171,7 +173,10 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
   json_windows(&w, "mismatch", &r->mismatch);
   json_phases(&w, "phases", &r->mismatch);
   json_begin_array(&w, "added");
-  for (int i = 0; i < r->n_added; i++) json_candidate(&w, &r->added[i], r->final_mismatch.adequate);
+  for (int i = 0; i < r->n_added; i++) {
+    dx_unsure u;
+    json_candidate(&w, &r->added[i], r->final_mismatch.adequate, dx_size_unsure(r, i, &u));
+  }
   json_end_array(&w);
   json_begin_array(&w, "removed");
   for (int i = 0; i < r->n_removed; i++) {
@@ -186,7 +191,7 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
   json_begin_array(&w, "rounds");
   for (int k = 0; k < r->n_rounds; k++) {
     json_begin_array(&w, NULL);
-    for (int i = 0; i < r->round[k].n_candidates; i++) json_candidate(&w, &r->round[k].candidate[i], -1);
+    for (int i = 0; i < r->round[k].n_candidates; i++) json_candidate(&w, &r->round[k].candidate[i], -1, 0);
     json_end_array(&w);
   }
   json_end_array(&w);

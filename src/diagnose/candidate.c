@@ -615,14 +615,21 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
   int completes_only = c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
   if (completes_only && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
-  /* An effect whose size stayed where it started (0, or a refit's design
-   * value) let the other parameters find a better optimum: that is not
-   * the effect, however far chi^2 fell (select.c refits the current model
-   * from there). */
-  if (dx_size_unmoved(c)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
-   * few tens of per cent at most): its size need not be tested. */
+   * few tens of per cent at most): its size need not be tested. An effect
+   * whose size stayed where it started (0, or a refit's design value) may
+   * instead have let the other parameters find a better optimum of the
+   * current model: select.c refits the current model from its values
+   * first, and only a gain that survives that counts. Until then its size
+   * is no evidence either way: a race eccentricity on a rig where it
+   * trades against the unbalance came out at 38.5 +- 26 um (truth 40,
+   * 1.5 sigma) with chi^2 from 138 581 to 1 000, while a virtual-mass
+   * coefficient at 2.002 +- 0.048 (the design's 2) had only moved the
+   * eccentricity beside it, which the refit from its values then did
+   * without it. */
+  int unmoved = dx_size_unmoved(c);
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;
+  if (unmoved) return 0;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
     double moved = size_moved(c);

@@ -229,6 +229,17 @@ double dx_mix_var(const dx_chi2_mix *q);
  * variance where that is below 1e-14 or Imhof's digits run out. */
 double dx_mix_tail(const dx_chi2_mix *q, double x);
 
+/* Added effect i of r needs the recording (chi^2 fell far) but the final
+ * fit leaves its size within DX_UNMOVED_SIGMAS standard errors of where it
+ * started: the recording shows the effect, not how large it is. 1 then,
+ * with its value and standard error and the parameter it trades against
+ * (the largest correlation; verdict.c). */
+typedef struct dx_unsure {
+  double value, stderr_, correlation;
+  const char *with; /* the final fit's parameter name, or NULL */
+} dx_unsure;
+int dx_size_unsure(const dx_result *r, int i, dx_unsure *u);
+
 /* RMS, chi^2, BIC and AICc of a fit. */
 void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s);
 

@@ -51,8 +51,10 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
   double chi2 = cur->stats.chi2, excess = cur->misfit_chi2;
   dx_race race = {.best = INFINITY, .half_log_n = 0.5 * log((double)cur->stats.n_residuals),
                   .max_cost = 0.5 * (chi2 - env->o->min_share * excess)};
+  /* an effect whose size did not move sets no bar: its gain may be the
+   * current model's own better optimum (dx_significant) */
   for (int i = 0; so_far && i < so_far->n_candidates; i++) /* those that finished before */
-    if (dx_significant(&so_far->candidate[i], env->o, chi2))
+    if (dx_significant(&so_far->candidate[i], env->o, chi2) && !dx_size_unmoved(&so_far->candidate[i]))
       race.best = fmin(race.best, race_cost(&so_far->candidate[i], race.half_log_n));
   dx_env raced = *env;
   raced.race = &race;
@@ -65,7 +67,7 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
 #pragma omp atomic capture
     count = ++done;
     report(env, &c[i], ch[i].add < 0, count, n);
-    if (ch[i].add < 0 || !dx_significant(&c[i], env->o, chi2)) continue;
+    if (ch[i].add < 0 || !dx_significant(&c[i], env->o, chi2) || dx_size_unmoved(&c[i])) continue;
     double mine = race_cost(&c[i], race.half_log_n);
 #pragma omp critical(dx_race)
     if (mine < race.best) {

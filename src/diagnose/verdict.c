@@ -126,6 +126,36 @@ static void sensitive_sentence(const dx_mismatch *m, char *out, size_t n) {
            shown > 1 ? "those stretches" : "that stretch");
 }
 
+int dx_size_unsure(const dx_result *r, int i, dx_unsure *u) {
+  const ab_fit *fit = r->final_fit;
+  const dx_candidate *c = &r->added[i];
+  if (!fit || c->magnitude < 0) return 0;
+  int at = -1, np = ab_fit_n_params(fit);
+  for (int j = 0; j < np; j++)
+    if (strcmp(ab_fit_param_name(fit, j), c->param_name[c->magnitude]) == 0) at = j;
+  if (at < 0) return 0;
+  u->value = ab_fit_value(fit, at), u->stderr_ = ab_fit_stderr(fit, at);
+  if (!(fabs(u->value - c->magnitude_origin) <= DX_UNMOVED_SIGMAS * u->stderr_)) return 0;
+  u->with = NULL, u->correlation = NAN;
+  for (int j = 0; j < np; j++) {
+    double rho = ab_fit_correlation(fit, at, j);
+    if (j != at && (!u->with || fabs(rho) > fabs(u->correlation))) u->with = ab_fit_param_name(fit, j), u->correlation = rho;
+  }
+  return 1;
+}
+
+static void unsure_size_sentence(const dx_result *r, char *out, size_t n) {
+  dx_unsure u;
+  for (int i = 0; i < r->n_added; i++) {
+    if (!dx_size_unsure(r, i, &u)) continue;
+    const dx_candidate *c = &r->added[i];
+    append(out, n, " The recording shows %s but not its size: %s = %.4g +- %.2g is within %.0f standard errors of "
+           "%.4g", c->effect, c->param_name[c->magnitude], u.value, u.stderr_, DX_UNMOVED_SIGMAS, c->magnitude_origin);
+    if (u.with) append(out, n, " (it trades against %s, correlation %.2f)", u.with, u.correlation);
+    append(out, n, ".");
+  }
+}
+
 void dx_write_verdict(dx_result *r) {
   const dx_mismatch *f = &r->final_mismatch;
   int added = r->n_added > 0 || r->has_generic;
@@ -181,6 +211,7 @@ void dx_write_verdict(dx_result *r) {
       append(v, n, " The named effects are tentative: they may stand in for physics the model does not have.");
     generic_sentence(r, v, n);
   }
+  unsure_size_sentence(r, v, n);
   fragile_sentence(added ? f : &r->mismatch, v, n);
   sensitive_sentence(added ? f : &r->mismatch, v, n);
 }
