@@ -46,7 +46,7 @@ static const char *help =
     "--json prints base, mismatch, phases, added, removed, generic (with rivals: other families near\n"
     "their floor), final (with base: statistics and params, the fitted values with their standard\n"
     "errors), remaining, final_phases (a phase is sensitive where its noise floor is 5 per frame or\n"
-    "more), verdict_class\n"
+    "more; drive_ and geometry_chi2_per_frame are the floor's two shares), verdict_class\n"
     "(adequate, explained, partly_explained, unexplained) and verdict; --report DIR writes\n"
     "DIR/index.html (a folder that cannot be written is reported before the work starts);\n"
     "--no-generic skips step 6; --no-nuisance fits the base parameters alone (by default\n"

@@ -81,6 +81,8 @@ static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
     json_number(w, "share", s->share);
     json_number(w, "chi2_per_frame", s->chi2_per_frame);
     json_number(w, "floor_chi2_per_frame", s->floor_per_frame);
+    json_number(w, "drive_chi2_per_frame", s->drive_per_frame);       /* the floor's shares */
+    json_number(w, "geometry_chi2_per_frame", s->geometry_per_frame);
     json_number(w, "excess", s->excess);
     json_number(w, "runs_z", s->runs_z);
     json_number(w, "p_value", s->p_value);

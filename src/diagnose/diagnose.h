@@ -65,7 +65,8 @@ typedef struct dx_phase_stats {
   long n_frames;
   double share;          /* of the sum of squared psi residuals */
   double chi2_per_frame; /* mean (r / sigma)^2: 1 for camera noise alone */
-  double floor_per_frame;/* what an adequate model leaves: 1 + the drive's share */
+  double floor_per_frame;/* what an adequate model leaves: 1 + the drive's share + the geometry's */
+  double drive_per_frame, geometry_per_frame; /* those two shares */
   double excess;         /* chi2_per_frame / floor_per_frame */
   double runs_z;         /* Wald-Wolfowitz runs test on residual signs; << 0: systematic */
   double p_value;        /* of its chi^2 under the floor's distribution (noise and drive) */

@@ -123,6 +123,7 @@ static int frames_of(const ab_fit *fit, frames *f) {
  * the geometry tolerance's and the noise level's own error). */
 typedef struct stretch {
   double chi2_per_frame, floor_per_frame, runs_z, lag1, chi2, floor, floor_var, p_value;
+  double drive, geometry; /* the floor's shares: the drive's and the geometry tolerance's */
   long count, frames;
 } stretch;
 
@@ -130,9 +131,10 @@ typedef struct stretch {
  * eigenvalues of the replicates' Gram matrix over the stretch over their
  * number (the covariance of the residual change the drive's noise causes,
  * as the replicates sample it). */
-static void drive_terms(frames *f, size_t lo, size_t hi) {
+static double drive_terms(frames *f, size_t lo, size_t hi) {
   int nb = f->n_rep, rows = f->n_balls;
-  if (nb < 2) return;
+  double trace = 0;
+  if (nb < 2) return 0;
   for (int a = 0; a < nb; a++)
     for (int b = 0; b <= a; b++) {
       double kab = 0;
@@ -143,15 +145,18 @@ static void drive_terms(frames *f, size_t lo, size_t hi) {
           if (f->count[i] > 0) kab += da[i] * db[i];
       }
       f->gram[a * nb + b] = f->gram[b * nb + a] = kab;
+      if (a == b) trace += kab;
     }
   dx_mix_add_gram(&f->mix, nb, f->gram, 1.0 / nb);
+  return trace / nb;
 }
 
 /* The geometry's share over [lo, hi): with the keys' errors independent
  * one-sigma normals z, it is |sum_g z_g d_g|^2 = z' G z, G the Gram matrix
  * of the deviations d_g: sum_j mu_j chi2_1 over G's eigenvalues. */
-static void geometry_terms(frames *f, size_t lo, size_t hi) {
+static double geometry_terms(frames *f, size_t lo, size_t hi) {
   int ng = f->n_geom;
+  double trace = 0;
   for (int a = 0; a < ng; a++)
     for (int b = 0; b <= a; b++) {
       const double *da = f->geom_dev + (size_t)a * f->n, *db = f->geom_dev + (size_t)b * f->n;
@@ -159,8 +164,10 @@ static void geometry_terms(frames *f, size_t lo, size_t hi) {
       for (size_t i = lo; i < hi; i++)
         if (f->count[i] > 0) gab += da[i] * db[i];
       f->gram[a * ng + b] = f->gram[b * ng + a] = gab;
+      if (a == b) trace += gab;
     }
   dx_mix_add_gram(&f->mix, ng, f->gram, 1.0);
+  return trace;
 }
 
 /* Variance of chi2 over [lo, hi) from the noise level's own error: each
@@ -236,8 +243,8 @@ static void stretch_stats(frames *f, size_t lo, size_t hi, stretch *st, double *
   q->n = 0;
   q->normal_var = level_spread(f, lo, hi);
   dx_mix_add(q, 1, (double)st->count);
-  drive_terms(f, lo, hi);
-  geometry_terms(f, lo, hi);
+  st->drive = drive_terms(f, lo, hi);
+  st->geometry = geometry_terms(f, lo, hi);
   st->floor_var = dx_mix_var(q);
   st->p_value = st->floor > 0 && st->count > 0 ? dx_mix_tail(q, st->chi2) : NAN;
   stretch_form(f, lo, hi, st, harmonic);
@@ -356,6 +363,8 @@ static int locate_phases(dx_mismatch *out, frames *f, const int *phase, double t
     stretch_stats(f, lo, hi, &st, s->harmonic);
     s->n_frames = st.frames;
     s->chi2_per_frame = st.chi2_per_frame, s->floor_per_frame = st.floor_per_frame;
+    s->drive_per_frame = st.count ? st.drive / (double)st.count : NAN;
+    s->geometry_per_frame = st.count ? st.geometry / (double)st.count : NAN;
     s->excess = st.floor > 0 ? st.chi2 / st.floor : NAN;
     s->runs_z = st.runs_z, s->lag1 = st.lag1, s->p_value = st.p_value;
     s->share = total > 0 ? st.chi2 / total : 0;

@@ -108,22 +108,30 @@ static void fragile_sentence(const dx_mismatch *m, char *out, size_t n) {
            m->geometry_flipped, m->geometry_flipped > 1 ? "those changes" : "that change");
 }
 
-/* Stretches where psi depends on the rotor angle's noise many times more
- * than on the camera's (dx_phase_sensitive): the same sensitivity to the
- * parameters makes the fit's optimum one of many there. */
+/* Stretches where psi depends on the rotor angle's noise or on the rig's
+ * geometry many times more than on the camera's noise
+ * (dx_phase_sensitive): the same sensitivity to the parameters makes the
+ * fit's optimum one of many there. The larger share is named: on a
+ * washer-like rig near capacity ratio 1 it was the geometry tolerance
+ * (17 per frame in positioning, the drive's 0.02), which the sentence had
+ * put on the drive. */
 static void sensitive_sentence(const dx_mismatch *m, char *out, size_t n) {
   int shown = 0;
+  double drive = 0, geometry = 0;
   for (int p = 0; p < DX_N_PHASES; p++) {
     const dx_phase_stats *s = &m->phase[p];
     if (!dx_phase_sensitive(s)) continue;
     append(out, n, "%s%s (%.1f-%.1f s, floor %.1f per frame)", shown++ ? ", " : " In ", dx_phase_name(p),
            s->t_start_s, s->t_end_s, s->floor_per_frame);
+    if (isfinite(s->drive_per_frame)) drive += s->drive_per_frame;
+    if (isfinite(s->geometry_per_frame)) geometry += s->geometry_per_frame;
   }
-  if (shown)
-    append(out, n, " psi is so sensitive that the rotor angle's own noise, through the drive, moves it more than "
-           "four times as much as the camera's noise does: fits from other starts can end in other optima of nearly "
-           "the same chi^2 there, and what rests on %s is uncertain beyond its standard errors.",
-           shown > 1 ? "those stretches" : "that stretch");
+  if (!shown) return;
+  const char *cause = geometry > drive ? "an error of the rig's geometry within its tolerance (--geometry-tol, which the floor allows for)"
+                                       : "the rotor angle's own noise, through the drive,";
+  append(out, n, " psi is so sensitive that %s moves it more than four times as much as the camera's noise does: fits "
+         "from other starts can end in other optima of nearly the same chi^2 there, and what rests on %s is uncertain "
+         "beyond its standard errors.", cause, shown > 1 ? "those stretches" : "that stretch");
 }
 
 int dx_size_unsure(const dx_result *r, int i, dx_unsure *u) {

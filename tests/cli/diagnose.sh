@@ -12,6 +12,12 @@ for k in base final params phases final_phases sensitive verdict; do
   grep -q "\"$k\":" "$TMP/d.json" || fail "JSON lacks $k"
 done
 grep -q '"sensitive": true' "$TMP/d.json" && fail "a phase of the reference rig is called sensitive"
+# every phase's floor is the noise's 1 per frame plus its two shares, the
+# drive's and the geometry tolerance's (one ball: one residual a frame)
+shares=$(tr -d ' \n' < "$TMP/d.json" | grep -o '"floor_chi2_per_frame":[-0-9.eE+]*,"drive_chi2_per_frame":[-0-9.eE+]*,"geometry_chi2_per_frame":[-0-9.eE+]*' | sed 's/"[a-z_0-9]*"://g')
+[ "$(echo "$shares" | wc -l)" -ge 5 ] || fail "phases lack the floor's shares: $shares"
+echo "$shares" | awk -F, '{ d = $1 - 1 - $2 - $3; if (d < 0) d = -d; if (!($2 >= 0 && $3 >= 0 && d < 1e-6)) bad = 1 } END { exit bad }' \
+  || fail "a floor is not 1 + drive + geometry: $shares"
 truth=$(sed -n 's/.*"fluid.beta_fl": \([-0-9.eE+]*\).*/\1/p' "$SRC/data/recordings/lab-centrifuge.truth.json")
 # the final model's entry: the last "fluid.beta_fl" name in the file, then its value and stderr
 beta=$(grep -A2 '"name": "fluid.beta_fl"' "$TMP/d.json" | sed -n 's/.*"value": \([-0-9.eE+]*\).*/\1/p' | tail -1)
