@@ -10,7 +10,6 @@
  * With several balls every ball's psi residual counts (see frames below):
  * "per frame" in the statistics means per residual, one a ball seen.
  */
-#include <gsl/gsl_cdf.h>
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
@@ -253,7 +252,7 @@ static void stretch_stats(frames *f, size_t lo, size_t hi, stretch *st, double *
 /* Systematic: above the floor in size AND far above it by a test, since
  * the drive's share is correlated over seconds and significance alone
  * would call a correct model's slow wander systematic. The test takes
- * chi2 as a scaled chi-square with the floor's mean and variance
+ * chi2 against the weighted sum of chi-squares a correct model's is
  * (stretch_stats): where the drive's share is large it has few degrees of
  * freedom and a long tail (on rolling
  * friction at 0.004 rad, replicates of one recording spread its RMS share
