@@ -79,17 +79,37 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
 
 static int is_periodic(int key) { return (ab_keys[key].flags & AB_KF_PERIODIC) != 0; }
 
+/* Keys a rig knows better than a factor 50: a ball is weighed, and a
+ * rig's unbalance is what its balancer was sized for. Fitted beside an
+ * effect they stand in for, they ran away: on a washer-like rig (22 g
+ * ball, 4000 g mm) with Ekman spin-up and a race eccentricity, a fit of
+ * Ekman on top of rolling friction ended at 3.9 g and 257 892 g mm, and
+ * the diagnosis named rolling friction plus a correction; bounded so,
+ * Ekman and the eccentricity (39.97 um of 40). */
+static const struct {
+  const char *key;
+  double factor;
+} known_within[] = {{"ball.mass_g", 1.25}, {"rotor.unbalance_g_mm", 3.0}};
+
+static double bound_factor(int key) {
+  for (size_t i = 0; i < sizeof known_within / sizeof known_within[0]; i++)
+    if (strcmp(ab_keys[key].name, known_within[i].key) == 0) return known_within[i].factor;
+  return 50.0;
+}
+
 /* Bounds on p: within the key's physical range, and a factor 50 of
  * `centre` (the start, or its value in ab_fit_options.bounds_design) for
- * positive quantities (0 uses the range); a periodic one a turn and a
- * half either way of the start: the starts cover the turn, and it has no
- * reason to wander further. Within the values that keep the design valid
- * too (des_key_limits: the ball stays denser than the fluid). */
+ * positive quantities (0 uses the range; known_within narrows it); a
+ * periodic one a turn and a half either way of the start: the starts
+ * cover the turn, and it has no reason to wander further. Within the
+ * values that keep the design valid too (des_key_limits: the ball stays
+ * denser than the fluid). */
 static void bounds_of(const ab_design *d, int key, double start, double centre, double *lo, double *hi) {
   const ab_key_info *k = &ab_keys[key];
+  double factor = bound_factor(key);
   *lo = k->lo, *hi = k->hi;
   if (is_periodic(key)) *lo = fmax(k->lo, start - 3 * M_PI), *hi = fmin(k->hi, start + 3 * M_PI);
-  else if (centre > 0 && k->lo >= 0) *lo = fmax(k->lo, centre / 50), *hi = fmin(k->hi, centre * 50);
+  else if (centre > 0 && k->lo >= 0) *lo = fmax(k->lo, centre / factor), *hi = fmin(k->hi, centre * factor);
   des_key_limits(d, key, lo, hi);
 }
 
