@@ -627,9 +627,8 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
    * coefficient at 2.002 +- 0.048 (the design's 2) had only moved the
    * eccentricity beside it, which the refit from its values then did
    * without it. */
-  int unmoved = dx_size_unmoved(c);
   if (c->stats.chi2 < 0.5 * current_chi2) return 1;
-  if (unmoved) return 0;
+  if (dx_size_unmoved(c)) return 0;
   if (c->magnitude >= 0) {
     int j = c->magnitude;
     double moved = size_moved(c);

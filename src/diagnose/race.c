@@ -46,15 +46,20 @@ static double race_cost(const dx_candidate *c, double half_log_n) {
   return 0.5 * c->stats.chi2 + c->stats.n_params * half_log_n;
 }
 
+/* A candidate that bounds the others: significant, and not one whose size
+ * did not move (its gain may be the current model's own better optimum,
+ * dx_significant). */
+static int sets_bar(const dx_candidate *c, const dx_options *o, double chi2) {
+  return dx_significant(c, o, chi2) && !dx_size_unmoved(c);
+}
+
 void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, const int *order, const dx_change *ch,
                  dx_candidate *c, ab_fit **fits, const dx_round *so_far) {
   double chi2 = cur->stats.chi2, excess = cur->misfit_chi2;
   dx_race race = {.best = INFINITY, .half_log_n = 0.5 * log((double)cur->stats.n_residuals),
                   .max_cost = 0.5 * (chi2 - env->o->min_share * excess)};
-  /* an effect whose size did not move sets no bar: its gain may be the
-   * current model's own better optimum (dx_significant) */
   for (int i = 0; so_far && i < so_far->n_candidates; i++) /* those that finished before */
-    if (dx_significant(&so_far->candidate[i], env->o, chi2) && !dx_size_unmoved(&so_far->candidate[i]))
+    if (sets_bar(&so_far->candidate[i], env->o, chi2))
       race.best = fmin(race.best, race_cost(&so_far->candidate[i], race.half_log_n));
   dx_env raced = *env;
   raced.race = &race;
@@ -67,7 +72,7 @@ void dx_race_all(const dx_env *env, const dx_model *cur, int n_threads, int n, c
 #pragma omp atomic capture
     count = ++done;
     report(env, &c[i], ch[i].add < 0, count, n);
-    if (ch[i].add < 0 || !dx_significant(&c[i], env->o, chi2) || dx_size_unmoved(&c[i])) continue;
+    if (ch[i].add < 0 || !sets_bar(&c[i], env->o, chi2)) continue;
     double mine = race_cost(&c[i], race.half_log_n);
 #pragma omp critical(dx_race)
     if (mine < race.best) {
