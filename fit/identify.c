@@ -489,6 +489,10 @@ static int job_finish(fit_job *job) {
   int bad = isnan(cost_at(e, job->best.x, r));
   free(r);
   if (bad) return ab_fail(job->ctx, AB_ERR_FIT, "the fitted parameters do not simulate: %s", ab_ctx_errmsg(e->ctx));
+  /* an angle is reported within a turn of 0 (a lobe phase fitted from a
+   * grid point three turns away ended at 13.06 rad, that is 0.494) */
+  for (int j = 0; j < job->np; j++)
+    if (is_periodic(job->key[j])) f->value[j] = remainder(f->value[j], 2 * M_PI);
   for (int j = 0; j < job->np; j++) ab_design_set_number(job->ctx, f->fitted, f->name[j], f->value[j]);
   return fit_fill_series(job->ctx, f, &job->data, e, job->drive_var);
 }

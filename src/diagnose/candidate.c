@@ -472,7 +472,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
 
 /* The design and parameter list of the change. */
 static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current, const dx_change *ch,
-                        ab_design *d, plist *p, dx_candidate *c, ab_design **runner_up) {
+                        ab_design *d, plist *p, dx_candidate *c, ab_design **alt, int *n_alt) {
   p->n = current->n_params;
   for (int j = 0; j < p->n; j++) snprintf(p->name[j], 64, "%s", current->params[j]);
   int s = AB_OK;
@@ -496,30 +496,42 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
     if (s == AB_OK && !ch->refit) {
       dx_scan_params sp = {.n = p->n};
       for (int j = 0; j < p->n; j++) sp.names[j] = p->name[j];
-      c->scan_cost = dx_scan(env, e, ctx, d, &sp, runner_up);
+      c->scan_cost = dx_scan(env, e, ctx, d, &sp, alt, n_alt);
     }
   }
   return s;
 }
 
-/* The scan's best on another lobe order rescues a fit that stopped short
- * of the floor (one within 20 % of the current model's floor needs no
- * rescue), or one the race stopped: it starts elsewhere. Returns the
+/* A fit from the scan's best point that stops short of the floor (one
+ * within 20 % of the current model's floor needs no rescue), or one the
+ * race stopped, may sit on the wrong value of an axis the fit does not
+ * move (a lobe order), or have started from values of the current model
+ * bent by what that model lacks. Then the orders are fitted afresh (from
+ * the design's values of the base parameters, windows from the start):
+ * the scan's best first (first), the others in its ranking (alt), until
+ * one needs no rescue; the best is kept. On a washer-like rig with 40 um of
+ * three lobes the base fit had put the unbalance at 2521 g mm (design and
+ * truth 4000) and the ball at 19.6 g (22); from there order 3 stopped at
+ * 220 times the floor and order 4 was kept at 2.4 times, while afresh
+ * order 3 reached the floor (40.03 um) in 3.8 s of one thread. Returns the
  * status of what *f now holds. */
-static int try_runner_up(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
-                         const ab_fit_options *fo, const ab_design *second, int status, ab_fit **f) {
-  int wanted = status == AB_OK ? 2 * final_cost(*f) > 1.2 * current->floor_chi2 : race_stopped(fo);
-  if (!wanted) return status;
-  race_rearm(fo);
-  ab_fit *g = NULL;
-  int s = run_fit(ctx, env, second, p, fo, &g);
-  if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
-    ab_fit_destroy(*f);
-    *f = g, g = NULL;
-    status = AB_OK;
+static int try_other_orders(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
+                            const ab_fit_options *fo, const ab_design *first, ab_design *const *alt, int n_alt,
+                            int status, ab_fit **f) {
+  for (int k = n_alt > 0 ? -1 : 0; k < n_alt; k++) {
+    int wanted = status == AB_OK ? 2 * final_cost(*f) > 1.2 * current->floor_chi2 : race_stopped(fo);
+    if (!wanted) break;
+    race_rearm(fo);
+    ab_fit *g = NULL;
+    int s = run_afresh(ctx, env, p, fo, k < 0 ? first : alt[k], &g);
+    if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
+      ab_fit_destroy(*f);
+      *f = g, g = NULL;
+      status = AB_OK;
+    }
+    ab_fit_destroy(g);
+    if (status == AB_OK) ab_ctx_clear(ctx);
   }
-  ab_fit_destroy(g);
-  if (status == AB_OK) ab_ctx_clear(ctx);
   return status;
 }
 
@@ -529,17 +541,18 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = NULL;
   plist p;
-  ab_design *second = NULL;
+  ab_design *alt[DX_MAX_ALTERNATIVES] = {0};
+  int n_alt = 0;
   const dx_model *from = ch->from ? ch->from : current;
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, &second);
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, alt, &n_alt);
   ab_fit_options fo = change_options(env, ch, current);
   race_entry entry;
   if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen) race_enter(env->race, ch, p.n, &entry, &fo);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK) status = ch->afresh ? run_afresh(ctx, env, &p, &fo, d, &f) : run_fit(ctx, env, d, &p, &fo, &f);
-  if (second) status = try_runner_up(ctx, env, current, &p, &fo, second, status, &f);
+  status = try_other_orders(ctx, env, current, &p, &fo, d, alt, n_alt, status, &f);
   /* stopped on its windows, the scan's point may still lead elsewhere on
    * the whole recording if its cost there could win: the repair refits
    * from it (f is NULL) */
@@ -559,7 +572,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
     ab_fit_destroy(f);
   }
   ab_design_destroy(d);
-  ab_design_destroy(second);
+  for (int k = 0; k < n_alt; k++) ab_design_destroy(alt[k]);
   ab_ctx_destroy(ctx);
 }
 
@@ -572,7 +585,7 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
   dx_candidate scratch;
   memset(&scratch, 0, sizeof scratch);
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
-  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch, NULL);
+  if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch, NULL, NULL);
   /* Ranked by what the step leaves on the whole recording. An average over
    * the screening's windows (8 s, 16 s, all) was tried: a model that is
    * fine until the critical speed and far off after it then ranked its

@@ -126,6 +126,9 @@ typedef struct dx_candidate {
   double joint_z;          /* a correction's coefficients together, as a normal z (NAN: not one) */
   int refit;               /* the values of an effect the design has on, fitted (not switched on) */
   double floor_chi2;       /* the noise floor of its own fit */
+  /* chosen over the effect it contains by their likelihood ratio, its own
+   * size test failed (dx_search_choose): the size is unsure */
+  int size_by_lr;
   char param_name[AB_FIT_MAX_PARAMS][64];
   double param_value[AB_FIT_MAX_PARAMS], param_stderr[AB_FIT_MAX_PARAMS];
   int param_at_bound[AB_FIT_MAX_PARAMS];
@@ -232,10 +235,14 @@ double dx_mix_tail(const dx_chi2_mix *q, double x);
 
 /* Added effect i of r needs the recording (chi^2 fell far) but the final
  * fit leaves its size within DX_UNMOVED_SIGMAS standard errors of where it
- * started: the recording shows the effect, not how large it is. 1 then,
+ * started, or it was taken over the effect it contains by their
+ * likelihood ratio (size_by_lr; its value is then that of its own
+ * parameter with the largest relative standard error): the recording
+ * shows the effect, not how large it is. 1 then,
  * with its value and standard error and the parameter it trades against
  * (the largest correlation; verdict.c). */
 typedef struct dx_unsure {
+  const char *name; /* the parameter said to be unsure (the final fit's name) */
   double value, stderr_, correlation;
   const char *with; /* the final fit's parameter name, or NULL */
 } dx_unsure;
@@ -414,14 +421,15 @@ typedef struct dx_scan_params {
 
 /* Global scan of effect e's parameters on d (scan.c): sets d to the best
  * point, returns its 1/2 chi^2 (NAN: no scan or none simulated). If the
- * scan has an axis the fit does not move (a lobe order) and runner_up and
- * sp are not NULL, the best point of each value on that axis within
+ * scan has an axis the fit does not move (a lobe order) and alt and sp are
+ * not NULL, the best point of each value on that axis within
  * DX_RUNNER_UP_RATIO of the best cost is ranked by one Gauss-Newton step
- * over sp's parameters: d stays at the grid's best, *runner_up becomes a
- * copy of d at the best-ranked other value (else NULL; the caller destroys
- * it). */
+ * over sp's parameters: d stays at the grid's best, alt[0 .. *n_alt - 1]
+ * become copies of d at the other values, best-ranked first (at most
+ * DX_MAX_ALTERNATIVES; the caller destroys them). */
+#define DX_MAX_ALTERNATIVES 4
 double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
-               ab_design **runner_up);
+               ab_design **alt, int *n_alt);
 #define DX_RUNNER_UP_RATIO 3.0
 
 /* The verdict (verdict.c). */

@@ -14,8 +14,8 @@
  * cost more than the best n = 4 point, and n = 4 fitted to 39 times the
  * floor. So on such an axis the best point of each value is ranked by
  * one Gauss-Newton step (rank_by_step): the fit starts from the grid's
- * best, and the runner_up is the value the step puts first (second, if
- * that is the grid's own): the candidate is fitted from both.
+ * best, and the other values follow in the step's order: the candidate is
+ * fitted from them while its fits stop short of the floor.
  */
 #include <math.h>
 #include <stdio.h>
@@ -76,27 +76,31 @@ static int best_of_its_values(const double *grid, const double *cost, size_t poi
  * each order's best point predicts what is left after the local fit far
  * better (order 3 then leaves 8.1e4 against 9.5e4 for 4 and 1.4e5 for 6,
  * and its fit reaches the floor). So the best point of each value within
- * DX_RUNNER_UP_RATIO of the best cost is ranked by that step: *first and
- * *second the two it puts best (points where none). */
-static void rank_by_step(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp, int axes,
-                         const char *const *keys, const int *fixed, const double *grid, const double *cost,
-                         size_t points, double best, size_t *first, size_t *second) {
-  double step_first = INFINITY, step_second = INFINITY;
-  *first = *second = points;
+ * DX_RUNNER_UP_RATIO of the best cost is ranked by that step: rank[0 ..
+ * return - 1], best first. The step is a guide, not a verdict: on a
+ * washer-like rig whose base fit had bent the unbalance 19 % low, 40 um of
+ * three lobes ranked order 3 fourth (steps 8.4e3, 1.3e4, 2.1e4, 1.1e5 for
+ * orders 5, 6, 4, 3); the caller fits down the list while the fits miss. */
+static int rank_by_step(const dx_env *env, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp, int axes,
+                        const char *const *keys, const int *fixed, const double *grid, const double *cost,
+                        size_t points, double best, size_t *rank, int max_rank) {
+  double step_of[DX_MAX_ALTERNATIVES + 1];
+  int n = 0;
   for (size_t k = 0; k < points; k++) {
     if (!(cost[k] <= DX_RUNNER_UP_RATIO * best) || !best_of_its_values(grid, cost, points, axes, fixed, k)) continue;
     set_point(ctx, d, axes, keys, grid + k * (size_t)axes);
     double now, step;
     if (ab_fit_linear_gain(ctx, d, env->m, sp->horizon_s, sp->n, sp->names, &now, &step) != AB_OK || !isfinite(step))
       continue;
-    if (step < step_first) {
-      *second = *first, step_second = step_first;
-      *first = k, step_first = step;
-    } else if (step < step_second) {
-      *second = k, step_second = step;
+    int at = n < max_rank ? n++ : max_rank; /* insertion into the sorted list, the worst falls off */
+    while (at > 0 && step < step_of[at - 1]) {
+      if (at < max_rank) rank[at] = rank[at - 1], step_of[at] = step_of[at - 1];
+      at--;
     }
+    if (at < max_rank) rank[at] = k, step_of[at] = step;
   }
   ab_ctx_clear(ctx);
+  return n;
 }
 
 /* The grid, mixed radix with axis 0 fastest. */
@@ -107,9 +111,9 @@ static void fill_grid(const dx_effect *e, int axes, size_t points, double *grid)
 }
 
 double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
-               ab_design **runner_up) {
+               ab_design **alt, int *n_alt) {
   int axes = n_axes(e), fixed[3];
-  if (runner_up) *runner_up = NULL;
+  if (n_alt) *n_alt = 0;
   if (axes == 0) return NAN;
   size_t points = 1;
   for (int a = 0; a < axes; a++) {
@@ -120,7 +124,8 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
   const char *keys[3];
   for (int a = 0; a < axes; a++) keys[a] = e->scan[a].key;
   double best = NAN;
-  size_t at = 0, second = points;
+  size_t at = 0, rank[DX_MAX_ALTERNATIVES + 1];
+  int n_rank = 0;
   double horizon = e->scan_horizon_s > 0 ? e->scan_horizon_s : INFINITY;
   if (grid && cost) {
     fill_grid(e, axes, points, grid);
@@ -128,19 +133,21 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
       for (size_t k = 0; k < points; k++)
         if (isfinite(cost[k]) && !(cost[k] >= best)) best = cost[k], at = k;
   }
-  if (isfinite(best) && runner_up && sp && fixed_axes(e, axes, fixed)) {
+  if (isfinite(best) && alt && n_alt && sp && fixed_axes(e, axes, fixed)) {
     dx_scan_params at_horizon = *sp;
     at_horizon.horizon_s = horizon;
-    size_t first;
-    rank_by_step(env, ctx, d, &at_horizon, axes, keys, fixed, grid, cost, points, best, &first, &second);
-    if (first < points && !same_fixed(grid, axes, fixed, first, at)) second = first; /* the grid's best stays first */
-    else if (second < points && same_fixed(grid, axes, fixed, second, at)) second = points;
+    n_rank = rank_by_step(env, ctx, d, &at_horizon, axes, keys, fixed, grid, cost, points, best, rank,
+                          DX_MAX_ALTERNATIVES + 1);
   }
   if (isfinite(best)) {
     best = cost[at];
     set_point(ctx, d, axes, keys, grid + at * (size_t)axes);
-    if (second < points && ab_design_copy(ctx, d, runner_up) == AB_OK)
-      set_point(ctx, *runner_up, axes, keys, grid + second * (size_t)axes);
+    /* the grid's best stays first; the others in the step's order */
+    for (int r = 0; r < n_rank && *n_alt < DX_MAX_ALTERNATIVES; r++) {
+      if (same_fixed(grid, axes, fixed, rank[r], at) || ab_design_copy(ctx, d, &alt[*n_alt]) != AB_OK) continue;
+      set_point(ctx, alt[*n_alt], axes, keys, grid + rank[r] * (size_t)axes);
+      (*n_alt)++;
+    }
   }
   ab_ctx_clear(ctx);
   free(grid), free(cost);

@@ -30,7 +30,7 @@ void dx_search_fit_all(dx_state *st, int n, const dx_change *ch, dx_candidate *c
 void dx_search_race_all(dx_state *st, int n, const int *order, const dx_change *ch, dx_candidate *c, ab_fit **fits,
                         const dx_round *so_far);
 /* The round's best significant candidate, or -1. */
-int dx_search_choose(const dx_state *st, const dx_round *round);
+int dx_search_choose(const dx_state *st, dx_round *round);
 /* Locate the current model's mismatch again. */
 int dx_search_relocate(dx_state *st);
 /* Take an added effect out of the result (delta_bic: what its removal cost). */

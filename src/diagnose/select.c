@@ -152,10 +152,30 @@ static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
   return status;
 }
 
+/* Does container c beat inner, the significant effect it contains, by
+ * their likelihood ratio, whatever its own size test says? A break-away peak is no local quantity: above
+ * the torque that holds the ball any mu_s gives nearly the same run, so its
+ * standard error says little. On a washer-like rig (mu_s 4e-3 over mu_r
+ * 1e-3) the static law's fit lowered chi^2 by 369 below rolling friction's
+ * and reached the floor, with mu_s = 0.0065 +- 0.0051; rolling was added
+ * and the rest went to a correction. The likelihood ratio between the two
+ * is the test of the peak, with BIC, and the container must reach the floor
+ * (nothing else it could be absorbing) and have a peak (its size test at
+ * 0 standard errors). */
+static int beats_contained(const dx_candidate *c, const dx_candidate *inner, const dx_options *o) {
+  const dx_effect *e = &dx_effects[c->index];
+  if (!c->fitted || c->screened || !c->identified || !e->contains || strcmp(e->contains, inner->effect) != 0) return 0;
+  if (!(c->stats.chi2 <= o->adequate_excess * c->floor_chi2) || !(c->stats.bic - inner->stats.bic < -o->bic_threshold))
+    return 0;
+  int df = c->stats.n_params - inner->stats.n_params;
+  if (df <= 0 || !(gsl_cdf_chisq_Q(inner->stats.chi2 - c->stats.chi2, df) < o->p_threshold)) return 0;
+  return !e->size_ok || e->size_ok(c, 0);
+}
+
 /* Among significant candidates the best by BIC; an effect that contains
  * another (static rolling contains rolling) must beat that one as an
- * effect beats the model. */
-int dx_search_choose(const dx_state *st, const dx_round *round) {
+ * effect beats the model, or by beats_contained (then its size_by_lr). */
+int dx_search_choose(const dx_state *st, dx_round *round) {
   const dx_options *o = st->env.o;
   int best = -1;
   for (int i = 0; i < round->n_candidates; i++)
@@ -170,6 +190,13 @@ int dx_search_choose(const dx_state *st, const dx_round *round) {
     dx_candidate against = round->candidate[best];
     against.delta_bic = against.stats.bic - inner->stats.bic;
     if (!dx_significant(&against, o, inner->stats.chi2)) best = i;
+  }
+  for (int i = 0; i < round->n_candidates; i++) {
+    dx_candidate *c = &round->candidate[i];
+    if (i == best || !beats_contained(c, &round->candidate[best], o)) continue;
+    const dx_effect *e = &dx_effects[c->index];
+    c->size_by_lr = e->size_ok && !e->size_ok(c, o->magnitude_sigmas);
+    return i;
   }
   return best;
 }

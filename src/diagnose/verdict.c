@@ -134,18 +134,35 @@ static void sensitive_sentence(const dx_mismatch *m, char *out, size_t n) {
          "beyond its standard errors.", cause, shown > 1 ? "those stretches" : "that stretch");
 }
 
+static int final_index(const ab_fit *fit, const char *name) {
+  for (int j = 0; j < ab_fit_n_params(fit); j++)
+    if (strcmp(ab_fit_param_name(fit, j), name) == 0) return j;
+  return -1;
+}
+
+/* The effect's own parameter the final fit knows least, relatively. */
+static int least_known(const ab_fit *fit, const dx_effect *e) {
+  int at = -1;
+  double worst = -1;
+  for (int k = 0; k < 3 && e->params[k]; k++) {
+    int j = final_index(fit, e->params[k]);
+    double rel = j < 0 ? NAN : ab_fit_stderr(fit, j) / fabs(ab_fit_value(fit, j));
+    if (j >= 0 && rel > worst) worst = rel, at = j;
+  }
+  return at;
+}
+
 int dx_size_unsure(const dx_result *r, int i, dx_unsure *u) {
   const ab_fit *fit = r->final_fit;
   const dx_candidate *c = &r->added[i];
-  if (!fit || c->magnitude < 0) return 0;
-  int at = -1, np = ab_fit_n_params(fit);
-  for (int j = 0; j < np; j++)
-    if (strcmp(ab_fit_param_name(fit, j), c->param_name[c->magnitude]) == 0) at = j;
+  if (!fit || (c->magnitude < 0 && !c->size_by_lr)) return 0;
+  int at = c->size_by_lr ? least_known(fit, &dx_effects[c->index]) : final_index(fit, c->param_name[c->magnitude]);
   if (at < 0) return 0;
+  u->name = ab_fit_param_name(fit, at);
   u->value = ab_fit_value(fit, at), u->stderr_ = ab_fit_stderr(fit, at);
-  if (!(fabs(u->value - c->magnitude_origin) <= DX_UNMOVED_SIGMAS * u->stderr_)) return 0;
+  if (!c->size_by_lr && !(fabs(u->value - c->magnitude_origin) <= DX_UNMOVED_SIGMAS * u->stderr_)) return 0;
   u->with = NULL, u->correlation = NAN;
-  for (int j = 0; j < np; j++) {
+  for (int j = 0; j < ab_fit_n_params(fit); j++) {
     double rho = ab_fit_correlation(fit, at, j);
     if (j != at && (!u->with || fabs(rho) > fabs(u->correlation))) u->with = ab_fit_param_name(fit, j), u->correlation = rho;
   }
@@ -157,8 +174,13 @@ static void unsure_size_sentence(const dx_result *r, char *out, size_t n) {
   for (int i = 0; i < r->n_added; i++) {
     if (!dx_size_unsure(r, i, &u)) continue;
     const dx_candidate *c = &r->added[i];
-    append(out, n, " The recording shows %s but not its size: %s = %.4g +- %.2g is within %.0f standard errors of "
-           "%.4g", c->effect, c->param_name[c->magnitude], u.value, u.stderr_, DX_UNMOVED_SIGMAS, c->magnitude_origin);
+    if (c->size_by_lr)
+      append(out, n, " The recording shows %s (its fit beats that of %s, which it contains, by their likelihood "
+             "ratio) but not its size: %s = %.4g +- %.2g", c->effect, dx_effects[c->index].contains, u.name, u.value,
+             u.stderr_);
+    else
+      append(out, n, " The recording shows %s but not its size: %s = %.4g +- %.2g is within %.0f standard errors of "
+             "%.4g", c->effect, u.name, u.value, u.stderr_, DX_UNMOVED_SIGMAS, c->magnitude_origin);
     if (u.with) append(out, n, " (it trades against %s, correlation %.2f)", u.with, u.correlation);
     append(out, n, ".");
   }
