@@ -22,4 +22,18 @@ static inline void growing_unbalance(void *u, const mdl_params *p, const mdl_ext
   rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
 }
 
+/* Dry friction in the rotor's bearing (a rub, a seal on the shaft): a
+ * force of 0.2 N against the whirl's velocity in the fixed frame,
+ * whatever its speed. Neither the bushing nor any linear support term has
+ * this form. In support_law's units it is 0.2 N / (k eps) = 0.2 N /
+ * (omega_1^2 m_u r_u): 15.625 % on the reference rig, 5.56 % on the
+ * washer-like drum. */
+static inline void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
+                                    double *rotor, double *fluid) {
+  (void)u, (void)p, (void)ball, (void)fluid;
+  double force_n = 0.2, v_smooth_m_s = 2e-4, speed = hypot(hypot(s->vx, s->vy), v_smooth_m_s);
+  rotor[0] += -force_n * s->vx / speed;
+  rotor[1] += -force_n * s->vy / speed;
+}
+
 #endif

@@ -34,8 +34,8 @@ static ab_design *tight_reference(void) {
   return d;
 }
 
-static void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
-                             double *fluid) {
+static void bearing_friction_as_family(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
+                                       double *rotor, double *fluid) {
   (void)u, (void)ball, (void)fluid;
   double eps = p->unbalance / p->M_tot, v0 = 0.01 * eps * p->nominal; /* the family's smoothing */
   double speed = hypot(hypot(s->vx, s->vy), v0);
@@ -94,7 +94,7 @@ static void test_support_law_dry_friction(void **state) {
   (void)state;
   mdl_params p = reference_params();
   double k_eps = p.k * p.unbalance / p.M_tot, effect;
-  assert_true(compare("support_law", 3, 100 * DRY_N / k_eps, bearing_friction, &effect) < 1e-6);
+  assert_true(compare("support_law", 3, 100 * DRY_N / k_eps, bearing_friction_as_family, &effect) < 1e-6);
   assert_true(effect > 0.05);
 }
 

@@ -55,19 +55,6 @@ static void warming_fluid(void *u, const mdl_params *p, const mdl_extra_state *s
     fluid[j] += 0.4 * (s->t / p->end) * p->race[j].beta * (s->omega - s->fluid_speed[j]);
 }
 
-/* Dry friction in the rotor's bearing (a rub, a seal on the shaft): a
- * force of 0.2 N against the whirl's velocity in the fixed frame,
- * whatever its speed. Neither the bushing nor any linear support term has
- * this form. In support_law's units it is 0.2 N / (k eps) = 15.625 % (k =
- * M_tot omega_1^2 = 2.9532 kg x 2500/s^2, eps = 512 g mm / M_tot). */
-static void bearing_friction(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
-                             double *fluid) {
-  (void)u, (void)p, (void)ball, (void)fluid;
-  double force_n = 0.2, v_smooth_m_s = 2e-4, speed = hypot(hypot(s->vx, s->vy), v_smooth_m_s);
-  rotor[0] += -force_n * s->vx / speed;
-  rotor[1] += -force_n * s->vy / speed;
-}
-
 /* Turbulent spin-up: an extra torque on the fluid growing with the square
  * of its lag behind the rotor (0.03 beta per rad/s of lag). */
 static void turbulent_spinup(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,

@@ -186,6 +186,7 @@ int cli_diagnose_json(ab_ctx *ctx, const char *cmd, const dx_result *r, const ch
     json_string(&w, "effect", r->removed[i].effect.effect);
     json_int(&w, "round", r->removed[i].round);
     json_number(&w, "delta_bic", r->removed[i].delta_bic);
+    json_bool(&w, "replaced_by_correction", r->removed[i].by_correction);
     json_end_object(&w);
   }
   json_end_array(&w);

@@ -502,36 +502,49 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   return s;
 }
 
-/* A fit from the scan's best point that stops short of the floor (one
- * within 20 % of the current model's floor needs no rescue), or one the
- * race stopped, may sit on the wrong value of an axis the fit does not
- * move (a lobe order), or have started from values of the current model
- * bent by what that model lacks. Then the orders are fitted afresh (from
- * the design's values of the base parameters, windows from the start):
- * the scan's best first (first), the others in its ranking (alt), until
- * one needs no rescue; the best is kept. On a washer-like rig with 40 um of
- * three lobes the base fit had put the unbalance at 2521 g mm (design and
- * truth 4000) and the ball at 19.6 g (22); from there order 3 stopped at
- * 220 times the floor and order 4 was kept at 2.4 times, while afresh
- * order 3 reached the floor (40.03 um) in 3.8 s of one thread. Returns the
- * status of what *f now holds. */
+/* A fit that needs no rescue: within 20 % of the current model's floor. */
+static int needs_rescue(const dx_model *current, const ab_fit *f) {
+  return !f || 2 * final_cost(f) > 1.2 * current->floor_chi2;
+}
+
+/* Keep the better of *f and the fit of `from` (run_fit, or run_afresh). */
+static int keep_better(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
+                       const ab_design *from, int afresh, int status, ab_fit **f) {
+  race_rearm(fo);
+  ab_fit *g = NULL;
+  int s = afresh ? run_afresh(ctx, env, p, fo, from, &g) : run_fit(ctx, env, from, p, fo, &g);
+  if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
+    ab_fit_destroy(*f);
+    *f = g, g = NULL;
+    status = AB_OK;
+  }
+  ab_fit_destroy(g);
+  if (status == AB_OK) ab_ctx_clear(ctx);
+  return status;
+}
+
+/* On an axis the fit does not move (a lobe order) the fit from the scan's
+ * best (first) may sit on the wrong value. A first fit that stops short of
+ * the floor, or that the race stopped, is rescued by the scan's best other
+ * value (alt[0]), fitted locally. With orders_afresh (a second pass of the
+ * round, select.c) every value is fitted afresh instead, from the design's
+ * values of the base parameters on windows from the start, the scan's best
+ * first and the others in its ranking, until one needs no rescue: the
+ * current model's values may be bent by what it lacks. On a washer-like rig
+ * with 40 um of three lobes the base fit had put the unbalance at 2521 g mm
+ * (design and truth 4000) and the ball at 19.6 g (22); from there order 3
+ * stopped at 220 times the floor and order 4 reached 2.4 times and was
+ * named, while afresh order 3 reached the floor (40.03 um) in 3.8 s of one
+ * thread. Returns the status of what *f now holds. */
 static int try_other_orders(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
                             const ab_fit_options *fo, const ab_design *first, ab_design *const *alt, int n_alt,
-                            int status, ab_fit **f) {
-  for (int k = n_alt > 0 ? -1 : 0; k < n_alt; k++) {
-    int wanted = status == AB_OK ? 2 * final_cost(*f) > 1.2 * current->floor_chi2 : race_stopped(fo);
-    if (!wanted) break;
-    race_rearm(fo);
-    ab_fit *g = NULL;
-    int s = run_afresh(ctx, env, p, fo, k < 0 ? first : alt[k], &g);
-    if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
-      ab_fit_destroy(*f);
-      *f = g, g = NULL;
-      status = AB_OK;
-    }
-    ab_fit_destroy(g);
-    if (status == AB_OK) ab_ctx_clear(ctx);
+                            int orders_afresh, int status, ab_fit **f) {
+  if (!orders_afresh) {
+    int wanted = status == AB_OK ? needs_rescue(current, *f) : race_stopped(fo);
+    return n_alt > 0 && wanted ? keep_better(ctx, env, p, fo, alt[0], 0, status, f) : status;
   }
+  for (int k = -1; k < n_alt && needs_rescue(current, *f); k++)
+    status = keep_better(ctx, env, p, fo, k < 0 ? first : alt[k], 1, status, f);
   return status;
 }
 
@@ -551,8 +564,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen) race_enter(env->race, ch, p.n, &entry, &fo);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
-  if (status == AB_OK) status = ch->afresh ? run_afresh(ctx, env, &p, &fo, d, &f) : run_fit(ctx, env, d, &p, &fo, &f);
-  status = try_other_orders(ctx, env, current, &p, &fo, d, alt, n_alt, status, &f);
+  if (status == AB_OK && ch->orders_afresh) status = ab_fail(ctx, AB_ERR_FIT, "no lobe order fitted afresh");
+  else if (status == AB_OK) status = ch->afresh ? run_afresh(ctx, env, &p, &fo, d, &f) : run_fit(ctx, env, d, &p, &fo, &f);
+  if (n_alt > 0 || ch->orders_afresh) status = try_other_orders(ctx, env, current, &p, &fo, d, alt, n_alt, ch->orders_afresh, status, &f);
   /* stopped on its windows, the scan's point may still lead elsewhere on
    * the whole recording if its cost there could win: the repair refits
    * from it (f is NULL) */

@@ -145,6 +145,7 @@ typedef struct dx_removed {
   dx_candidate effect; /* as it was when added */
   int round;           /* 1-based round after which it was dropped */
   double delta_bic;    /* BIC with it minus without it, at the removal */
+  int by_correction;   /* replaced by the generic correction on the base model */
 } dx_removed;
 
 typedef struct dx_generic {
@@ -247,6 +248,8 @@ typedef struct dx_unsure {
   const char *with; /* the final fit's parameter name, or NULL */
 } dx_unsure;
 int dx_size_unsure(const dx_result *r, int i, dx_unsure *u);
+/* The same for candidate c in the model fitted as fit. */
+int dx_size_unsure_in(const ab_fit *fit, const dx_candidate *c, dx_unsure *u);
 
 /* RMS, chi^2, BIC and AICc of a fit. */
 void dx_model_stats_of(const ab_fit *fit, dx_model_stats *s);
@@ -368,6 +371,7 @@ typedef struct dx_change {
   int screen; /* a short fit, to rank candidates */
   int refit;  /* add: fit the values of an effect the design has on */
   int afresh; /* a correction from the design's values of the base parameters (candidate.c) */
+  int orders_afresh; /* every value of an axis the fit does not move, fitted afresh (candidate.c) */
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;
@@ -428,6 +432,8 @@ typedef struct dx_scan_params {
  * become copies of d at the other values, best-ranked first (at most
  * DX_MAX_ALTERNATIVES; the caller destroys them). */
 #define DX_MAX_ALTERNATIVES 4
+/* Does e's scan have an axis its fit does not move (a lobe order)? */
+int dx_effect_fixed_axis(const dx_effect *e);
 double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d, const dx_scan_params *sp,
                ab_design **alt, int *n_alt);
 #define DX_RUNNER_UP_RATIO 3.0

@@ -295,6 +295,29 @@ static void note_rivals(const dx_state *st, const dx_round *round, int best, dx_
   }
 }
 
+/* Adopt candidate best of a generic round (its fit leaves fits[]); a
+ * correction on the base model replaces the named effects (their BIC
+ * against it: delta_bic of each removal). */
+static void take_generic(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int best, int *status) {
+  round->chosen = best;
+  dx_candidate *c = &round->candidate[best];
+  if (ch[best].from) /* the base model with the correction: the named effects go */
+    for (int e = 0; e < DX_N_EFFECTS; e++)
+      if (st->cur.has[e]) {
+        st->cur.has[e] = 0;
+        int before = st->r->n_removed;
+        dx_search_drop_added(st->r, e, st->cur.stats.bic - c->stats.bic);
+        if (st->r->n_removed > before) st->r->removed[before].by_correction = 1;
+      }
+  st->cur.generic = ch[best].add;
+  st->r->has_generic = 1;
+  dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
+  note_rivals(st, round, best, &st->r->generic);
+  dx_model_adopt(&st->cur, fits[best], st->r->base_fit);
+  fits[best] = NULL;
+  *status = dx_search_relocate(st);
+}
+
 /* The generic round: every correction family on the current model. */
 int dx_forward_generic(dx_state *st, int *status) {
   dx_round *round = dx_search_new_round(st, DX_GENERIC);
@@ -325,20 +348,74 @@ int dx_forward_generic(dx_state *st, int *status) {
   if (!any_at_floor(st, round, fits)) refit_afresh(st, round, ch, fits);
   if (!any_at_floor(st, round, fits)) race_afresh(st, round, ch, fits);
   int best = dx_search_choose(st, round);
-  if (best >= 0) {
-    round->chosen = best;
-    dx_candidate *c = &round->candidate[best];
-    if (ch[best].from) /* the base model with the correction: the named effects go */
-      for (int e = 0; e < DX_N_EFFECTS; e++)
-        if (st->cur.has[e]) st->cur.has[e] = 0, dx_search_drop_added(st->r, e, NAN);
-    st->cur.generic = ch[best].add;
-    st->r->has_generic = 1;
-    dx_generic_describe(fits[best], ch[best].add, c, &st->r->generic);
-    note_rivals(st, round, best, &st->r->generic);
-    dx_model_adopt(&st->cur, fits[best], st->r->base_fit);
-    fits[best] = NULL;
-    *status = dx_search_relocate(st);
+  if (best >= 0) take_generic(st, round, ch, fits, best, status);
+  for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
+  base.fit = NULL; /* borrowed */
+  return best >= 0;
+}
+
+/* Does the current model hold a named effect whose size the recording does
+ * not show (dx_size_unsure_in; not one taken by a likelihood ratio over the
+ * effect it contains, whose presence that ratio shows)? */
+static int holds_unsure(const dx_state *st) {
+  dx_unsure u;
+  for (int i = 0; i < st->r->n_added; i++)
+    if (!st->r->added[i].size_by_lr && dx_size_unsure_in(st->cur.fit, &st->r->added[i], &u)) return 1;
+  return 0;
+}
+
+/* A named effect whose size stays within two standard errors of zero may
+ * be standing in for physics it does not have. On the washer-like rig a
+ * dry friction of 0.2 N in the rotor's bearing was taken by a viscoelastic
+ * bushing of 2157 +- 1700 N/m (trading against the ball's mass at 0.85),
+ * at the floor only because positioning's floor holds the geometry's
+ * tolerance; support_law on the base model reaches the floor with a BIC
+ * lower by 109. So a model at its floor that holds such an effect is
+ * challenged: every family is ranked on the base model by its
+ * Gauss-Newton step, the best DX_GENERIC_FULL_FITS are fitted in full on
+ * it as a race against the current model (one whose window already costs
+ * more than the whole current model stops there), and the best that
+ * reaches the floor with a BIC lower by more than the threshold replaces
+ * the named effects. */
+int dx_challenge_unsure(dx_state *st, int *status) {
+  if (!st->located.adequate || !holds_unsure(st)) return 0;
+  dx_round *round = dx_search_new_round(st, DX_GENERIC);
+  if (!round) return 0;
+  dx_model base = {0};
+  dx_model_adopt(&base, st->r->base_fit, NULL);
+  dx_model_set_misfit(&base, &st->r->mismatch);
+  dx_change ch[DX_MAX_CANDIDATES];
+  int n = 0;
+  for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++, n++) {
+    dx_candidate *c = &round->candidate[n];
+    c->effect = corr_families[f].name, c->signature = "on the base model, challenging an effect of unsure size";
+    c->kind = DX_GENERIC, c->index = f;
+    ch[n] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .from = &base};
   }
+  round->n_candidates = n;
+  progress(st, "round %d: an added effect's size is unsure; %d correction families on the base model challenge it",
+           st->r->n_rounds, n);
+#pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
+  for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
+  int pick[DX_GENERIC_FULL_FITS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
+  for (int i; k < DX_GENERIC_FULL_FITS && (i = best_ranked(round, ch, taken, -1)) >= 0;) taken[i] = 1, pick[k++] = i;
+  dx_change sel_ch[DX_GENERIC_FULL_FITS];
+  dx_candidate sel[DX_GENERIC_FULL_FITS];
+  ab_fit *sel_fits[DX_GENERIC_FULL_FITS] = {0}, *fits[DX_MAX_CANDIDATES] = {0};
+  for (int j = 0; j < k; j++) sel_ch[j] = ch[pick[j]], sel[j] = round->candidate[pick[j]];
+  dx_search_race_all(st, k, NULL, sel_ch, sel, sel_fits, NULL);
+  int best = -1;
+  for (int j = 0; j < k; j++) {
+    round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
+    dx_mismatch m;
+    if (sel[j].fitted && sel[j].stats.bic < st->cur.stats.bic - st->env.o->bic_threshold &&
+        (best < 0 || sel[j].stats.bic < round->candidate[best].stats.bic) &&
+        dx_locate(st->ctx, sel_fits[j], st->env.o->adequate_excess, &m) == AB_OK && m.adequate)
+      best = pick[j];
+  }
+  for (int i = 0; i < n; i++)
+    if (!taken[i]) snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure, "not fitted: ranked below the best %d", k);
+  if (best >= 0) take_generic(st, round, ch, fits, best, status);
   for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
   base.fit = NULL; /* borrowed */
   return best >= 0;

@@ -42,6 +42,11 @@ static int fixed_axes(const dx_effect *e, int axes, int *fixed) {
   return any;
 }
 
+int dx_effect_fixed_axis(const dx_effect *e) {
+  int fixed[3];
+  return fixed_axes(e, n_axes(e), fixed);
+}
+
 static void set_point(ab_ctx *ctx, ab_design *d, int axes, const char *const *keys, const double *x) {
   for (int a = 0; a < axes; a++) {
     char text[32];

@@ -39,5 +39,8 @@ void dx_search_drop_added(dx_result *r, int effect, double delta_bic);
 dx_round *dx_search_new_round(dx_state *st, int kind);
 /* The generic round (generic_round.c): returns 1 if a correction was added. */
 int dx_forward_generic(dx_state *st, int *status);
+/* The challenge of named effects whose size the recording does not show
+ * (generic_round.c): 1 if a correction on the base model replaced them. */
+int dx_challenge_unsure(dx_state *st, int *status);
 
 #endif

@@ -294,6 +294,40 @@ static int polish(dx_state *st) {
   return dx_search_relocate(st);
 }
 
+/* When no candidate of the round reaches the floor, those with an axis
+ * their fit does not move (race lobes) are fitted again with every value
+ * of it afresh (dx_change.orders_afresh, candidate.c), as a race against
+ * the round, and take the new fit where it is better. Only then: on a
+ * recording whose effect another candidate explains, five fits afresh of
+ * a losing lobe candidate cost 20 s of a 48 s diagnosis. */
+static void rescue_orders(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits, int n) {
+  dx_change again[DX_MAX_CANDIDATES];
+  dx_candidate c[DX_MAX_CANDIDATES];
+  ab_fit *refits[DX_MAX_CANDIDATES] = {0};
+  int who[DX_MAX_CANDIDATES], k = 0;
+  for (int i = 0; i < n; i++) {
+    const dx_candidate *ci = &round->candidate[i];
+    if (ci->fitted && ci->stats.chi2 <= st->env.o->adequate_excess * ci->floor_chi2) return;
+    if (!ch[i].refit && dx_effect_fixed_axis(&dx_effects[ch[i].add])) who[k] = i, k++;
+  }
+  for (int j = 0; j < k; j++) {
+    again[j] = ch[who[j]], again[j].orders_afresh = 1;
+    c[j] = round->candidate[who[j]], c[j].fitted = 0;
+  }
+  if (k == 0) return;
+  progress(st, "no candidate reaches the floor: fitting %d lobe candidate(s) afresh, order by order", k);
+  dx_search_race_all(st, k, NULL, again, c, refits, round);
+  for (int j = 0; j < k; j++) {
+    dx_candidate *old = &round->candidate[who[j]];
+    if (c[j].fitted && (!old->fitted || c[j].stats.chi2 < old->stats.chi2)) {
+      *old = c[j];
+      ab_fit_destroy(fits[who[j]]);
+      fits[who[j]] = refits[j], refits[j] = NULL;
+    }
+    ab_fit_destroy(refits[j]);
+  }
+}
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
@@ -332,6 +366,7 @@ static int forward_named(dx_state *st, int *status) {
   memcpy(round->candidate, all, (size_t)n * sizeof all[0]);
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   if (*status == AB_OK) *status = refit_from_unmoved(st, round, fits);
+  if (*status == AB_OK) rescue_orders(st, round, ch, fits, n);
   /* Next round, a candidate that made the fit worse is not tried again
    * (adding an effect does not rescue it), except a law fitted afresh, once:
    * with another effect missing it can land in a valley far worse than
@@ -439,6 +474,7 @@ static int search(dx_state *st) {
     while (status == AB_OK && backward(st, keep, &status)) {}
   }
   if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
+  if (status == AB_OK && st->env.o->generic && dx_challenge_unsure(st, &status)) return status;
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
       dx_forward_generic(st, &status)) {
     while (status == AB_OK && backward(st, -1, &status)) {}

@@ -153,8 +153,10 @@ static int least_known(const ab_fit *fit, const dx_effect *e) {
 }
 
 int dx_size_unsure(const dx_result *r, int i, dx_unsure *u) {
-  const ab_fit *fit = r->final_fit;
-  const dx_candidate *c = &r->added[i];
+  return dx_size_unsure_in(r->final_fit, &r->added[i], u);
+}
+
+int dx_size_unsure_in(const ab_fit *fit, const dx_candidate *c, dx_unsure *u) {
   if (!fit || (c->magnitude < 0 && !c->size_by_lr)) return 0;
   int at = c->size_by_lr ? least_known(fit, &dx_effects[c->index]) : final_index(fit, c->param_name[c->magnitude]);
   if (at < 0) return 0;
@@ -184,6 +186,14 @@ static void unsure_size_sentence(const dx_result *r, char *out, size_t n) {
     if (u.with) append(out, n, " (it trades against %s, correlation %.2f)", u.with, u.correlation);
     append(out, n, ".");
   }
+}
+
+/* Named effects the correction on the base model replaced. */
+static void replaced_sentence(const dx_result *r, char *out, size_t n) {
+  for (int i = 0; i < r->n_removed; i++)
+    if (r->removed[i].by_correction)
+      append(out, n, " %s, added first, was replaced by the correction (BIC %.1f higher with it).",
+             r->removed[i].effect.effect, r->removed[i].delta_bic);
 }
 
 void dx_write_verdict(dx_result *r) {
@@ -224,6 +234,7 @@ void dx_write_verdict(dx_result *r) {
            r->base.rms_angle_rad, r->final.rms_angle_rad, floor_rms(f), r->base.bic, r->final.bic, floor_words);
     generic_sentence(r, v, n);
     if (r->has_generic) append(v, n, " No named effect explains this; the correction models it.");
+    replaced_sentence(r, v, n);
     break;
   default:
     /* far from the floor "100 %" of the misfit can leave many times the noise: say both */
