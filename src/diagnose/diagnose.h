@@ -398,6 +398,8 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
 /* The share of current's chi^2 above its floor that a model of chi^2 chi2
  * removes (NAN when current is at its floor). */
 double dx_share_explained(const dx_model *current, double chi2);
+/* How far c's size moved from where it started (c->magnitude >= 0; judge.c). */
+double dx_size_moved(const dx_candidate *c);
 /* Did named candidate c leave its size within DX_UNMOVED_SIGMAS standard
  * errors of where it started (0 for a new effect, the design's value for a
  * refit)? 0 for a correction or an effect without a size. On the two-ball

@@ -414,7 +414,9 @@ int dx_challenge_unsure(dx_state *st, int *status) {
       best = pick[j];
   }
   for (int i = 0; i < n; i++)
-    if (!taken[i]) snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure, "not fitted: ranked below the best %d", k);
+    if (!taken[i])
+      snprintf(round->candidate[i].failure, sizeof round->candidate[i].failure, "not fitted: ranked below the best %d",
+               k);
   if (best >= 0) take_generic(st, round, ch, fits, best, status);
   for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
   base.fit = NULL; /* borrowed */

@@ -153,9 +153,9 @@ static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
 }
 
 /* Does container c beat inner, the significant effect it contains, by
- * their likelihood ratio, whatever its own size test says? A break-away peak is no local quantity: above
- * the torque that holds the ball any mu_s gives nearly the same run, so its
- * standard error says little. On a washer-like rig (mu_s 4e-3 over mu_r
+ * their likelihood ratio, whatever its own size test says? A break-away
+ * peak is no local quantity: above the torque that holds the ball any
+ * mu_s gives nearly the same run, so its standard error says little. On a washer-like rig (mu_s 4e-3 over mu_r
  * 1e-3) the static law's fit lowered chi^2 by 369 below rolling friction's
  * and reached the floor, with mu_s = 0.0065 +- 0.0051; rolling was added
  * and the rest went to a correction. The likelihood ratio between the two

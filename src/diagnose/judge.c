@@ -1,0 +1,117 @@
+/* judge.c -- what the diagnosis measures a model and a candidate by: a
+ * model's noise floor and the misfit above it that an effect could
+ * explain, and the rule that decides whether a fitted candidate is a
+ * significant improvement (split from candidate.c, which fits them).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "diagnose.h"
+
+/* chi^2 an adequate model would leave: sum over frames of the frame's
+ * floor (1 + the drive's share for every ball seen). */
+double dx_floor_chi2(const ab_fit *fit) {
+  const double *floor = ab_fit_series(fit, AB_FS_PSI_FLOOR);
+  double sum = 0;
+  for (size_t i = 0; i < ab_fit_n_series(fit); i++) sum += floor[i];
+  return sum;
+}
+
+void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
+  if (m->fit != keep) ab_fit_destroy(m->fit);
+  m->fit = fit;
+  m->n_params = ab_fit_n_params(fit);
+  for (int j = 0; j < m->n_params; j++) snprintf(m->params[j], 64, "%s", ab_fit_param_name(fit, j));
+  dx_model_stats_of(fit, &m->stats);
+  m->floor_chi2 = dx_floor_chi2(fit);
+  dx_model_set_misfit(m, NULL);
+}
+
+/* What of the chi^2 an effect could explain: the excess over the floor on
+ * the whole recording, or over the systematic stretches where that is more
+ * (located: the model's mismatch; NULL: not located). A model within 1 %
+ * of its floor on the whole has no misfit there. */
+void dx_model_set_misfit(dx_model *m, const dx_mismatch *located) {
+  double whole = m->stats.chi2 - m->floor_chi2;
+  if (!(whole > 0.01 * m->floor_chi2)) whole = 0;
+  double local = located && !located->adequate ? located->local_excess_chi2 : 0;
+  m->misfit_chi2 = fmax(whole, local);
+}
+
+int dx_model_locate(ab_ctx *ctx, dx_model *m, double adequate_excess, dx_mismatch *out) {
+  int status = dx_locate(ctx, m->fit, adequate_excess, out);
+  if (status == AB_OK) dx_model_set_misfit(m, out);
+  return status;
+}
+
+double dx_share_explained(const dx_model *current, double chi2) {
+  /* a share of nothing is no number: a model at its floor has no misfit to explain */
+  double excess = current->misfit_chi2;
+  return excess > 0 ? (current->stats.chi2 - chi2) / excess : NAN;
+}
+
+/* How far c's size moved from where it started (c->magnitude >= 0). */
+double dx_size_moved(const dx_candidate *c) {
+  return fabs(c->param_value[c->magnitude] - c->magnitude_origin);
+}
+
+int dx_size_unmoved(const dx_candidate *c) {
+  if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
+  return !(dx_size_moved(c) > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
+}
+
+/* Added only if BIC falls by more than the threshold, a nested effect's
+ * likelihood-ratio test rejects the smaller model, no parameter sits on an
+ * arbitrary bound, it explains at least min_share (20 %) of the misfit above
+ * the floor, and its magnitude is more than magnitude_sigmas (5)
+ * standard errors from zero: the standard error includes the drive's
+ * share, which chi^2 alone does not see. The positioning phase is
+ * sensitive enough that a sub-micron eccentricity can absorb the drive's
+ * noise at 3 sigma on a clean recording; 5 sigma keeps such a candidate out. */
+int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2) {
+  if (!c->fitted || c->screened || !c->identified || !(c->delta_bic < -o->bic_threshold)) return 0;
+  /* Far above the floor every extra freedom lowers BIC: an effect must
+   * explain a real part of the misfit, not nibble at something it is not. */
+  if (!(c->share_explained >= o->min_share)) return 0;
+  /* A design's value is called off only when the recording bears out
+   * another one: its refit must reach the floor (within adequate_excess).
+   * Freed, a virtual-mass coefficient or a wall-law constant absorbs a
+   * share of physics that is not theirs: on a tilted axis C_A took 82 % of
+   * the misfit, on a viscous race film kappa and C_A entered beside the
+   * eccentricity and no correction reached the floor. */
+  int completes_only = c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
+  if (completes_only && !(c->stats.chi2 <= o->adequate_excess * c->floor_chi2)) return 0;
+  if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
+  /* An effect that halves chi^2 is no absorbed drive noise (that buys a
+   * few tens of per cent at most): its size need not be tested. An effect
+   * whose size stayed where it started (0, or a refit's design value) may
+   * instead have let the other parameters find a better optimum of the
+   * current model: select.c refits the current model from its values
+   * first, and only a gain that survives that counts. Until then its size
+   * is no evidence either way: a race eccentricity on a rig where it
+   * trades against the unbalance came out at 38.5 +- 26 um (truth 40,
+   * 1.5 sigma) with chi^2 from 138 581 to 1 000, while a virtual-mass
+   * coefficient at 2.002 +- 0.048 (the design's 2) had only moved the
+   * eccentricity beside it, which the refit from its values then did
+   * without it. */
+  if (c->stats.chi2 < 0.5 * current_chi2) return 1;
+  if (dx_size_unmoved(c)) return 0;
+  if (c->magnitude >= 0) {
+    int j = c->magnitude;
+    double moved = dx_size_moved(c);
+    /* or, for a correction, its coefficients together (correction_joint_z) */
+    if (!(moved > o->magnitude_sigmas * c->param_stderr[j]) &&
+        !(c->kind == DX_GENERIC && c->joint_z > o->magnitude_sigmas))
+      return 0;
+    /* a design value a few per cent off, beside another change, is not
+     * borne out by the recording (options: refit_min_change) */
+    double min_change = c->index >= 0 && dx_effects[c->index].min_change > 0 ? dx_effects[c->index].min_change
+                                                                               : o->refit_min_change;
+    if (c->refit && !(moved > min_change * fabs(c->magnitude_origin))) return 0;
+  }
+  if (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].size_ok &&
+      !dx_effects[c->index].size_ok(c, o->magnitude_sigmas))
+    return 0;
+  return 1;
+}
