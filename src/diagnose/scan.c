@@ -119,10 +119,11 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
                ab_design **alt, int *n_alt) {
   int axes = n_axes(e), fixed[3];
   if (n_alt) *n_alt = 0;
-  if (axes == 0) return NAN;
+  if (axes <= 0) return NAN;
   size_t points = 1;
   for (int a = 0; a < axes; a++) {
-    if (e->scan[a].n <= 0) return NAN; /* an empty axis: nothing to scan */
+    int most = (int)(sizeof e->scan[a].value / sizeof e->scan[a].value[0]);
+    if (e->scan[a].n <= 0 || e->scan[a].n > most) return NAN; /* an empty axis: nothing to scan */
     points *= (size_t)e->scan[a].n;
   }
   double *grid = malloc(points * (size_t)axes * sizeof *grid), *cost = malloc(points * sizeof *cost);
