@@ -408,6 +408,8 @@ double dx_size_moved(const dx_candidate *c);
  * lowered BIC by 1.7e4-1.9e4 by moving the eccentricity, and were added. */
 #define DX_UNMOVED_SIGMAS 2.0
 int dx_size_unmoved(const dx_candidate *c);
+/* Did c's fit reach its own floor (within adequate_excess)? */
+int dx_at_floor(const dx_candidate *c, const dx_options *o);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */
 int dx_significant(const dx_candidate *c, const dx_options *o, double current_chi2);
 void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep);

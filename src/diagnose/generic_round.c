@@ -180,29 +180,15 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
 
 /* The changes pick[0..k) fitted again afresh (from the design's values;
  * from_own_fit: with their own fits as the start), as a race against the
- * round's fits; a slot takes the new fit where its old one did not run or
- * ends worse. */
+ * round's fits (dx_search_race_again). */
 static void race_again_afresh(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, const int *pick,
                               int k, int from_own_fit) {
   dx_change again[DX_GENERIC_SCREENS] = {0};
-  dx_candidate c[DX_GENERIC_SCREENS];
-  ab_fit *refits[DX_GENERIC_SCREENS] = {0};
   for (int j = 0; j < k; j++) {
     again[j] = ch[pick[j]], again[j].screen = 0, again[j].afresh = 1;
     if (from_own_fit) again[j].start = fits[pick[j]];
-    c[j] = round->candidate[pick[j]], c[j].fitted = 0;
   }
-  dx_search_race_all(st, k, NULL, again, c, refits, round);
-  for (int j = 0; j < k; j++) {
-    dx_candidate *old = &round->candidate[pick[j]];
-    if (old->fitted && (!c[j].fitted || !(c[j].stats.chi2 < old->stats.chi2))) { /* the old fit stays */
-      ab_fit_destroy(refits[j]);
-      continue;
-    }
-    *old = c[j];
-    ab_fit_destroy(fits[pick[j]]);
-    fits[pick[j]] = refits[j];
-  }
+  dx_search_race_again(st, round, k, pick, again, fits);
 }
 
 /* When no family fitted in full reaches the floor, the ranking and the
@@ -283,7 +269,7 @@ static void note_rivals(const dx_state *st, const dx_round *round, int best, dx_
     for (int i = 0; i < round->n_candidates; i++) {
       const dx_candidate *c = &round->candidate[i];
       if (i == best || !c->fitted || c->screened || strcmp(c->effect, chosen->effect) == 0 ||
-          !(c->stats.chi2 <= st->env.o->adequate_excess * c->floor_chi2))
+          !dx_at_floor(c, st->env.o))
         continue;
       int seen = 0;
       for (int k = 0; k < g->n_rivals; k++) seen |= strcmp(g->rival[k], c->effect) == 0;

@@ -31,6 +31,11 @@ void dx_search_race_all(dx_state *st, int n, const int *order, const dx_change *
                         const dx_round *so_far);
 /* The round's best significant candidate, or -1. */
 int dx_search_choose(const dx_state *st, dx_round *round);
+/* The changes again[0..k) of the round's slots pick[], raced against its
+ * fits; a slot takes the new fit where its old one did not run or ends
+ * worse. */
+void dx_search_race_again(dx_state *st, dx_round *round, int k, const int *pick, const dx_change *again,
+                          ab_fit **fits);
 /* Locate the current model's mismatch again. */
 int dx_search_relocate(dx_state *st);
 /* Take an added effect out of the result (delta_bic: what its removal cost). */

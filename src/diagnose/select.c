@@ -165,8 +165,7 @@ static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
 static int beats_contained(const dx_candidate *c, const dx_candidate *inner, const dx_options *o) {
   const dx_effect *e = &dx_effects[c->index];
   if (!c->fitted || c->screened || !c->identified || !e->contains || strcmp(e->contains, inner->effect) != 0) return 0;
-  if (!(c->stats.chi2 <= o->adequate_excess * c->floor_chi2) || !(c->stats.bic - inner->stats.bic < -o->bic_threshold))
-    return 0;
+  if (!dx_at_floor(c, o) || !(c->stats.bic - inner->stats.bic < -o->bic_threshold)) return 0;
   int df = c->stats.n_params - inner->stats.n_params;
   if (df <= 0 || !(gsl_cdf_chisq_Q(inner->stats.chi2 - c->stats.chi2, df) < o->p_threshold)) return 0;
   return !e->size_ok || e->size_ok(c, 0);
@@ -294,38 +293,44 @@ static int polish(dx_state *st) {
   return dx_search_relocate(st);
 }
 
+/* The changes again[0..k) of slots pick[] of the round, fitted as a race
+ * against its fits; a slot takes the new fit where its old one did not run
+ * or ends worse. */
+void dx_search_race_again(dx_state *st, dx_round *round, int k, const int *pick, const dx_change *again,
+                          ab_fit **fits) {
+  dx_candidate c[DX_MAX_CANDIDATES];
+  ab_fit *refits[DX_MAX_CANDIDATES] = {0};
+  for (int j = 0; j < k; j++) c[j] = round->candidate[pick[j]], c[j].fitted = 0;
+  dx_search_race_all(st, k, NULL, again, c, refits, round);
+  for (int j = 0; j < k; j++) {
+    dx_candidate *old = &round->candidate[pick[j]];
+    if (old->fitted && (!c[j].fitted || !(c[j].stats.chi2 < old->stats.chi2))) { /* the old fit stays */
+      ab_fit_destroy(refits[j]);
+      continue;
+    }
+    *old = c[j];
+    ab_fit_destroy(fits[pick[j]]);
+    fits[pick[j]] = refits[j];
+  }
+}
+
 /* When no candidate of the round reaches the floor, those with an axis
  * their fit does not move (race lobes) are fitted again with every value
  * of it afresh (dx_change.orders_afresh, candidate.c), as a race against
- * the round, and take the new fit where it is better. Only then: on a
- * recording whose effect another candidate explains, five fits afresh of
- * a losing lobe candidate cost 20 s of a 48 s diagnosis. */
-static void rescue_orders(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits, int n) {
+ * the round. Only then: on a recording whose effect another candidate
+ * explains, five fits afresh of a losing lobe candidate cost 20 s of a
+ * 48 s diagnosis. */
+static void rescue_orders(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int n) {
   dx_change again[DX_MAX_CANDIDATES];
-  dx_candidate c[DX_MAX_CANDIDATES];
-  ab_fit *refits[DX_MAX_CANDIDATES] = {0};
   int who[DX_MAX_CANDIDATES], k = 0;
   for (int i = 0; i < n; i++) {
-    const dx_candidate *ci = &round->candidate[i];
-    if (ci->fitted && ci->stats.chi2 <= st->env.o->adequate_excess * ci->floor_chi2) return;
-    if (!ch[i].refit && dx_effect_fixed_axis(&dx_effects[ch[i].add])) who[k] = i, k++;
-  }
-  for (int j = 0; j < k; j++) {
-    again[j] = ch[who[j]], again[j].orders_afresh = 1;
-    c[j] = round->candidate[who[j]], c[j].fitted = 0;
+    if (dx_at_floor(&round->candidate[i], st->env.o)) return;
+    if (ch[i].refit || !dx_effect_fixed_axis(&dx_effects[ch[i].add])) continue;
+    who[k] = i, again[k] = ch[i], again[k++].orders_afresh = 1;
   }
   if (k == 0) return;
   progress(st, "no candidate reaches the floor: fitting %d lobe candidate(s) afresh, order by order", k);
-  dx_search_race_all(st, k, NULL, again, c, refits, round);
-  for (int j = 0; j < k; j++) {
-    dx_candidate *old = &round->candidate[who[j]];
-    if (c[j].fitted && (!old->fitted || c[j].stats.chi2 < old->stats.chi2)) {
-      *old = c[j];
-      ab_fit_destroy(fits[who[j]]);
-      fits[who[j]] = refits[j], refits[j] = NULL;
-    }
-    ab_fit_destroy(refits[j]);
-  }
+  dx_search_race_again(st, round, k, who, again, fits);
 }
 
 /* One forward round over the named effects; returns 1 if one was added. */
