@@ -17,6 +17,8 @@
 #include "ceres_adapter.h"
 #include "fit_impl.h"
 
+#define FIT_STALL_TURNS 0.1 /* ab_sim_set_stall_limit: see integrate.c */
+
 int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_params, const char *const *names, const double *scale) {
   memset(e, 0, sizeof *e);
   e->data = data;
@@ -32,6 +34,9 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
   if (status == AB_OK) status = ab_sim_set_sensitivity_error_control(e->sim, 0);
   /* angles and speeds only: no model evaluation per frame */
   if (status == AB_OK) status = ab_sim_set_force_columns(e->sim, 0);
+  /* a trial point that stalls is refused at once, not after
+   * solver.max_steps: integrate.c, ab_sim_set_stall_limit */
+  if (status == AB_OK) status = ab_sim_set_stall_limit(e->sim, FIT_STALL_TURNS);
   if (status == AB_OK)
     status = ab_sim_use_drive(e->sim, data->drive);
   return status;

@@ -224,6 +224,13 @@ int ab_sim_set_settled_restart(ab_sim *sim, int on);
  * ball's own); off, those columns are NaN and a sample costs CVODES's
  * interpolation alone: fits, which read angles and speeds, turn them off. */
 int ab_sim_set_force_columns(ab_sim *sim, int on);
+/* With min_turns > 0 a run fails ("CVODES stalled") once 2 000 steps in a
+ * row advance it by less than min_turns of the fastest turn (of the rotor
+ * at nominal speed or of the support's natural frequency), instead of going
+ * on to solver.max_steps: for fits, where such a trial point is refused
+ * and the step shrunk (fits use 0.1). 0, the default: off. AB_ERR_ARG for
+ * a negative or NaN limit. */
+int ab_sim_set_stall_limit(ab_sim *sim, double min_turns);
 /* d psi(t_i) / d p_j of ball 0 at sample i, as n_samples x nparams,
  * row-major (NULL before a run or without sensitivities); owned by the sim. */
 const double *ab_sim_sens_psi(const ab_sim *sim);

@@ -145,6 +145,30 @@ static void test_set_value_equals_update(void **state) {
   ab_ctx_destroy(ctx);
 }
 
+/* The stall limit (fits) leaves a run that does not stall as it was, bit
+ * for bit; one that cannot be met (2 000 steps must cover 1 000 turns)
+ * stops the run at its first block of 2 000 steps, with the reason; the
+ * sim runs again once the limit is off. */
+static void test_stall_limit(void **state) {
+  (void)state;
+  ab_ctx *ctx = ab_ctx_create();
+  ab_design *d = short_reference(ctx);
+  ab_sim *sim = NULL;
+  assert_int_equal(ab_sim_create(ctx, d, &sim), AB_OK);
+  assert_int_equal(ab_sim_set_stall_limit(sim, 0.1), AB_OK);
+  assert_as_fresh(ctx, d, sim, 0, NULL);
+  assert_int_equal(ab_sim_set_stall_limit(sim, 1e3), AB_OK);
+  assert_int_equal(ab_sim_run(sim), AB_ERR_SOLVER);
+  assert_non_null(strstr(ab_ctx_errmsg(ctx), "CVODES stalled: 2000 steps advanced the run by"));
+  assert_int_equal(ab_sim_set_stall_limit(sim, -1), AB_ERR_ARG);
+  assert_int_equal(ab_sim_set_stall_limit(sim, NAN), AB_ERR_ARG);
+  assert_int_equal(ab_sim_set_stall_limit(sim, 0), AB_OK);
+  assert_as_fresh(ctx, d, sim, 0, NULL);
+  ab_sim_destroy(sim);
+  ab_design_destroy(d);
+  ab_ctx_destroy(ctx);
+}
+
 static void test_set_value_checks_the_key(void **state) {
   (void)state;
   ab_ctx *ctx = ab_ctx_create();
@@ -171,6 +195,7 @@ int main(void) {
       cmocka_unit_test(test_reuse_after_settling),
       cmocka_unit_test(test_set_value_equals_update),
       cmocka_unit_test(test_set_value_checks_the_key),
+      cmocka_unit_test(test_stall_limit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -59,6 +59,7 @@
  * search at 10 rad/s^2.
  */
 #include <cvodes/cvodes.h>
+#include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -205,6 +206,12 @@ static int setup(ab_sim *sim, double t_nominal) {
   return sim_arm_sensitivities(sim);
 }
 
+int ab_sim_set_stall_limit(ab_sim *sim, double min_turns) {
+  if (!sim || !(min_turns >= 0)) return AB_ERR_ARG;
+  sim->stall_turns = min_turns;
+  return AB_OK;
+}
+
 int ab_sim_set_force_columns(ab_sim *sim, int on) {
   if (!sim) return AB_ERR_ARG;
   sim->no_force_columns = !on;
@@ -275,20 +282,61 @@ static int store_sample(ab_sim *sim, size_t i, double t) {
   return AB_OK;
 }
 
+/* The synchronised phase (see the top): where it starts, the restart;
+ * and the start of the current block of steps (stalled()). */
+typedef struct phase {
+  double t_nominal, in_band_since; /* NAN: not in the band now */
+  int settled;
+  ab_metrics before;               /* statistics before the restart */
+  long block_steps;                /* steps taken when the block began */
+  double block_t;                  /* the solver's time then, s */
+} phase;
+
+/* With ab_sim_set_stall_limit (fits), a run stalls when
+ * STALL_BLOCK_STEPS steps in a row advance it by less than the limit's
+ * share of the fastest turn (the rotor at nominal speed or the support's
+ * natural frequency). At the fits' 0.1, some 20 000 steps a turn, where BDF
+ * at rtol 1e-6 takes 20-50. Such a run is a trial point where the model is
+ * stiff or unstable, and would go on to solver.max_steps: on the
+ * anisotropic support's diagnosis (tests/test_diagnose_outside.c) 67 fit
+ * runs went to 100 000 steps and took 117 s of 173 s; 63 of them advanced
+ * less than 0.009 s (the bound on that rig) per 2 000 steps, 21 of those
+ * 1e-12 s or less (h ~ 1e-15 s). Of the 12 486 fit runs that ended, the
+ * slowest block advanced 0.33 s. Off by default: at rtol 1e-8 with the
+ * sensitivities under error control (tests/test_sensitivity.c) a run
+ * that ends well took 2 000 steps for 0.00044 s. */
+#define STALL_BLOCK_STEPS 2000
+
+static int stalled(ab_sim *sim, phase *ph, long used) {
+  if (!(sim->stall_turns > 0) || used - ph->block_steps < STALL_BLOCK_STEPS) return AB_OK;
+  double t = 0, fastest_rad_s = fmax(sim->params.nominal, sqrt(sim->params.k / sim->params.M_tot));
+  CVodeGetCurrentTime(sim->solver.cvode, &t);
+  double advance_s = t - ph->block_t, bound_s = sim->stall_turns * 2 * M_PI / fastest_rad_s;
+  ph->block_steps = used, ph->block_t = t;
+  if (advance_s >= bound_s) return AB_OK;
+  return ab_fail(sim->ctx, AB_ERR_SOLVER,
+                 "%s: CVODES stalled: %d steps advanced the run by %.3g s by t = %.6g s (less than %.2g s, %g of "
+                 "the fastest turn): the model is too stiff or unstable at these values",
+                 sim->design_path, STALL_BLOCK_STEPS, advance_s, t, bound_s, sim->stall_turns);
+}
+
 /* One CVODES step from the current time toward t_end, within the run's
- * step budget (steps_before: those taken before a restart; solver.max_steps
+ * step budget (ph->before: the steps taken before a restart; solver.max_steps
  * bounds the whole run, not one output interval: a fit or a search must not
- * sit for minutes on one stiff trial point). At the ramp's kink (tstop) the stop is lifted. */
-static int step(ab_sim *sim, double t_end, long steps_before, double *t) {
+ * sit for minutes on one stiff trial point) and unless it stalled. At the
+ * ramp's kink (tstop) the stop is lifted. */
+static int step(ab_sim *sim, double t_end, phase *ph, double *t) {
   void *cvode = sim->solver.cvode;
   long used = 0;
   CVodeGetNumSteps(cvode, &used);
-  used += steps_before;
+  used += ph->before.steps;
   if (used >= (long)sim->value[AB_KEY_SOLVER_MAX_STEPS]) {
     CVodeGetCurrentTime(cvode, t);
     return ab_fail(sim->ctx, AB_ERR_SOLVER, "%s: more than solver.max_steps = %.0f CVODES steps by t = %.6g s",
                    sim->design_path, sim->value[AB_KEY_SOLVER_MAX_STEPS], *t);
   }
+  int status = stalled(sim, ph, used);
+  if (status != AB_OK) return status;
   int flag = CVode(cvode, t_end, sim->solver.y, t, CV_ONE_STEP);
   if (flag == CV_TSTOP_RETURN) /* past the ramp's kink: no more stops */
     flag = CVodeSetStopTime(cvode, t_end + 1.0);
@@ -320,13 +368,6 @@ static void add_stats(void *cvode, int n_sens, ab_metrics *m) {
     CVodeGetSensNumNonlinSolvIters(cvode, &v), m->newton_iters += v;
   }
 }
-
-/* The synchronised phase (see the top): where it starts, the restart. */
-typedef struct phase {
-  double t_nominal, in_band_since; /* NAN: not in the band now */
-  int settled;
-  ab_metrics before;               /* statistics before the restart */
-} phase;
 
 /* After a step to t: restart at low order once settled. Samples up to t
  * are taken from the interpolant first (*next is the next sample), since
@@ -368,11 +409,11 @@ int sim_integrate(ab_sim *sim) {
   /* CVODES steps on its own and every output time it passed is read from
    * the interpolant: one call per step, not one per sample */
   double t = sim->t_out[0];
-  phase ph = {.t_nominal = t_nominal, .in_band_since = NAN};
+  phase ph = {.t_nominal = t_nominal, .in_band_since = NAN, .block_t = sim->t_out[0]};
   for (size_t i = 1; status == AB_OK && i < sim->n_out;) {
     /* the first output time bounds CVODES's initial step, as it would in
      * CV_NORMAL mode */
-    status = step(sim, i == 1 ? sim->t_out[1] : t_end, ph.before.steps, &t);
+    status = step(sim, i == 1 ? sim->t_out[1] : t_end, &ph, &t);
     if (status == AB_OK) status = maybe_settle(sim, &ph, t, &i);
     for (; status == AB_OK && i < sim->n_out && sim->t_out[i] <= t; i++) status = interpolate(sim, i);
   }

@@ -68,6 +68,7 @@ struct ab_sim {
   int sens_error_control;     /* sensitivities in CVODES's error test (default on) */
   int settled_restart;        /* restart at low order once synchronised (default off) */
   int no_force_columns;       /* ab_sim_set_force_columns(sim, 0) (default: columns on) */
+  double stall_turns;         /* ab_sim_set_stall_limit (default 0: off) */
   int sens_key[SIM_MAX_SENS];
   double *sens_psi, *sens_speed; /* n_balls x n_out x n_sens (results.h, sim_sens_at) */
   ab_metrics metrics;
