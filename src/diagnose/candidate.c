@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <limits.h>
 #include <math.h>
 
 #include "core/ctx.h"
@@ -222,6 +223,10 @@ typedef struct race_entry {
   int n_params;
   int contained; /* another effect contains it: BIC alone does not decide */
   int stopped;   /* the last fit was stopped by the race */
+  /* fit_orders_afresh: the value this fit is of, and the first value that
+   * needed no rescue (none: INT_MAX); a later value stops */
+  int value;
+  const int *first_rescued;
 } race_entry;
 
 static int is_contained(const dx_change *ch) {
@@ -248,7 +253,12 @@ static int beyond_bars(const race_entry *r, double cost, int converged) {
 static int cannot_win(void *user, double cost, double horizon_s, int converged) {
   (void)horizon_s;
   race_entry *r = user;
-  r->stopped = beyond_bars(r, cost, converged);
+  int first = INT_MAX;
+  if (r->first_rescued) {
+#pragma omp atomic read
+    first = *r->first_rescued;
+  }
+  r->stopped = first < r->value || (r->race && beyond_bars(r, cost, converged));
   return r->stopped;
 }
 
@@ -259,7 +269,7 @@ static int race_could_win_from(const ab_fit_options *fo, double cost) {
 
 static void race_enter(const dx_race *race, const dx_change *ch, int n_params, race_entry *entry,
                        ab_fit_options *fo) {
-  *entry = (race_entry){race, n_params, is_contained(ch), 0};
+  *entry = (race_entry){race, n_params, is_contained(ch), 0, 0, NULL};
   fo->stage_check = cannot_win, fo->stage_check_user = entry;
 }
 
@@ -461,12 +471,12 @@ static int needs_rescue(const dx_model *current, const ab_fit *f) {
   return !f || 2 * final_cost(f) > 1.2 * current->floor_chi2;
 }
 
-/* Keep the better of *f and the fit of `from` (run_fit, or run_afresh). */
+/* Keep the better of *f and the fit from `from`. */
 static int keep_better(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
-                       const ab_design *from, int afresh, int status, ab_fit **f) {
+                       const ab_design *from, int status, ab_fit **f) {
   race_rearm(fo);
   ab_fit *g = NULL;
-  int s = afresh ? run_afresh(ctx, env, p, fo, from, &g) : run_fit(ctx, env, from, p, fo, &g);
+  int s = run_fit(ctx, env, from, p, fo, &g);
   if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
     ab_fit_destroy(*f);
     *f = g, g = NULL;
@@ -477,29 +487,107 @@ static int keep_better(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_
   return status;
 }
 
+/* One value of the axis fitted afresh, as an OpenMP task: its own context
+ * and its own race entry, which also stops it once an earlier value has
+ * needed no rescue. */
+typedef struct order_fit {
+  ab_fit *f;
+  int status, stopped;
+  char why[256];
+} order_fit;
+
+static void fit_order_afresh(const dx_env *env, const dx_model *current, const plist *p, const ab_fit_options *fo,
+                             const ab_design *from, int value, int *first_rescued, order_fit *out) {
+  ab_fit_options mine = *fo;
+  race_entry entry = {0};
+  if (fo->stage_check == cannot_win) entry = *(const race_entry *)fo->stage_check_user;
+  entry.stopped = 0, entry.value = value, entry.first_rescued = first_rescued;
+  mine.stage_check = cannot_win, mine.stage_check_user = &entry;
+  out->f = NULL, out->stopped = 1;
+  int first;
+#pragma omp atomic read
+  first = *first_rescued;
+  snprintf(out->why, sizeof out->why, "abandoned: an earlier value needed no rescue");
+  out->status = AB_ERR_FIT;
+  if (first < value) return;
+  ab_ctx *ctx = ab_ctx_create();
+  out->status = ctx ? run_afresh(ctx, env, p, &mine, from, &out->f) : AB_ERR_NOMEM;
+  snprintf(out->why, sizeof out->why, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");
+  out->stopped = entry.stopped;
+  ab_ctx_destroy(ctx);
+  if (out->status == AB_OK && !needs_rescue(current, out->f)) {
+#pragma omp critical(dx_first_rescued)
+    if (value < *first_rescued) {
+#pragma omp atomic write
+      *first_rescued = value;
+    }
+  }
+}
+
+/* keep_better for a value fitted by fit_order_afresh. */
+static int take_better(ab_ctx *ctx, const ab_fit_options *fo, order_fit *r, int status, ab_fit **f) {
+  if (fo->stage_check == cannot_win) ((race_entry *)fo->stage_check_user)->stopped = r->stopped;
+  if (r->status == AB_OK && (!*f || final_cost(r->f) < final_cost(*f))) {
+    ab_fit_destroy(*f);
+    *f = r->f, r->f = NULL;
+    status = AB_OK;
+  } else if (r->status != AB_OK && status != AB_OK) {
+    ab_fail(ctx, r->status, "%s", r->why);
+  }
+  ab_fit_destroy(r->f);
+  r->f = NULL;
+  if (status == AB_OK) ab_ctx_clear(ctx);
+  return status;
+}
+
+/* Every value afresh, the scan's best first, until one needs no rescue.
+ * A round's rescue pass races one or two lobe candidates on a team of
+ * threads, so the values are fitted as tasks (a thread that waits at the
+ * race's barrier takes them), and a value stops once an earlier one needed
+ * no rescue; they are then taken in their order as one after another would
+ * be, so the fit is the same as fitted one by one (the pass took 9-10 s of
+ * one thread on the strong slip_fluid drag, twice). */
+static int fit_orders_afresh(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
+                             const ab_fit_options *fo, const ab_design *first, ab_design *const *alt, int n_alt,
+                             int status, ab_fit **f) {
+  const ab_design *value[DX_MAX_ALTERNATIVES + 1] = {first};
+  for (int k = 0; k < n_alt; k++) value[k + 1] = alt[k];
+  int n = n_alt + 1, first_rescued = INT_MAX;
+  order_fit r[DX_MAX_ALTERNATIVES + 1];
+  for (int k = 0; k < n; k++) {
+#pragma omp task default(none) shared(env, current, p, fo, value, r, first_rescued) firstprivate(k)
+    fit_order_afresh(env, current, p, fo, value[k], k, &first_rescued, &r[k]);
+  }
+#pragma omp taskwait
+  for (int k = 0; k < n; k++) {
+    if (needs_rescue(current, *f)) status = take_better(ctx, fo, &r[k], status, f);
+    ab_fit_destroy(r[k].f);
+  }
+  return status;
+}
+
 /* On an axis the fit does not move (a lobe order) the fit from the scan's
  * best (first) may sit on the wrong value. A first fit that stops short of
  * the floor, or that the race stopped, is rescued by the scan's best other
  * value (alt[0]), fitted locally. With orders_afresh (a second pass of the
- * round, select.c) every value is fitted afresh instead, from the design's
- * values of the base parameters on windows from the start, the scan's best
- * first and the others in its ranking, until one needs no rescue: the
- * current model's values may be bent by what it lacks. On a washer-like rig
- * with 40 um of three lobes the base fit had put the unbalance at 2521 g mm
- * (design and truth 4000) and the ball at 19.6 g (22); from there order 3
- * stopped at 220 times the floor and order 4 reached 2.4 times and was
- * named, while afresh order 3 reached the floor (40.03 um) in 3.8 s of one
- * thread. Returns the status of what *f now holds. */
+ * round, select.c) every value is fitted afresh instead (fit_orders_afresh),
+ * from the design's values of the base parameters on windows from the start,
+ * the scan's best first and the others in its ranking, until one needs no
+ * rescue: the current model's values may be bent by what it lacks. On a
+ * washer-like rig with 40 um of three lobes the base fit had put the
+ * unbalance at 2521 g mm (design and truth 4000) and the ball at 19.6 g
+ * (22); from there order 3 stopped at 220 times the floor and order 4
+ * reached 2.4 times and was named, while afresh order 3 reached the floor
+ * (40.03 um) in 3.8 s of one thread. Returns the status of what *f now
+ * holds. */
 static int try_other_orders(ab_ctx *ctx, const dx_env *env, const dx_model *current, const plist *p,
                             const ab_fit_options *fo, const ab_design *first, ab_design *const *alt, int n_alt,
                             int orders_afresh, int status, ab_fit **f) {
   if (!orders_afresh) {
     int wanted = status == AB_OK ? needs_rescue(current, *f) : race_stopped(fo);
-    return n_alt > 0 && wanted ? keep_better(ctx, env, p, fo, alt[0], 0, status, f) : status;
+    return n_alt > 0 && wanted ? keep_better(ctx, env, p, fo, alt[0], status, f) : status;
   }
-  for (int k = -1; k < n_alt && needs_rescue(current, *f); k++)
-    status = keep_better(ctx, env, p, fo, k < 0 ? first : alt[k], 1, status, f);
-  return status;
+  return fit_orders_afresh(ctx, env, current, p, fo, first, alt, n_alt, status, f);
 }
 
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c, ab_fit **out) {
