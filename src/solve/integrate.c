@@ -298,11 +298,12 @@ typedef struct phase {
  * natural frequency). At the fits' 0.1, some 20 000 steps a turn, where BDF
  * at rtol 1e-6 takes 20-50. Such a run is a trial point where the model is
  * stiff or unstable, and would go on to solver.max_steps: on the
- * anisotropic support's diagnosis (tests/test_diagnose_outside.c) 67 fit
- * runs went to 100 000 steps and took 117 s of 173 s; 63 of them advanced
- * less than 0.009 s (the bound on that rig) per 2 000 steps, 21 of those
- * 1e-12 s or less (h ~ 1e-15 s). Of the 12 486 fit runs that ended, the
- * slowest block advanced 0.33 s. Off by default: at rtol 1e-8 with the
+ * anisotropic support's diagnosis (tests/test_diagnose_outside.c) 67-71
+ * fit runs (the race's timing varies) went to 100 000 steps and took 117 s
+ * of 173 s; in one count 68 of 71 advanced less than 0.009 s (the bound on
+ * that rig) in their slowest 2 000 steps, 24 of them 1e-10 s or less
+ * (h ~ 1e-15 s). Of the 12 486 fit runs that ended, the slowest block
+ * advanced 0.33 s. Off by default: at rtol 1e-8 with the
  * sensitivities under error control (tests/test_sensitivity.c) a run
  * that ends well took 2 000 steps for 0.00044 s. */
 #define STALL_BLOCK_STEPS 2000
