@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include <time.h>
 
 #include "core/ctx.h"
 #include "ceres_adapter.h"
@@ -151,12 +152,16 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   for (int j = 0; x && j < e->n_params; j++)
     if (ab_sim_set_value(e->sim, e->names[j], -1, x[j] * e->scale[j]) != AB_OK) return 1;
   if (ab_sim_set_sensitivity(e->sim, jacobian ? e->n_params : 0, e->names) != AB_OK) return 1;
+  /* timed here, not from the run's metrics, so that the runs that fail
+   * count too: on the anisotropic support's diagnosis 67 runs to
+   * solver.max_steps had taken 117 s that the summaries did not show */
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
   int status = ab_sim_run(e->sim);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
   e->n_sims++;
+  e->cvodes_time_s += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   if (status != AB_OK) return 1; /* infeasible step: Ceres shrinks it */
-  ab_metrics m;
-  ab_sim_metrics(e->sim, &m);
-  e->cvodes_time_s += m.wall_time_s;
 
   size_t np = (size_t)e->n_params;
   for (int k = 0; k < data->n_balls; k++) {
