@@ -214,73 +214,6 @@ static double final_cost(const ab_fit *f) {
   return ab_fit_get_summary(f, &s) == AB_OK ? s.cost_final : NAN;
 }
 
-/* ---- the race's stage check (race.c runs the race, keeps the bar) ---- */
-
-/* One candidate's entry: the fit's stage check. A candidate runs on one
- * thread; the bar it reads is shared. */
-typedef struct race_entry {
-  const dx_race *race;
-  int n_params;
-  int contained; /* another effect contains it: BIC alone does not decide */
-  int stopped;   /* the last fit was stopped by the race */
-  /* fit_orders_afresh: the value this fit is of, and the first value that
-   * needed no rescue (none: INT_MAX); a later value stops */
-  int value;
-  const int *first_rescued;
-} race_entry;
-
-static int is_contained(const dx_change *ch) {
-  if (ch->kind != DX_NAMED || ch->add < 0) return 0;
-  for (int e = 0; e < DX_N_EFFECTS; e++)
-    if (dx_effects[e].contains && strcmp(dx_effects[e].contains, dx_effects[ch->add].name) == 0) return 1;
-  return 0;
-}
-
-static int beyond_bars(const race_entry *r, double cost, int converged) {
-  double best;
-#pragma omp atomic read
-  best = r->race->best;
-  /* a stage that ran out of iterations is no optimum of its window: its
-   * cost may still fall (slip_race from zero on a viscous film: 555 on
-   * t <= 12 s unconverged, about 330 on the whole recording at the end) */
-  double factor = converged ? 1 : DX_RACE_UNCONVERGED;
-  double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
-  return (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
-         cost > factor * max_cost + DX_RACE_SLACK(max_cost);
-}
-
-/* The stage check (a candidate runs on one thread; the bar is shared). */
-static int cannot_win(void *user, double cost, double horizon_s, int converged) {
-  (void)horizon_s;
-  race_entry *r = user;
-  int first = INT_MAX;
-  if (r->first_rescued) {
-#pragma omp atomic read
-    first = *r->first_rescued;
-  }
-  r->stopped = first < r->value || (r->race && beyond_bars(r, cost, converged));
-  return r->stopped;
-}
-
-static int race_could_win_from(const ab_fit_options *fo, double cost) {
-  if (fo->stage_check != cannot_win) return 1;
-  return !beyond_bars(fo->stage_check_user, cost, 0);
-}
-
-static void race_enter(const dx_race *race, const dx_change *ch, int n_params, race_entry *entry,
-                       ab_fit_options *fo) {
-  *entry = (race_entry){race, n_params, is_contained(ch), 0, 0, NULL};
-  fo->stage_check = cannot_win, fo->stage_check_user = entry;
-}
-
-static void race_rearm(const ab_fit_options *fo) {
-  if (fo->stage_check == cannot_win) ((race_entry *)fo->stage_check_user)->stopped = 0;
-}
-
-static int race_stopped(const ab_fit_options *fo) {
-  return fo->stage_check == cannot_win && ((const race_entry *)fo->stage_check_user)->stopped;
-}
-
 /* Refit from the design `from` (the scan's best point, the fit's own end
  * point, or the model's optimum) on the whole recording, where LM only
  * goes down, with the bounds re-centred on it; the refit replaces *f if it
@@ -290,7 +223,7 @@ static int refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   ab_fit_options again = *fo;
   again.first_horizon_s = 0, again.n_starts = 1, again.beam = 1, again.abandon_cost = 0;
   again.bounds_design = NULL; /* re-centred on `from` */
-  race_rearm(&again);
+  dx_race_rearm(&again);
   ab_fit *g = NULL;
   int status = run_fit(ctx, env, from, p, &again, &g);
   if (status == AB_OK && (!only_if_better || final_cost(g) < final_cost(*f))) {
@@ -300,7 +233,7 @@ static int refit_from(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
     ab_fit_destroy(g);
   }
   /* the repair could not win the race, so neither can the candidate */
-  if (status != AB_OK && race_stopped(&again)) return status;
+  if (status != AB_OK && dx_race_stopped(&again)) return status;
   ab_ctx_clear(ctx);
   return AB_OK;
 }
@@ -474,7 +407,7 @@ static int needs_rescue(const dx_model *current, const ab_fit *f) {
 /* Keep the better of *f and the fit from `from`. */
 static int keep_better(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
                        const ab_design *from, int status, ab_fit **f) {
-  race_rearm(fo);
+  dx_race_rearm(fo);
   ab_fit *g = NULL;
   int s = run_fit(ctx, env, from, p, fo, &g);
   if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
@@ -499,10 +432,10 @@ typedef struct order_fit {
 static void fit_order_afresh(const dx_env *env, const dx_model *current, const plist *p, const ab_fit_options *fo,
                              const ab_design *from, int value, int *first_rescued, order_fit *out) {
   ab_fit_options mine = *fo;
-  race_entry entry = {0};
-  if (fo->stage_check == cannot_win) entry = *(const race_entry *)fo->stage_check_user;
+  dx_race_entry entry = {0};
+  if (dx_race_entry_of(fo)) entry = *dx_race_entry_of(fo);
   entry.stopped = 0, entry.value = value, entry.first_rescued = first_rescued;
-  mine.stage_check = cannot_win, mine.stage_check_user = &entry;
+  mine.stage_check = dx_race_stage_check, mine.stage_check_user = &entry;
   out->f = NULL, out->stopped = 1;
   int first;
 #pragma omp atomic read
@@ -526,7 +459,7 @@ static void fit_order_afresh(const dx_env *env, const dx_model *current, const p
 
 /* keep_better for a value fitted by fit_order_afresh. */
 static int take_better(ab_ctx *ctx, const ab_fit_options *fo, order_fit *r, int status, ab_fit **f) {
-  if (fo->stage_check == cannot_win) ((race_entry *)fo->stage_check_user)->stopped = r->stopped;
+  if (dx_race_entry_of(fo)) dx_race_entry_of(fo)->stopped = r->stopped;
   if (r->status == AB_OK && (!*f || final_cost(r->f) < final_cost(*f))) {
     ab_fit_destroy(*f);
     *f = r->f, r->f = NULL;
@@ -584,7 +517,7 @@ static int try_other_orders(ab_ctx *ctx, const dx_env *env, const dx_model *curr
                             const ab_fit_options *fo, const ab_design *first, ab_design *const *alt, int n_alt,
                             int orders_afresh, int status, ab_fit **f) {
   if (!orders_afresh) {
-    int wanted = status == AB_OK ? needs_rescue(current, *f) : race_stopped(fo);
+    int wanted = status == AB_OK ? needs_rescue(current, *f) : dx_race_stopped(fo);
     return n_alt > 0 && wanted ? keep_better(ctx, env, p, fo, alt[0], status, f) : status;
   }
   return fit_orders_afresh(ctx, env, current, p, fo, first, alt, n_alt, status, f);
@@ -602,8 +535,8 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
   if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, c, alt, &n_alt);
   ab_fit_options fo = change_options(env, ch, current);
-  race_entry entry;
-  if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen) race_enter(env->race, ch, p.n, &entry, &fo);
+  dx_race_entry entry;
+  if (env->race && ch->add >= 0 && ch->remove < 0 && !ch->screen) dx_race_enter(env->race, ch, p.n, &entry, &fo);
   ab_fit *f = NULL;
   if (status == AB_OK && p.n == 0) status = ab_fail(ctx, AB_ERR_ARG, "nothing left to fit");
   if (status == AB_OK && ch->orders_afresh) status = ab_fail(ctx, AB_ERR_FIT, "no lobe order fitted afresh");
@@ -614,8 +547,8 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   /* stopped on its windows, the scan's point may still lead elsewhere on
    * the whole recording if its cost there could win: the repair refits
    * from it (f is NULL) */
-  if (status != AB_OK && race_stopped(&fo) && !(c->scan_horizon_s > 0) && isfinite(c->scan_cost) &&
-      race_could_win_from(&fo, c->scan_cost)) {
+  if (status != AB_OK && dx_race_stopped(&fo) && !(c->scan_horizon_s > 0) && isfinite(c->scan_cost) &&
+      dx_race_could_win_from(&fo, c->scan_cost)) {
     ab_ctx_clear(ctx);
     status = AB_OK;
   }

@@ -341,7 +341,7 @@ struct dx_model {
  * friction) is held to the second bar only: the container must beat it by
  * more than BIC (choose()), and with rolling stopped, static rolling
  * friction won on eccentricity + rolling friction. race.c runs the race
- * and keeps the bar; candidate.c's stage check reads it. */
+ * and keeps the bar, and its stage check (dx_race_stage_check) reads it. */
 typedef struct dx_race {
   double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
   double half_log_n;  /* ln(residuals) / 2 */
@@ -375,6 +375,32 @@ typedef struct dx_change {
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;
+
+/* One candidate's entry in a race: its fit's stage check (race.c). A
+ * candidate runs on one thread; the bar it reads is shared. */
+typedef struct dx_race_entry {
+  const dx_race *race; /* NULL: no bar, only the value check below */
+  int n_params;
+  int contained; /* another effect contains it: BIC alone does not decide */
+  int stopped;   /* the last fit was stopped by the race */
+  /* candidate.c's lobe orders afresh: the value this fit is of, and the
+   * first value that needed no rescue (none: INT_MAX); a later value stops */
+  int value;
+  const int *first_rescued;
+} dx_race_entry;
+
+/* Enter change ch's fit (n_params) in the race: fo's stage check reads the bar. */
+void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
+                   ab_fit_options *fo);
+/* The stage check (ab_fit_options.stage_check): 1 where the fit cannot win. */
+int dx_race_stage_check(void *user, double cost, double horizon_s, int converged);
+/* fo's race entry, or NULL if fo is in no race. */
+dx_race_entry *dx_race_entry_of(const ab_fit_options *fo);
+/* Could a fit that ends at cost on the whole recording still win? */
+int dx_race_could_win_from(const ab_fit_options *fo, double cost);
+/* Before another fit of the same entry; whether its last fit was stopped. */
+void dx_race_rearm(const ab_fit_options *fo);
+int dx_race_stopped(const ab_fit_options *fo);
 void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c,
                    ab_fit **out);
 /* The race (race.c): n changes of `cur` fitted on n_threads in the order

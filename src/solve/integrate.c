@@ -314,7 +314,7 @@ static int stalled(ab_sim *sim, phase *ph, long used) {
   CVodeGetCurrentTime(sim->solver.cvode, &t);
   double advance_s = t - ph->block_t, bound_s = sim->stall_turns * 2 * M_PI / fastest_rad_s;
   ph->block_steps = used, ph->block_t = t;
-  if (advance_s >= bound_s) return AB_OK;
+  if (!(fastest_rad_s > 0) || advance_s >= bound_s) return AB_OK; /* no turn to measure by */
   return ab_fail(sim->ctx, AB_ERR_SOLVER,
                  "%s: CVODES stalled: %d steps advanced the run by %.3g s by t = %.6g s (less than %.2g s, %g of "
                  "the fastest turn): the model is too stiff or unstable at these values",
