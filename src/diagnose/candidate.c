@@ -404,33 +404,49 @@ static int needs_rescue(const dx_model *current, const ab_fit *f) {
   return !f || 2 * final_cost(f) > 1.2 * current->floor_chi2;
 }
 
+/* A fit made, with what take_better needs of it: its status and failure,
+ * and whether the race stopped it. */
+typedef struct fit_outcome {
+  ab_fit *f;
+  int status, stopped;
+  char why[256];
+} fit_outcome;
+
+/* Keep the better of *f and r's fit (which it takes or destroys); the
+ * race entry holds whether r was stopped, ctx r's failure while nothing
+ * has run. Returns the status of what *f now holds. */
+static int take_better(ab_ctx *ctx, const ab_fit_options *fo, fit_outcome *r, int status, ab_fit **f) {
+  if (dx_race_entry_of(fo)) dx_race_entry_of(fo)->stopped = r->stopped;
+  if (r->status == AB_OK && (!*f || final_cost(r->f) < final_cost(*f))) {
+    ab_fit_destroy(*f);
+    *f = r->f, r->f = NULL;
+    status = AB_OK;
+  } else if (r->status != AB_OK && status != AB_OK) {
+    ab_fail(ctx, r->status, "%s", r->why);
+  }
+  ab_fit_destroy(r->f);
+  r->f = NULL;
+  if (status == AB_OK) ab_ctx_clear(ctx);
+  return status;
+}
+
 /* Keep the better of *f and the fit from `from`. */
 static int keep_better(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_fit_options *fo,
                        const ab_design *from, int status, ab_fit **f) {
   dx_race_rearm(fo);
-  ab_fit *g = NULL;
-  int s = run_fit(ctx, env, from, p, fo, &g);
-  if (s == AB_OK && (!*f || final_cost(g) < final_cost(*f))) {
-    ab_fit_destroy(*f);
-    *f = g, g = NULL;
-    status = AB_OK;
-  }
-  ab_fit_destroy(g);
-  if (status == AB_OK) ab_ctx_clear(ctx);
-  return status;
+  fit_outcome r = {0};
+  r.status = run_fit(ctx, env, from, p, fo, &r.f);
+  r.stopped = dx_race_stopped(fo);
+  snprintf(r.why, sizeof r.why, "%s", ab_ctx_errmsg(ctx));
+  return take_better(ctx, fo, &r, status, f);
 }
 
 /* One value of the axis fitted afresh, as an OpenMP task: its own context
  * and its own race entry, which also stops it once an earlier value has
  * needed no rescue. */
-typedef struct order_fit {
-  ab_fit *f;
-  int status, stopped;
-  char why[256];
-} order_fit;
 
 static void fit_order_afresh(const dx_env *env, const dx_model *current, const plist *p, const ab_fit_options *fo,
-                             const ab_design *from, int value, int *first_rescued, order_fit *out) {
+                             const ab_design *from, int value, int *first_rescued, fit_outcome *out) {
   ab_fit_options mine = *fo;
   dx_race_entry entry = {0};
   if (dx_race_entry_of(fo)) entry = *dx_race_entry_of(fo);
@@ -457,22 +473,6 @@ static void fit_order_afresh(const dx_env *env, const dx_model *current, const p
   }
 }
 
-/* keep_better for a value fitted by fit_order_afresh. */
-static int take_better(ab_ctx *ctx, const ab_fit_options *fo, order_fit *r, int status, ab_fit **f) {
-  if (dx_race_entry_of(fo)) dx_race_entry_of(fo)->stopped = r->stopped;
-  if (r->status == AB_OK && (!*f || final_cost(r->f) < final_cost(*f))) {
-    ab_fit_destroy(*f);
-    *f = r->f, r->f = NULL;
-    status = AB_OK;
-  } else if (r->status != AB_OK && status != AB_OK) {
-    ab_fail(ctx, r->status, "%s", r->why);
-  }
-  ab_fit_destroy(r->f);
-  r->f = NULL;
-  if (status == AB_OK) ab_ctx_clear(ctx);
-  return status;
-}
-
 /* Every value afresh, the scan's best first, until one needs no rescue.
  * A round's rescue pass races one or two lobe candidates on a team of
  * threads, so the values are fitted as tasks (a thread that waits at the
@@ -486,7 +486,7 @@ static int fit_orders_afresh(ab_ctx *ctx, const dx_env *env, const dx_model *cur
   const ab_design *value[DX_MAX_ALTERNATIVES + 1] = {first};
   for (int k = 0; k < n_alt; k++) value[k + 1] = alt[k];
   int n = n_alt + 1, first_rescued = INT_MAX;
-  order_fit r[DX_MAX_ALTERNATIVES + 1];
+  fit_outcome r[DX_MAX_ALTERNATIVES + 1];
   for (int k = 0; k < n; k++) {
 #pragma omp task default(none) shared(env, current, p, fo, value, r, first_rescued) firstprivate(k)
     fit_order_afresh(env, current, p, fo, value[k], k, &first_rescued, &r[k]);
