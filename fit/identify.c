@@ -20,9 +20,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <math.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "core/design.h"
 #include "core/progress.h"
@@ -510,8 +510,7 @@ static void job_free(fit_job *job) {
 
 int ab_fit_run_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m, const ab_fit_options *o,
                         ab_fit **out) {
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   *out = NULL;
   if (!ctx || !d || !m || !o) return ab_fail(ctx, AB_ERR_ARG, "ab_fit_run: NULL argument");
   fit_job job = {.ctx = ctx, .o = o, .m = m, .f = calloc(1, sizeof(ab_fit))};
@@ -524,8 +523,7 @@ int ab_fit_run_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m
   if (status == AB_OK) status = job_covariance(&job);
   if (status == AB_OK) status = job_finish(&job);
   job_free(&job);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  job.f->summary.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  job.f->summary.wall_time_s = ab_clock_s() - t0_s;
   if (status != AB_OK) {
     ab_fit_destroy(job.f);
     return status;

@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "ceres_adapter.h"
 #include "fit_impl.h"
@@ -155,12 +155,10 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   /* timed here, not from the run's metrics, so that the runs that fail
    * count too: on the anisotropic support's diagnosis 67 runs to
    * solver.max_steps had taken 117 s that the summaries did not show */
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   int status = ab_sim_run(e->sim);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
+  e->cvodes_time_s += ab_clock_s() - t0_s;
   e->n_sims++;
-  e->cvodes_time_s += (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   if (status != AB_OK) return 1; /* infeasible step: Ceres shrinks it */
 
   size_t np = (size_t)e->n_params;

@@ -76,7 +76,6 @@ int cli_number(const char *cmd, const char *option, const char *text, double *ou
 /* --geometry-tol of fit and diagnose: a relative tolerance in [0, 0.5). */
 int cli_geometry_tol(const char *cmd, const char *text, double *out);
 /* Seconds on the monotonic clock. */
-double cli_now_s(void);
 
 /* ---- designs, messages ---------------------------------------------------------- */
 

@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 
@@ -125,8 +124,3 @@ int cli_parse_names(const char *cmd, const char *option, char *buf, int max, con
   return *n ? CLI_OK : cli_usage(cmd, "%s: no name given", option);
 }
 
-double cli_now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}

@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "cli.h"
 #include "io/json.h"
 #include "video/angles_out.h"
@@ -198,8 +198,7 @@ int cmd_render(int argc, char **argv) {
   a.o.progress = progress;
   vid_quiet_ffmpeg();
 
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = cli_load_design(ctx, cmd, design, &a.sets);
   vid_truth tr = {0};
@@ -207,8 +206,8 @@ int cmd_render(int argc, char **argv) {
   if (rc == CLI_OK && vid_render(ctx, d, &a.o, a.out, &tr) != AB_OK) rc = cli_report(ctx, cmd);
   cli_progress("%s", "");
   if (rc == CLI_OK && write_truth(ctx, &a, design, truth, &tr) != AB_OK) rc = cli_report(ctx, cmd);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  double t1_s = ab_clock_s();
+  double wall = t1_s - t0_s;
   if (rc == CLI_OK && a.json) print_json(&a, design, truth, &tr, wall);
   else if (rc == CLI_OK)
     printf("%s: %zu frames of %dx%d at %g fps (%d instant%s per frame), truth in %s, %.2f s\n", a.out,

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/clock.h"
 #include "cli.h"
 #include "design/design_json.h"
 #include "design/front.h"
@@ -66,7 +67,7 @@ static int emit_json(const char *cmd, const char *path, const char *fluids, int 
   dsg_json_problem(&w, &pb[0]);
   dsg_json_sweeps(&w, n, pb, sw, cat);
   json_int(&w, "evaluations", (long)(cat->n * (size_t)n));
-  json_number(&w, "wall_time_s", cli_now_s() - t0);
+  json_number(&w, "wall_time_s", ab_clock_s() - t0);
   json_end_object(&w);
   int rc = b.p ? cli_emit(cmd, b.p, b.len) : cli_error(cmd, "out of memory for the JSON");
   ab_buf_free(&b);
@@ -89,7 +90,7 @@ int cmd_sweep(int argc, char **argv) {
   if (!a.n_accel) a.accel[0] = NAN, a.n_accel = 1;
   int n = a.n_accel;
 
-  double t0 = cli_now_s();
+  double t0 = ab_clock_s();
   ab_ctx *ctx = ab_ctx_create();
   ab_design *d = cli_load_design(ctx, cmd, path, &c.sets);
   rc = d ? CLI_OK : CLI_FAILED;

@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "cli.h"
 #include "io/json.h"
 #include "video/angles_out.h"
@@ -192,14 +192,13 @@ int cmd_track(int argc, char **argv) {
   char made_by[4096];
   snprintf(made_by, sizeof made_by, "autobal %s", line ? line : cmd);
 
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   ab_ctx *ctx = ab_ctx_create();
   vid_track_result r;
   rc = vid_track_file(ctx, a.video, &a.o, &r) == AB_OK ? CLI_OK : cli_report(ctx, cmd);
   cli_progress("%s", "");
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  double t1_s = ab_clock_s();
+  double wall = t1_s - t0_s;
   if (rc == CLI_OK && write_recording(ctx, &a, &r, made_by) != AB_OK) rc = cli_report(ctx, cmd);
   if (rc == CLI_OK && a.json) print_json(&a, &r, wall);
   else if (rc == CLI_OK) {

@@ -7,15 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
-
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 void dsg_knee_explain(const dsg_search *s, char *buf, size_t n) {
   if (!buf || n == 0) return;
@@ -106,7 +100,7 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
   memset(out, 0, sizeof *out);
   if (n < 1 || n > DSG_MAX_ACCELS)
     return ab_fail(ctx, AB_ERR_ARG, "fluid design: %d accelerations (1 to %d)", n, DSG_MAX_ACCELS);
-  double t0 = now_s();
+  double t0 = ab_clock_s();
   dsg_search_options o;
   if (opts) o = *opts;
   else dsg_search_options_default(&o);
@@ -163,7 +157,7 @@ int dsg_study_run(ab_ctx *ctx, const ab_design *d, int n, const double *accels,
     }
   }
   free(rho), free(nu);
-  out->wall_time_s = now_s() - t0;
+  out->wall_time_s = ab_clock_s() - t0;
   return status;
 }
 

@@ -14,8 +14,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "core/progress.h"
 #include "front.h"
@@ -42,12 +42,6 @@ void dsg_plan_for_budget(int budget, dsg_plan *plan) {
   if (per < 10) per = 10;
   plan->global_evals = per * 3 / 5;
   plan->local_evals = per - plan->global_evals;
-}
-
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* ---- search variables ------------------------------------------------- */
@@ -376,7 +370,7 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
   if (!pb || !pb->base) return ab_fail(ctx, AB_ERR_ARG, "fluid design: no problem");
   dsg_search_options def;
   if (!opts) dsg_search_options_default(&def), opts = &def;
-  double t0 = now_s();
+  double t0 = ab_clock_s();
   s->accel_rad_s2 = pb->accel_rad_s2;
   s->ref_peak_m = pb->ref_peak_m, s->ref_delay_s = pb->ref_delay_s;
   s->knee = -1;
@@ -433,7 +427,7 @@ int dsg_search_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_search_options 
   for (int k = 0; tasks && k < plan->n_eps; k++) free(tasks[k].pts);
   free(tasks), free(eps), free(pool), free(rho), free(nu);
   free_evaluators(evs, n_threads);
-  s->wall_time_s = now_s() - t0;
+  s->wall_time_s = ab_clock_s() - t0;
   if (status != AB_OK) dsg_search_free(s);
   return status;
 }

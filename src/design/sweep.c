@@ -14,9 +14,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "core/plausible.h"
 #include "front.h"
@@ -238,12 +238,6 @@ void dsg_catalogue_free(dsg_catalogue *c) {
 
 /* ---- the sweep ------------------------------------------------------------ */
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 int dsg_sweep_from_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c,
                           const dsg_point *points, dsg_sweep *s) {
   memset(s, 0, sizeof *s);
@@ -357,7 +351,7 @@ int dsg_sweep_from_temp_points(ab_ctx *ctx, const dsg_problem *pb, const dsg_cat
 int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, int n_threads,
                   dsg_sweep *out) {
   memset(out, 0, sizeof *out);
-  double t0 = now_s();
+  double t0 = ab_clock_s();
   size_t n = c->n, m = (size_t)(pb->n_temps > 0 ? pb->n_temps : 1), nm = n * m;
   double *rho = malloc(nm * sizeof *rho), *nu = malloc(nm * sizeof *nu);
   dsg_point *pts = malloc(nm * sizeof *pts);
@@ -369,7 +363,7 @@ int dsg_sweep_run(ab_ctx *ctx, const dsg_problem *pb, const dsg_catalogue *c, in
   if (status == AB_OK) status = dsg_evaluate_batch(ctx, pb, n_threads, nm, rho, nu, pts);
   if (status == AB_OK) status = dsg_sweep_from_temp_points(ctx, pb, c, pts, out);
   free(rho), free(nu), free(pts);
-  out->wall_time_s = now_s() - t0;
+  out->wall_time_s = ab_clock_s() - t0;
   return status;
 }
 

@@ -17,9 +17,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <math.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "core/design.h"
 #include "core/progress.h"
@@ -489,8 +489,7 @@ static int search(dx_state *st) {
 }
 
 int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const dx_options *o, dx_result *r) {
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   memset(r, 0, sizeof *r);
   ab_measurement *m = NULL;
   int status = ab_fit_options_check(ctx, &o->fit);
@@ -512,8 +511,8 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
     dx_write_verdict(r);
   }
   ab_measurement_destroy(m);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  r->wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  double t1_s = ab_clock_s();
+  r->wall_time_s = t1_s - t0_s;
   if (status != AB_OK) dx_result_free(r);
   return status;
 }

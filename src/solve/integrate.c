@@ -66,8 +66,8 @@
 #include <string.h>
 #include <sundials/sundials_context.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <time.h>
 
+#include "core/clock.h"
 #include "core/ctx.h"
 #include "sim_impl.h"
 
@@ -398,8 +398,7 @@ static int maybe_settle(ab_sim *sim, phase *ph, double t, size_t *next) {
 }
 
 int sim_integrate(ab_sim *sim) {
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  double t0_s = ab_clock_s();
   double t_nominal = sim_nominal_time(sim), t_end = sim->t_out[sim->n_out - 1];
   int status = setup(sim, t_nominal);
   if (status == AB_OK) {
@@ -421,8 +420,8 @@ int sim_integrate(ab_sim *sim) {
   if (status != AB_OK) return status;
   sim->metrics = ph.before;
   add_stats(sim->solver.cvode, sim->n_sens, &sim->metrics);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
+  double t1_s = ab_clock_s();
   sim_compute_metrics(sim, t_nominal);
-  sim->metrics.wall_time_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  sim->metrics.wall_time_s = t1_s - t0_s;
   return AB_OK;
 }
