@@ -341,7 +341,7 @@ struct dx_model {
  * friction) is held to the second bar only: the container must beat it by
  * more than BIC (choose()), and with rolling stopped, static rolling
  * friction won on eccentricity + rolling friction. race.c runs the race
- * and keeps the bar, and its stage check (dx_race_stage_check) reads it. */
+ * and keeps the bar; race_check.c's stage check (dx_race_stage_check) reads it. */
 typedef struct dx_race {
   double best;        /* cost + k ln(n) / 2 of the best finished one; INFINITY before */
   double half_log_n;  /* ln(residuals) / 2 */
@@ -376,7 +376,7 @@ typedef struct dx_change {
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;
 
-/* One candidate's entry in a race: its fit's stage check (race.c). A
+/* One candidate's entry in a race: its fit's stage check (race_check.c). A
  * candidate runs on one thread; the bar it reads is shared. */
 typedef struct dx_race_entry {
   const dx_race *race; /* NULL: no bar, only the value check below */
