@@ -95,17 +95,13 @@ static int lu_setup(SUNLinearSolver ls, SUNMatrix m) {
   return (int)(c->last_flag = 0);
 }
 
-/* x = A^-1 b with the factors, in a local copy (n <= MDL_MAX_STATE): the
- * compiler then need not assume that x and the factors overlap. */
-static int lu_solve(SUNLinearSolver ls, SUNMatrix m, N_Vector x, N_Vector b, realtype tol) {
-  (void)tol;
-  const lu_content *c = ls->content;
-  const int n = (int)c->n;
-  const double *a = SM_DATA_D(m), *bd = N_VGetArrayPointer(b);
-  double v[MDL_MAX_STATE];
-  for (int i = 0; i < n; i++) v[i] = bd[i];
+/* The substitutions of lu_solve, inlined where n is a constant so that
+ * the compiler unrolls them for the common sizes; the same operations in
+ * the same order whatever n, so the same bits. */
+static inline __attribute__((always_inline)) void lu_substitute(const int n, const double *a,
+                                                                 const sunindextype *piv, double *v) {
   for (int k = 0; k < n; k++) {
-    int p = (int)c->piv[k];
+    int p = (int)piv[k];
     double t = v[k];
     v[k] = v[p], v[p] = t;
   }
@@ -119,6 +115,25 @@ static int lu_solve(SUNLinearSolver ls, SUNMatrix m, N_Vector x, N_Vector b, rea
     double vk = v[k] / col[k];
     v[k] = vk;
     for (int i = 0; i < k; i++) v[i] -= col[i] * vk;
+  }
+}
+
+/* x = A^-1 b with the factors, in a local copy (n <= MDL_MAX_STATE): the
+ * compiler then need not assume that x and the factors overlap. One run-up
+ * solves it once per Newton iteration and once more per sensitivity. */
+static int lu_solve(SUNLinearSolver ls, SUNMatrix m, N_Vector x, N_Vector b, realtype tol) {
+  (void)tol;
+  const lu_content *c = ls->content;
+  const int n = (int)c->n;
+  const double *a = SM_DATA_D(m), *bd = N_VGetArrayPointer(b);
+  double v[MDL_MAX_STATE];
+  for (int i = 0; i < n; i++) v[i] = bd[i];
+  switch (n) { /* n = 4 + 2 balls + races + 2 for a bushing: 7, 9, 10, 11 */
+  case 7: lu_substitute(7, a, c->piv, v); break;
+  case 9: lu_substitute(9, a, c->piv, v); break;
+  case 10: lu_substitute(10, a, c->piv, v); break;
+  case 11: lu_substitute(11, a, c->piv, v); break;
+  default: lu_substitute(n, a, c->piv, v); break;
   }
   double *xd = N_VGetArrayPointer(x);
   for (int i = 0; i < n; i++) xd[i] = v[i];
