@@ -162,21 +162,35 @@ static realtype min_quotient(N_Vector num, N_Vector denom) {
 
 /* ---- fused operations ---- */
 
+/* The fused and array operations below read each vector's data pointer
+ * once into a local table: read through the N_Vector at every element,
+ * the compiler must reload it after each store (a store could move it).
+ * SV_MAX_TERMS bounds the table; CVODES passes at most q + 2 <= 7 terms,
+ * and a vector array of one per sensitivity. */
+#define SV_MAX_TERMS 64
+
 static int linear_combination(int nv, realtype *c, N_Vector *x, N_Vector z) {
+  const double *xs[SV_MAX_TERMS];
+  if (nv > SV_MAX_TERMS) return -1;
+  for (int k = 0; k < nv; k++) xs[k] = DATA(x[k]);
   double *zd = DATA(z);
   for (sunindextype i = 0, n = LEN(z); i < n; i++) {
-    double s = c[0] * DATA(x[0])[i];
-    for (int k = 1; k < nv; k++) s += c[k] * DATA(x[k])[i];
+    double s = c[0] * xs[0][i];
+    for (int k = 1; k < nv; k++) s += c[k] * xs[k][i];
     zd[i] = s;
   }
   return 0;
 }
 
 static int scale_add_multi(int nv, realtype *a, N_Vector x, N_Vector *y, N_Vector *z) {
+  const double *ys[SV_MAX_TERMS];
+  double *zs[SV_MAX_TERMS];
+  if (nv > SV_MAX_TERMS) return -1;
+  for (int k = 0; k < nv; k++) ys[k] = DATA(y[k]), zs[k] = DATA(z[k]);
   const double *xd = DATA(x);
   for (sunindextype i = 0, n = LEN(x); i < n; i++) {
     double xi = xd[i];
-    for (int k = 0; k < nv; k++) DATA(z[k])[i] = a[k] * xi + DATA(y[k])[i];
+    for (int k = 0; k < nv; k++) zs[k][i] = a[k] * xi + ys[k][i];
   }
   return 0;
 }
@@ -188,8 +202,27 @@ static int dot_multi(int nv, N_Vector x, N_Vector *y, realtype *d) {
 
 /* ---- vector-array operations ---- */
 
+/* z = a x + b y on n numbers, inlined where n is a constant: CVODES calls
+ * this once per sensitivity some 16 times a step, and on 7 numbers a loop
+ * of unknown length spent most of its instructions on its set-up (checks
+ * that the vectors overlap, the remainder of the pairs). */
+static inline __attribute__((always_inline)) void linear_sum_n(const sunindextype n, double a, const double *xd,
+                                                                double b, const double *yd, double *zd) {
+  for (sunindextype i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
+}
+
 static int linear_sum_array(int nv, realtype a, N_Vector *x, realtype b, N_Vector *y, N_Vector *z) {
-  for (int k = 0; k < nv; k++) linear_sum(a, x[k], b, y[k], z[k]);
+  for (int k = 0; k < nv; k++) {
+    const double *xd = DATA(x[k]), *yd = DATA(y[k]);
+    double *zd = DATA(z[k]);
+    switch (LEN(z[k])) { /* the state sizes 4 + 2 balls + races (+ 2 for a bushing) */
+    case 7: linear_sum_n(7, a, xd, b, yd, zd); break;
+    case 9: linear_sum_n(9, a, xd, b, yd, zd); break;
+    case 10: linear_sum_n(10, a, xd, b, yd, zd); break;
+    case 11: linear_sum_n(11, a, xd, b, yd, zd); break;
+    default: linear_sum_n(LEN(z[k]), a, xd, b, yd, zd); break;
+    }
+  }
   return 0;
 }
 
@@ -215,11 +248,15 @@ static int wrms_norm_mask_array(int nv, N_Vector *x, N_Vector *w, N_Vector id, r
 
 /* Z[j][k] = a[j] X[k] + Y[j][k] */
 static int scale_add_multi_array(int nv, int ns, realtype *a, N_Vector *x, N_Vector **y, N_Vector **z) {
+  const double *ys[SV_MAX_TERMS];
+  double *zs[SV_MAX_TERMS];
+  if (ns > SV_MAX_TERMS) return -1;
   for (int k = 0; k < nv; k++) {
+    for (int j = 0; j < ns; j++) ys[j] = DATA(y[j][k]), zs[j] = DATA(z[j][k]);
     const double *xd = DATA(x[k]);
     for (sunindextype i = 0, n = LEN(x[k]); i < n; i++) {
       double xi = xd[i];
-      for (int j = 0; j < ns; j++) DATA(z[j][k])[i] = a[j] * xi + DATA(y[j][k])[i];
+      for (int j = 0; j < ns; j++) zs[j][i] = a[j] * xi + ys[j][i];
     }
   }
   return 0;
@@ -227,11 +264,14 @@ static int scale_add_multi_array(int nv, int ns, realtype *a, N_Vector *x, N_Vec
 
 /* Z[k] = sum_j c[j] X[j][k] */
 static int linear_combination_array(int nv, int ns, realtype *c, N_Vector **x, N_Vector *z) {
+  const double *xs[SV_MAX_TERMS];
+  if (ns > SV_MAX_TERMS) return -1;
   for (int k = 0; k < nv; k++) {
+    for (int j = 0; j < ns; j++) xs[j] = DATA(x[j][k]);
     double *zd = DATA(z[k]);
     for (sunindextype i = 0, n = LEN(z[k]); i < n; i++) {
-      double s = c[0] * DATA(x[0][k])[i];
-      for (int j = 1; j < ns; j++) s += c[j] * DATA(x[j][k])[i];
+      double s = c[0] * xs[0][i];
+      for (int j = 1; j < ns; j++) s += c[j] * xs[j][i];
       zd[i] = s;
     }
   }
