@@ -22,6 +22,12 @@ static const dx_case cases[] = {
      * variance the acceleration came out 1.66x its floor (p 4e-6) and the
      * diagnosis ended unexplained */
     {"nothing hidden, the noise level read 14 % low (seed 44)", .noise = 0.004, .seed = 44},
+    /* rolling friction at the floor, and the static law below it with a
+     * sticking ball (mu_s 0.058 +- 0.23) that does not answer the drive's
+     * error: chi^2 60 lower, which once named static friction (select.c,
+     * beats_contained); the exact geometry, as `autobal record` makes it */
+    {"rolling_friction (mu_r 1.57e-3) where a sticking ball fits the drive's share", .record = {"friction.model=rolling", "friction.mu_r=1.57e-3"},
+     .expect = {"rolling_friction"}, .truth_key = {"friction.mu_r"}, .truth = {1.57e-3}, .noise = 0.004, .seed = 685688},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -129,6 +129,9 @@ typedef struct dx_candidate {
   /* chosen over the effect it contains by their likelihood ratio, its own
    * size test failed (dx_search_choose): the size is unsure */
   int size_by_lr;
+  /* its fit leaves no systematic stretch (dx_locate); set only for an
+   * effect another candidate of its round contains (select.c) */
+  int adequate;
   char param_name[AB_FIT_MAX_PARAMS][64];
   double param_value[AB_FIT_MAX_PARAMS], param_stderr[AB_FIT_MAX_PARAMS];
   int param_at_bound[AB_FIT_MAX_PARAMS];

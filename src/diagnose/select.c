@@ -161,10 +161,18 @@ static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
  * and the rest went to a correction. The likelihood ratio between the two
  * is the test of the peak, with BIC, and the container must reach the floor
  * (nothing else it could be absorbing) and have a peak (its size test at
- * 0 standard errors). */
+ * 0 standard errors). And the contained effect must itself miss
+ * (inner->adequate 0): a fit that leaves only the noise and the drive's
+ * share has nothing left for the peak but that share, and a ball that
+ * sticks does not answer the drive's error. On a rolling-friction
+ * recording of the reference rig (mu_r 1.57e-3, seed 685688) rolling
+ * friction reached the floor (RMS psi 0.00421 rad, floor 0.00408) and the
+ * static law went below it with mu_s = 0.058 +- 0.23, chi^2 lower by 60
+ * (the drive's mean share there about 54), and was named. */
 static int beats_contained(const dx_candidate *c, const dx_candidate *inner, const dx_options *o) {
   const dx_effect *e = &dx_effects[c->index];
   if (!c->fitted || c->screened || !c->identified || !e->contains || strcmp(e->contains, inner->effect) != 0) return 0;
+  if (inner->adequate) return 0;
   if (!dx_at_floor(c, o) || !(c->stats.bic - inner->stats.bic < -o->bic_threshold)) return 0;
   int df = c->stats.n_params - inner->stats.n_params;
   if (df <= 0 || !(gsl_cdf_chisq_Q(inner->stats.chi2 - c->stats.chi2, df) < o->p_threshold)) return 0;
@@ -333,6 +341,28 @@ static void rescue_orders(dx_state *st, dx_round *round, const dx_change *ch, ab
   dx_search_race_again(st, round, k, who, again, fits);
 }
 
+/* Is candidate i's effect one another candidate of the round contains? */
+static int contained_in_round(const dx_round *round, int i) {
+  for (int k = 0; k < round->n_candidates; k++) {
+    const char *contains = dx_effects[round->candidate[k].index].contains;
+    if (k != i && round->candidate[k].kind == DX_NAMED && contains && strcmp(contains, round->candidate[i].effect) == 0)
+      return 1;
+  }
+  return 0;
+}
+
+/* dx_candidate.adequate of the effects another candidate contains, for
+ * beats_contained. */
+static void locate_contained(dx_state *st, dx_round *round, ab_fit *const *fits) {
+  for (int i = 0; i < round->n_candidates; i++) {
+    dx_candidate *c = &round->candidate[i];
+    c->adequate = 0;
+    if (!c->fitted || c->screened || !fits[i] || c->kind != DX_NAMED || !contained_in_round(round, i)) continue;
+    dx_mismatch m;
+    c->adequate = dx_locate(st->ctx, fits[i], st->env.o->adequate_excess, &m) == AB_OK && m.adequate;
+  }
+}
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
@@ -384,6 +414,7 @@ static int forward_named(dx_state *st, int *status) {
     if (!(delta < 0) && dx_effects[e].fresh && !st->retried[e]) st->retried[e] = 1, delta = -INFINITY;
     st->previous_delta[e] = delta;
   }
+  if (*status == AB_OK) locate_contained(st, round, fits);
   int best = *status == AB_OK ? dx_search_choose(st, round) : -1;
   if (best >= 0) {
     round->chosen = best;
