@@ -20,6 +20,16 @@ static const dx_case cases[] = {
     {"rolling_friction at noise 0.008 rad", .record = {"friction.model=rolling", "friction.mu_r=2e-3"},
      .expect = {"rolling_friction"}, .truth_key = {"friction.mu_r"}, .truth = {2e-3}, .noise = 0.008, .seed = 33,
      .geometry_off = 1},
+    /* static rolling friction entered first under a floor its own
+     * sensitivity earned (114 sigma^2 a frame at 21); then no round was
+     * fitted (judge.c, dx_model_set_misfit), and once the eccentricity was
+     * in, mu_s fell below mu_r and rolling friction had to take its place
+     * (contained.c); the exact geometry, as `autobal record` makes it */
+    {"race_eccentricity 49 um + rolling_friction 1.04e-3 at 0.008 rad",
+     .record = {"race_eccentricity.enabled=true", "race_eccentricity.eps_um=49.4", "race_eccentricity.theta_rad=-1.08",
+                "friction.model=rolling", "friction.mu_r=1.04e-03"},
+     .expect = {"race_eccentricity", "rolling_friction"}, .truth_key = {"race_eccentricity.eps_um", "friction.mu_r"},
+     .truth = {49.4, 1.04e-3}, .noise = 0.008, .seed = 590787},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -376,11 +376,6 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   if (ch->remove >= 0) s = switch_off(env, ctx, d, &dx_effects[ch->remove], p);
   if (s == AB_OK && ch->remove_generic) s = generic_off(ctx, d, p);
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch->add, p);
-  /* the start's values of the parameters this change fits (a value it
-   * fixes stays the design's) */
-  for (int j = 0; s == AB_OK && ch->start && j < ab_fit_n_params(ch->start); j++)
-    if (plist_find(p, ab_fit_param_name(ch->start, j)) >= 0)
-      s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
     const dx_effect *e = &dx_effects[ch->add];
     /* A refit starts at the design's values, the current optimum, where
@@ -390,12 +385,18 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
     if (ch->refit) free_values(e, d, p);
     else s = switch_on(ctx, d, e, p);
     c->scan_horizon_s = e->scan_horizon_s;
-    if (s == AB_OK && !ch->refit) {
+    if (s == AB_OK && !ch->refit && !ch->start) { /* a start needs no scan */
       dx_scan_params sp = {.n = p->n};
       for (int j = 0; j < p->n; j++) sp.names[j] = p->name[j];
       c->scan_cost = dx_scan(env, e, ctx, d, &sp, alt, n_alt);
     }
   }
+  /* the start's values of the parameters this change fits (a value it
+   * fixes stays the design's), after the effect is on: a contained effect
+   * in its container's place starts from the container's values */
+  for (int j = 0; s == AB_OK && ch->start && j < ab_fit_n_params(ch->start); j++)
+    if (plist_find(p, ab_fit_param_name(ch->start, j)) >= 0)
+      s = ab_design_set_number(ctx, d, ab_fit_param_name(ch->start, j), ab_fit_value(ch->start, j));
   return s;
 }
 

@@ -28,13 +28,31 @@ void dx_model_adopt(dx_model *m, ab_fit *fit, const ab_fit *keep) {
   dx_model_set_misfit(m, NULL);
 }
 
+/* A model under its floor but this many times above the camera's noise
+ * alone (chi^2 over the residuals' count) earned that floor by being
+ * fragile, not by fitting: see dx_model_set_misfit. */
+#define DX_FAR_ABOVE_NOISE 10.0
+
 /* What of the chi^2 an effect could explain: the excess over the floor on
  * the whole recording, or over the systematic stretches where that is more
  * (located: the model's mismatch; NULL: not located). A model within 1 %
- * of its floor on the whole has no misfit there. */
+ * of its floor on the whole has no misfit there, unless its chi^2 is more
+ * than DX_FAR_ABOVE_NOISE times the noise's alone: then its misfit is the
+ * chi^2 above the noise. A model whose psi answers the drive's and the
+ * geometry's errors strongly earns a wide floor: on a race eccentricity
+ * (49 um) with rolling friction (mu_r 1.04e-3) at 0.008 rad, static
+ * rolling friction alone left 21 sigma^2 a frame under a floor of 114
+ * (480 in the positioning phase, 130 of it the drive's, 349 the
+ * geometry's; the base model's floor was 1.15), no round was fitted and
+ * the eccentricity never tried. A fit of that model with the track radius
+ * and ball diameter free stayed at RMS psi 0.031 rad (noise 0.008) with
+ * the radius 7 % off: the floor's share was that model's sensitivity, not
+ * an error the rig could have. */
 void dx_model_set_misfit(dx_model *m, const dx_mismatch *located) {
   double whole = m->stats.chi2 - m->floor_chi2;
   if (!(whole > 0.01 * m->floor_chi2)) whole = 0;
+  double noise_chi2 = (double)m->stats.n_residuals;
+  if (whole == 0 && m->stats.chi2 > DX_FAR_ABOVE_NOISE * noise_chi2) whole = m->stats.chi2 - noise_chi2;
   double local = located && !located->adequate ? located->local_excess_chi2 : 0;
   m->misfit_chi2 = fmax(whole, local);
 }

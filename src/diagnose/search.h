@@ -40,6 +40,10 @@ void dx_search_race_again(dx_state *st, dx_round *round, int k, const int *pick,
 int dx_search_relocate(dx_state *st);
 /* Take an added effect out of the result (delta_bic: what its removal cost). */
 void dx_search_drop_added(dx_result *r, int effect, double delta_bic);
+/* A container in the current model whose extra size no longer holds,
+ * replaced by the effect it contains where that does as well (contained.c);
+ * 1 if one was. */
+int dx_search_demote_containers(dx_state *st, int *status);
 /* A new round of the given kind, or NULL when there are DX_MAX_ROUNDS. */
 dx_round *dx_search_new_round(dx_state *st, int kind);
 /* The generic round (generic_round.c): returns 1 if a correction was added. */

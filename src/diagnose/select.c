@@ -508,6 +508,7 @@ static int search(dx_state *st) {
   while (status == AB_OK && st->r->n_added < DX_MAX_ADDED && forward_named(st, &status)) {
     int keep = st->r->added[st->r->n_added - 1].index;
     while (status == AB_OK && backward(st, keep, &status)) {}
+    if (status == AB_OK) dx_search_demote_containers(st, &status);
   }
   if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   if (status == AB_OK && st->env.o->generic && dx_challenge_unsure(st, &status)) return status;
