@@ -40,17 +40,11 @@ static int container_holds(const dx_state *st, const dx_candidate *inner) {
   return gsl_cdf_chisq_Q(fmax(inner->stats.chi2 - st->cur.stats.chi2, 0), df) < o->p_threshold;
 }
 
-static int added_slot_of(const dx_result *r, int effect) {
-  for (int i = 0; i < r->n_added; i++)
-    if (r->added[i].index == effect) return i;
-  return -1;
-}
-
 /* Container e of the current model, whose size test fails at its current
  * values, replaced by the effect it contains (fitted from the current
  * values) unless it holds against it. Returns 1 if it was replaced. */
 static int demote_one(dx_state *st, int e, int *status) {
-  int inner = dx_effect_index(dx_effects[e].contains), slot = added_slot_of(st->r, e);
+  int inner = dx_effect_index(dx_effects[e].contains), slot = dx_search_added_slot(st->r, e);
   dx_candidate now;
   as_now(st->cur.fit, &now);
   if (inner < 0 || slot < 0 || !dx_effects[e].size_ok || dx_effects[e].size_ok(&now, st->env.o->magnitude_sigmas))

@@ -1,6 +1,7 @@
-/* search.h -- the diagnosis loop's state and the steps that select.c
- * (named effects, forward and backward) and generic_round.c (the
- * correction families) share. Internal to src/diagnose. */
+/* search.h -- the diagnosis loop's state and the steps its rounds share
+ * (search_steps.c), for select.c (named effects, forward and backward),
+ * generic_round.c (the correction families) and contained.c. Internal to
+ * src/diagnose. */
 #ifndef AB_DIAGNOSE_SEARCH_H
 #define AB_DIAGNOSE_SEARCH_H
 
@@ -38,6 +39,8 @@ void dx_search_race_again(dx_state *st, dx_round *round, int k, const int *pick,
                           ab_fit **fits);
 /* Locate the current model's mismatch again. */
 int dx_search_relocate(dx_state *st);
+/* Slot of named effect `effect` in r->added[], or -1. */
+int dx_search_added_slot(const dx_result *r, int effect);
 /* Take an added effect out of the result (delta_bic: what its removal cost). */
 void dx_search_drop_added(dx_result *r, int effect, double delta_bic);
 /* A container in the current model whose extra size no longer holds,
