@@ -389,6 +389,7 @@ static int search(dx_state *st) {
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&
       dx_forward_generic(st, &status)) {
     while (status == AB_OK && backward(st, -1, &status)) {}
+    if (status == AB_OK) dx_search_demote_containers(st, &status);
     if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   }
   return status;
