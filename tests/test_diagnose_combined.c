@@ -30,6 +30,14 @@ static const dx_case cases[] = {
                 "friction.model=rolling", "friction.mu_r=1.04e-03"},
      .expect = {"race_eccentricity", "rolling_friction"}, .truth_key = {"race_eccentricity.eps_um", "friction.mu_r"},
      .truth = {49.4, 1.04e-3}, .noise = 0.008, .seed = 590787},
+    /* with Ekman spin-up in, the eccentricity's fit from the bent model was
+     * stopped and lobes and a correction took its place; fitted afresh
+     * it reaches the floor (select.c, rescue_fallen) */
+    {"ekman_spinup + race_eccentricity 34.7 um",
+     .record = {"ekman_spinup.enabled=true", "race_eccentricity.enabled=true", "race_eccentricity.eps_um=34.7",
+                "race_eccentricity.theta_rad=-0.17"},
+     .expect = {"ekman_spinup", "race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um"}, .truth = {34.7},
+     .noise = 0.004, .seed = 655270},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

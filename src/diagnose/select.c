@@ -237,6 +237,31 @@ static void locate_contained(dx_state *st, dx_round *round, ab_fit *const *fits)
   }
 }
 
+/* When no candidate of the round reaches the floor, those that fitted in
+ * the round before (a BIC gain there) but whose fit failed or was stopped
+ * now are fitted again afresh (dx_change.afresh: the base parameters from
+ * the design's values), as a race against the round: the model they now
+ * extend is bent by what it lacks. On Ekman spin-up with a 34.7 um race
+ * eccentricity the eccentricity gained 3.8e5 in BIC in round 1; with
+ * Ekman added (beta_fl 0.000736, the ball 7.76 g; design and truth
+ * 0.00072, 7.6) its fit was stopped at 7.8e6 on 18 s, race lobes of
+ * 5.5 um and a rotor_harmonic correction took its place, while a fit
+ * from the design's values reached the floor (34.65 +- 2.5 um). */
+static void rescue_fallen(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int n) {
+  dx_change again[DX_MAX_CANDIDATES];
+  int who[DX_MAX_CANDIDATES], k = 0;
+  for (int i = 0; i < n; i++)
+    if (dx_at_floor(&round->candidate[i], st->env.o)) return;
+  for (int i = 0; i < n; i++) {
+    double before = st->previous_delta[ch[i].add];
+    if (round->candidate[i].fitted || ch[i].refit || !(before < 0) || !isfinite(before)) continue;
+    who[k] = i, again[k] = ch[i], again[k++].afresh = 1;
+  }
+  if (k == 0) return;
+  progress(st, "%d effect(s) that fitted in the last round did not now: fitting them afresh from the design's values", k);
+  dx_search_race_again(st, round, k, who, again, fits);
+}
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
@@ -276,6 +301,7 @@ static int forward_named(dx_state *st, int *status) {
   *status = adopt_refit(st, round, &all[n], &fits[n]);
   if (*status == AB_OK) *status = refit_from_unmoved(st, round, fits);
   if (*status == AB_OK) rescue_orders(st, round, ch, fits, n);
+  if (*status == AB_OK) rescue_fallen(st, round, ch, fits, n);
   /* Next round, a candidate that made the fit worse is not tried again
    * (adding an effect does not rescue it), except a law fitted afresh, once:
    * with another effect missing it can land in a valley far worse than
