@@ -259,9 +259,9 @@ static int repair(ab_ctx *ctx, const dx_env *env, const dx_change *ch, const dx_
   return s;
 }
 
-/* A correction fitted afresh (dx_change.afresh): from the design's values
- * of the base parameters with the correction at 0, on growing windows, one
- * start, as the user would fit it. The screening starts at the current
+/* A change fitted afresh (dx_change.afresh): from the design's values of
+ * the base parameters, a correction at 0 and a named effect at its scan's
+ * point, on growing windows, one start, as the user would fit it. The screening starts at the current
  * model's optimum, which a model that misses has bent to the misfit: on a
  * hardening support (5 % at 1 mm) support_law from the screening ended 646
  * times the floor with damping and friction terms compensating; one start

@@ -373,7 +373,7 @@ typedef struct dx_change {
   int remove_generic; /* drop the correction */
   int screen; /* a short fit, to rank candidates */
   int refit;  /* add: fit the values of an effect the design has on */
-  int afresh; /* a correction from the design's values of the base parameters (candidate.c) */
+  int afresh; /* from the design's values of the base parameters (a correction at 0, a named effect at its scan's point; candidate.c) */
   int orders_afresh; /* every value of an axis the fit does not move, fitted afresh (candidate.c) */
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
