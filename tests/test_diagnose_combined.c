@@ -38,6 +38,14 @@ static const dx_case cases[] = {
                 "race_eccentricity.theta_rad=-0.17"},
      .expect = {"ekman_spinup", "race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um"}, .truth = {34.7},
      .noise = 0.004, .seed = 655270},
+    /* beside unmodelled Ekman spin-up the eccentricity made the fit worse
+     * (BIC +1.4e6) and was not tried again; a rotor_harmonic correction
+     * took its place. Now every such effect gets a second try (select.c) */
+    {"ekman_spinup + race_eccentricity 48.6 um",
+     .record = {"ekman_spinup.enabled=true", "race_eccentricity.enabled=true", "race_eccentricity.eps_um=48.6",
+                "race_eccentricity.theta_rad=1.25"},
+     .expect = {"ekman_spinup", "race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um"}, .truth = {48.6},
+     .noise = 0.004, .seed = 903561},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

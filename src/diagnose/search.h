@@ -15,7 +15,8 @@ typedef struct dx_state {
   dx_model cur;
   int retired[DX_N_EFFECTS];        /* added, or replaced by an alternative */
   double previous_delta[DX_N_EFFECTS];
-  int retried[DX_N_EFFECTS];        /* a fresh law that made the fit worse, given its second chance */
+  int retried[DX_N_EFFECTS];        /* an effect that made the fit worse, given its second chance */
+  int fitted_last[DX_N_EFFECTS];    /* its fit in the last named round ran to the end */
   dx_mismatch located;              /* of the current model */
   int n_threads;
 } dx_state;

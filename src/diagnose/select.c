@@ -238,7 +238,7 @@ static void locate_contained(dx_state *st, dx_round *round, ab_fit *const *fits)
 }
 
 /* When no candidate of the round reaches the floor, those that fitted in
- * the round before (a BIC gain there) but whose fit failed or was stopped
+ * the round before (whatever their BIC there) but whose fit failed or was stopped
  * now are fitted again afresh (dx_change.afresh: the base parameters from
  * the design's values), as a race against the round: the model they now
  * extend is bent by what it lacks. On Ekman spin-up with a 34.7 um race
@@ -253,8 +253,7 @@ static void rescue_fallen(dx_state *st, dx_round *round, const dx_change *ch, ab
   for (int i = 0; i < n; i++)
     if (dx_at_floor(&round->candidate[i], st->env.o)) return;
   for (int i = 0; i < n; i++) {
-    double before = st->previous_delta[ch[i].add];
-    if (round->candidate[i].fitted || ch[i].refit || !(before < 0) || !isfinite(before)) continue;
+    if (round->candidate[i].fitted || ch[i].refit || !st->fitted_last[ch[i].add]) continue;
     who[k] = i, again[k] = ch[i], again[k++].afresh = 1;
   }
   if (k == 0) return;
@@ -302,16 +301,18 @@ static int forward_named(dx_state *st, int *status) {
   if (*status == AB_OK) *status = refit_from_unmoved(st, round, fits);
   if (*status == AB_OK) rescue_orders(st, round, ch, fits, n);
   if (*status == AB_OK) rescue_fallen(st, round, ch, fits, n);
-  /* Next round, a candidate that made the fit worse is not tried again
-   * (adding an effect does not rescue it), except a law fitted afresh, once:
-   * with another effect missing it can land in a valley far worse than
-   * the model (the wall drag law beside an unmodelled eccentricity: BIC
-   * +3e5) and fit once that effect is in. One whose fit failed or was
+  /* Next round, a candidate that made the fit worse is tried once more,
+   * then not again: with another effect missing it can land in a valley
+   * far worse than the model and fit once that effect is in (the wall drag
+   * law beside an unmodelled eccentricity: BIC +3e5; a 48.6 um
+   * eccentricity beside unmodelled Ekman spin-up: +1.4e6, and a
+   * rotor_harmonic correction took its place). One whose fit failed or was
    * abandoned is tried again: the model it competes with has changed. */
   for (int i = 0; i < n; i++) {
     int e = ch[i].add;
     double delta = round->candidate[i].fitted ? round->candidate[i].delta_bic : -INFINITY;
-    if (!(delta < 0) && dx_effects[e].fresh && !st->retried[e]) st->retried[e] = 1, delta = -INFINITY;
+    st->fitted_last[e] = round->candidate[i].fitted;
+    if (!(delta < 0) && !st->retried[e]) st->retried[e] = 1, delta = -INFINITY;
     st->previous_delta[e] = delta;
   }
   if (*status == AB_OK) locate_contained(st, round, fits);
