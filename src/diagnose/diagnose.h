@@ -130,7 +130,7 @@ typedef struct dx_candidate {
    * size test failed (dx_search_choose): the size is unsure */
   int size_by_lr;
   /* its fit leaves no systematic stretch (dx_locate); set only for an
-   * effect another candidate of its round contains (select.c) */
+   * effect another effect contains (dx_effect_contained; select.c) */
   int adequate;
   char param_name[AB_FIT_MAX_PARAMS][64];
   double param_value[AB_FIT_MAX_PARAMS], param_stderr[AB_FIT_MAX_PARAMS];
@@ -311,6 +311,7 @@ typedef struct dx_effect {
 } dx_effect;
 extern const dx_effect dx_effects[DX_N_EFFECTS];
 int dx_effect_index(const char *name);
+int dx_effect_contained(int e); /* does another effect contain effect e (dx_effect.contains)? */
 int dx_effect_has_param(const dx_effect *e, const char *key); /* is key one of e->params or e->given? */
 /* the key of e's parameter j in design d: e->given[j] where d gives it,
  * else e->params[j] (NULL past the last) */

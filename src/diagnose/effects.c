@@ -220,6 +220,12 @@ int dx_effect_index(const char *name) {
   return -1;
 }
 
+int dx_effect_contained(int e) {
+  for (int k = 0; k < DX_N_EFFECTS; k++)
+    if (dx_effects[k].contains && strcmp(dx_effects[k].contains, dx_effects[e].name) == 0) return 1;
+  return 0;
+}
+
 int dx_effect_has_param(const dx_effect *e, const char *key) {
   for (int j = 0; j < 3 && e->params[j]; j++)
     if (strcmp(e->params[j], key) == 0 || (e->given[j] && strcmp(e->given[j], key) == 0)) return 1;

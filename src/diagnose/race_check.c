@@ -3,16 +3,8 @@
  * enters each fit it makes. Apart from race.c, which runs the candidates
  * (dx_fit_change), so that the two do not call each other. */
 #include <limits.h>
-#include <string.h>
 
 #include "diagnose.h"
-
-static int is_contained(const dx_change *ch) {
-  if (ch->kind != DX_NAMED || ch->add < 0) return 0;
-  for (int e = 0; e < DX_N_EFFECTS; e++)
-    if (dx_effects[e].contains && strcmp(dx_effects[e].contains, dx_effects[ch->add].name) == 0) return 1;
-  return 0;
-}
 
 static int beyond_bars(const dx_race_entry *r, double cost, int converged) {
   double best;
@@ -47,7 +39,7 @@ int dx_race_could_win_from(const ab_fit_options *fo, double cost) {
 
 void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
                    ab_fit_options *fo) {
-  *entry = (dx_race_entry){race, n_params, is_contained(ch), 0, 0, NULL};
+  *entry = (dx_race_entry){race, n_params, ch->kind == DX_NAMED && ch->add >= 0 && dx_effect_contained(ch->add), 0, 0, NULL};
   fo->stage_check = dx_race_stage_check, fo->stage_check_user = entry;
 }
 

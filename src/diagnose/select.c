@@ -196,6 +196,13 @@ static int polish(dx_state *st) {
   return dx_search_relocate(st);
 }
 
+/* Does any of the round's first n candidates reach its floor? */
+static int any_at_floor(const dx_state *st, const dx_round *round, int n) {
+  for (int i = 0; i < n; i++)
+    if (dx_at_floor(&round->candidate[i], st->env.o)) return 1;
+  return 0;
+}
+
 /* When no candidate of the round reaches the floor, those with an axis
  * their fit does not move (race lobes) are fitted again with every value
  * of it afresh (dx_change.orders_afresh, candidate.c), as a race against
@@ -205,8 +212,8 @@ static int polish(dx_state *st) {
 static void rescue_orders(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int n) {
   dx_change again[DX_MAX_CANDIDATES];
   int who[DX_MAX_CANDIDATES], k = 0;
+  if (any_at_floor(st, round, n)) return;
   for (int i = 0; i < n; i++) {
-    if (dx_at_floor(&round->candidate[i], st->env.o)) return;
     if (ch[i].refit || !dx_effect_fixed_axis(&dx_effects[ch[i].add])) continue;
     who[k] = i, again[k] = ch[i], again[k++].orders_afresh = 1;
   }
@@ -215,23 +222,13 @@ static void rescue_orders(dx_state *st, dx_round *round, const dx_change *ch, ab
   dx_search_race_again(st, round, k, who, again, fits);
 }
 
-/* Is candidate i's effect one another candidate of the round contains? */
-static int contained_in_round(const dx_round *round, int i) {
-  for (int k = 0; k < round->n_candidates; k++) {
-    const char *contains = dx_effects[round->candidate[k].index].contains;
-    if (k != i && round->candidate[k].kind == DX_NAMED && contains && strcmp(contains, round->candidate[i].effect) == 0)
-      return 1;
-  }
-  return 0;
-}
-
-/* dx_candidate.adequate of the effects another candidate contains, for
+/* dx_candidate.adequate of the effects another contains, for
  * beats_contained. */
 static void locate_contained(dx_state *st, dx_round *round, ab_fit *const *fits) {
   for (int i = 0; i < round->n_candidates; i++) {
     dx_candidate *c = &round->candidate[i];
     c->adequate = 0;
-    if (!c->fitted || c->screened || !fits[i] || c->kind != DX_NAMED || !contained_in_round(round, i)) continue;
+    if (!c->fitted || c->screened || !fits[i] || c->kind != DX_NAMED || !dx_effect_contained(c->index)) continue;
     dx_mismatch m;
     c->adequate = dx_locate(st->ctx, fits[i], st->env.o->adequate_excess, &m) == AB_OK && m.adequate;
   }
@@ -250,8 +247,7 @@ static void locate_contained(dx_state *st, dx_round *round, ab_fit *const *fits)
 static void rescue_fallen(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int n) {
   dx_change again[DX_MAX_CANDIDATES];
   int who[DX_MAX_CANDIDATES], k = 0;
-  for (int i = 0; i < n; i++)
-    if (dx_at_floor(&round->candidate[i], st->env.o)) return;
+  if (any_at_floor(st, round, n)) return;
   for (int i = 0; i < n; i++) {
     if (round->candidate[i].fitted || ch[i].refit || !st->fitted_last[ch[i].add]) continue;
     who[k] = i, again[k] = ch[i], again[k++].afresh = 1;
