@@ -46,6 +46,26 @@ static const dx_case cases[] = {
                 "race_eccentricity.theta_rad=1.25"},
      .expect = {"ekman_spinup", "race_eccentricity"}, .truth_key = {"race_eccentricity.eps_um"}, .truth = {48.6},
      .noise = 0.004, .seed = 903561},
+    /* the support's refit reached 4.3 times the floor and, as a design's
+     * values are called off only where that reaches the floor, nothing
+     * was added and a support_law correction was left at 3.5 times; now
+     * one more round is fitted from it (select.c, look_ahead) */
+    {"rotor support 11 % stiffer (omega_1 55.7 rad/s) + race_eccentricity 47.9 um",
+     .record = {"rotor.natural_frequency_rad_s=55.70", "race_eccentricity.enabled=true",
+                "race_eccentricity.eps_um=47.9", "race_eccentricity.theta_rad=-1.60"},
+     .expect = {"rotor_support_values", "race_eccentricity"},
+     .truth_key = {"rotor.natural_frequency_rad_s", "race_eccentricity.eps_um"}, .truth = {55.70, 47.9},
+     .noise = 0.004, .seed = 140859},
+    /* beside rolling friction the lobes' fit from the scan's order stopped
+     * at 25 times the floor; fitted afresh, order 3 was stopped on its
+     * 12 s window at a local valley's cost (2.1e4) that the race took for
+     * a bound; a fit afresh now faces the bar only as an unconverged stage
+     * does (race_check.c) and reaches the floor */
+    {"race_lobes n = 3, 58.6 um + rolling_friction 1.29e-3",
+     .record = {"race_lobes.enabled=true", "race_lobes.order=3", "race_lobes.amplitude_um=58.6",
+                "race_lobes.phase_rad=-0.02", "friction.model=rolling", "friction.mu_r=0.00129"},
+     .expect = {"rolling_friction", "race_lobes"}, .truth_key = {"race_lobes.amplitude_um", "friction.mu_r"},
+     .truth = {58.6, 1.29e-3}, .noise = 0.004, .seed = 750625},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

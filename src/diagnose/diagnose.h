@@ -387,6 +387,7 @@ typedef struct dx_race_entry {
   int n_params;
   int contained; /* another effect contains it: BIC alone does not decide */
   int stopped;   /* the last fit was stopped by the race */
+  int afresh;    /* fitted afresh: a window's optimum may be a local valley's (race_check.c) */
   /* candidate.c's lobe orders afresh: the value this fit is of, and the
    * first value that needed no rescue (none: INT_MAX); a later value stops */
   int value;
@@ -438,6 +439,9 @@ double dx_size_moved(const dx_candidate *c);
  * lowered BIC by 1.7e4-1.9e4 by moving the eccentricity, and were added. */
 #define DX_UNMOVED_SIGMAS 2.0
 int dx_size_unmoved(const dx_candidate *c);
+/* A candidate added only where it reaches the floor (a refit of a design's
+ * values, or an effect the table marks completes_only: dx_significant). */
+int dx_completes_only(const dx_candidate *c);
 /* Did c's fit reach its own floor (within adequate_excess)? */
 int dx_at_floor(const dx_candidate *c, const dx_options *o);
 /* Is c a significant improvement over a model of chi^2 current_chi2? */

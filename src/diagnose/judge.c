@@ -78,6 +78,10 @@ int dx_at_floor(const dx_candidate *c, const dx_options *o) {
   return c->fitted && c->stats.chi2 <= o->adequate_excess * c->floor_chi2;
 }
 
+int dx_completes_only(const dx_candidate *c) {
+  return c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
+}
+
 int dx_size_unmoved(const dx_candidate *c) {
   if (c->kind != DX_NAMED || c->magnitude < 0) return 0;
   return !(dx_size_moved(c) > DX_UNMOVED_SIGMAS * c->param_stderr[c->magnitude]);
@@ -102,8 +106,7 @@ int dx_significant(const dx_candidate *c, const dx_options *o, double current_ch
    * share of physics that is not theirs: on a tilted axis C_A took 82 % of
    * the misfit, on a viscous race film kappa and C_A entered beside the
    * eccentricity and no correction reached the floor. */
-  int completes_only = c->refit || (c->kind == DX_NAMED && c->index >= 0 && dx_effects[c->index].completes_only);
-  if (completes_only && !dx_at_floor(c, o)) return 0;
+  if (dx_completes_only(c) && !dx_at_floor(c, o)) return 0;
   if (!isnan(c->lr_p_value) && !(c->lr_p_value < o->p_threshold)) return 0;
   /* An effect that halves chi^2 is no absorbed drive noise (that buys a
    * few tens of per cent at most): its size need not be tested. An effect

@@ -13,7 +13,7 @@ static int beyond_bars(const dx_race_entry *r, double cost, int converged) {
   /* a stage that ran out of iterations is no optimum of its window: its
    * cost may still fall (slip_race from zero on a viscous film: 555 on
    * t <= 12 s unconverged, about 330 on the whole recording at the end) */
-  double factor = converged ? 1 : DX_RACE_UNCONVERGED;
+  double factor = converged && !r->afresh ? 1 : DX_RACE_UNCONVERGED;
   double bic_cost = cost + r->n_params * r->race->half_log_n, max_cost = r->race->max_cost;
   return (!r->contained && bic_cost > factor * best + DX_RACE_SLACK(best)) ||
          cost > factor * max_cost + DX_RACE_SLACK(max_cost);
@@ -39,7 +39,8 @@ int dx_race_could_win_from(const ab_fit_options *fo, double cost) {
 
 void dx_race_enter(const dx_race *race, const dx_change *ch, int n_params, dx_race_entry *entry,
                    ab_fit_options *fo) {
-  *entry = (dx_race_entry){race, n_params, ch->kind == DX_NAMED && ch->add >= 0 && dx_effect_contained(ch->add), 0, 0, NULL};
+  *entry = (dx_race_entry){race, n_params, ch->kind == DX_NAMED && ch->add >= 0 && dx_effect_contained(ch->add), 0,
+                           ch->afresh || ch->orders_afresh, 0, NULL};
   fo->stage_check = dx_race_stage_check, fo->stage_check_user = entry;
 }
 

@@ -19,6 +19,7 @@ typedef struct dx_state {
   int fitted_last[DX_N_EFFECTS];    /* its fit in the last named round ran to the end */
   dx_mismatch located;              /* of the current model */
   int n_threads;
+  int looking_ahead;                /* in the round fitted from a completing candidate (select.c) */
 } dx_state;
 
 /* Progress lines go to the fit options' callback, as the fits' own do (a

@@ -257,6 +257,8 @@ static void rescue_fallen(dx_state *st, dx_round *round, const dx_change *ch, ab
   dx_search_race_again(st, round, k, who, again, fits);
 }
 
+static int look_ahead(dx_state *st, dx_round *round, ab_fit **fits, int n, int *status);
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
@@ -313,6 +315,7 @@ static int forward_named(dx_state *st, int *status) {
   }
   if (*status == AB_OK) locate_contained(st, round, fits);
   int best = *status == AB_OK ? dx_search_choose(st, round) : -1;
+  if (best < 0 && *status == AB_OK && !st->looking_ahead) return look_ahead(st, round, fits, n, status);
   if (best >= 0) {
     round->chosen = best;
     take_named(st, &round->candidate[best], &fits[best]);
@@ -321,6 +324,78 @@ static int forward_named(dx_state *st, int *status) {
   }
   for (int i = 0; i <= n; i++) ab_fit_destroy(fits[i]);
   return best >= 0;
+}
+
+/* A candidate that is added only where it completes the model (a refit
+ * of the design's values, dx_completes_only) may explain nearly all of the
+ * misfit and stop short of the floor because a second effect is missing
+ * too: on a support 11 % stiffer (omega_1 55.7 rad/s against the design's
+ * 50) with a 48 um race eccentricity, the support's refit took chi^2 from
+ * 1.9e10 to 4.3 times the floor, nothing else came near, no named effect
+ * was added and a support_law correction was left at 3.5 times. Such a
+ * candidate, the round's best by BIC and significant but for the floor,
+ * is taken tentatively and one more named round fitted from it; it stays
+ * only if an effect added there brings the model to the floor, else the
+ * model is as it was (the round fitted from it stays in the report with
+ * nothing chosen). */
+#define DX_LOOKAHEAD_SHARE 0.9 /* of the misfit, for a completing candidate short of the floor */
+
+static int completing_candidate(const dx_state *st, const dx_round *round) {
+  const dx_options *o = st->env.o;
+  int best = -1;
+  for (int i = 0; i < round->n_candidates; i++)
+    if (round->candidate[i].fitted && (best < 0 || round->candidate[i].delta_bic < round->candidate[best].delta_bic))
+      best = i;
+  if (best < 0) return -1;
+  const dx_candidate *c = &round->candidate[best];
+  if (!dx_completes_only(c) || dx_at_floor(c, o) || !(c->share_explained >= DX_LOOKAHEAD_SHARE)) return -1;
+  dx_options beside = *o; /* the floor is the pair's to reach */
+  beside.adequate_excess = INFINITY;
+  return dx_significant(c, &beside, st->cur.stats.chi2) ? best : -1;
+}
+
+static int model_at_floor(const dx_state *st) {
+  return st->cur.stats.chi2 <= st->env.o->adequate_excess * st->cur.floor_chi2;
+}
+
+/* What of the result a look-ahead may change. */
+typedef struct added_so_far {
+  int n_added, n_removed, stopped_at_floor;
+  dx_candidate added[DX_MAX_ADDED];
+  dx_removed removed[DX_MAX_ADDED];
+} added_so_far;
+
+static int look_ahead(dx_state *st, dx_round *round, ab_fit **fits, int n, int *status) {
+  int i = completing_candidate(st, round);
+  if (i >= 0) {
+    dx_result *r = st->r;
+    dx_state saved = *st;
+    added_so_far kept = {.n_added = r->n_added, .n_removed = r->n_removed, .stopped_at_floor = r->stopped_at_floor};
+    memcpy(kept.added, r->added, sizeof kept.added), memcpy(kept.removed, r->removed, sizeof kept.removed);
+    int rounds_before = r->n_rounds;
+    const dx_candidate *c = &round->candidate[i];
+    progress(st, "%s explains %.0f %% of the misfit but stops at %.2fx the floor: one more round from it, kept if an "
+                 "effect then completes the model", c->effect, 100 * c->share_explained, c->stats.chi2 / c->floor_chi2);
+    st->cur.fit = NULL; /* saved.cur holds it */
+    st->looking_ahead = 1;
+    take_named(st, &round->candidate[i], &fits[i]);
+    int added = (*status = dx_search_relocate(st)) == AB_OK && forward_named(st, status);
+    st->looking_ahead = 0;
+    if (*status == AB_OK && added && model_at_floor(st)) {
+      round->chosen = i;
+      if (saved.cur.fit != r->base_fit) ab_fit_destroy(saved.cur.fit);
+    } else {
+      if (st->cur.fit != r->base_fit) ab_fit_destroy(st->cur.fit);
+      *st = saved;
+      r->n_added = kept.n_added, r->n_removed = kept.n_removed, r->stopped_at_floor = kept.stopped_at_floor;
+      memcpy(r->added, kept.added, sizeof kept.added), memcpy(r->removed, kept.removed, sizeof kept.removed);
+      for (int k = rounds_before; k < r->n_rounds; k++) r->round[k].chosen = -1;
+      if (*status == AB_OK) progress(st, "no effect completed it: the model stays as it was");
+      i = -1;
+    }
+  }
+  for (int k = 0; k <= n; k++) ab_fit_destroy(fits[k]);
+  return i >= 0;
 }
 
 /* Backward: each named effect but `keep` refitted away; the one that
