@@ -66,6 +66,13 @@ static const dx_case cases[] = {
                 "race_lobes.phase_rad=-0.02", "friction.model=rolling", "friction.mu_r=0.00129"},
      .expect = {"rolling_friction", "race_lobes"}, .truth_key = {"race_lobes.amplitude_um", "friction.mu_r"},
      .truth = {58.6, 1.29e-3}, .noise = 0.004, .seed = 750625},
+    /* each law alone was stopped in the race against the bent base model,
+     * nothing was added and a rotor_speed correction was left partly
+     * explaining; the two fitted together reach the floor (pairs.c) */
+    {"ekman_spinup + rolling_friction 1.74e-3 (a pair of laws)",
+     .record = {"ekman_spinup.enabled=true", "friction.model=rolling", "friction.mu_r=1.74e-3"},
+     .expect = {"rolling_friction", "ekman_spinup"}, .truth_key = {"friction.mu_r"}, .truth = {1.74e-3},
+     .noise = 0.004, .seed = 260647},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

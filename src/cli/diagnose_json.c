@@ -98,6 +98,7 @@ static void json_phases(json_writer *w, const char *key, const dx_mismatch *m) {
 static void json_candidate(json_writer *w, const dx_candidate *c, int confirmed, int size_unsure) {
   json_begin_object(w, NULL);
   json_string(w, "effect", c->effect);
+  if (c->with) json_string(w, "with", c->with); /* a pair fitted together */
   if (confirmed >= 0) json_bool(w, "confirmed", confirmed);
   /* the recording shows the effect but not its size (dx_size_unsure) */
   if (confirmed >= 0) json_bool(w, "size_unsure", size_unsure);

@@ -384,6 +384,9 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
      * scan ended 3x worse on the scan's window than the scan) */
     if (ch->refit) free_values(e, d, p);
     else s = switch_on(ctx, d, e, p);
+    /* a pair's second effect is on before the first's scan */
+    if (s == AB_OK && ch->also && ch->also_refit) free_values(ch->also, d, p);
+    else if (s == AB_OK && ch->also) s = switch_on(ctx, d, ch->also, p);
     c->scan_horizon_s = e->scan_horizon_s;
     if (s == AB_OK && !ch->refit && !ch->start) { /* a start needs no scan */
       dx_scan_params sp = {.n = p->n};

@@ -125,6 +125,10 @@ typedef struct dx_candidate {
   double magnitude_origin; /* the size the current model has: 0, or a refit's design value */
   double joint_z;          /* a correction's coefficients together, as a normal z (NAN: not one) */
   int refit;               /* the values of an effect the design has on, fitted (not switched on) */
+  /* a pair (pairs.c): the second effect fitted with this one, its name
+   * (NULL: none), index and whether it is a refit */
+  const char *with;
+  int with_index, with_refit;
   double floor_chi2;       /* the noise floor of its own fit */
   /* chosen over the effect it contains by their likelihood ratio, its own
    * size test failed (dx_search_choose): the size is unsure */
@@ -377,6 +381,8 @@ typedef struct dx_change {
   int afresh; /* from the design's values of the base parameters (a correction at 0, a named effect at its scan's point; candidate.c) */
   int orders_afresh; /* every value of an axis the fit does not move, fitted afresh (candidate.c) */
   const ab_fit *start; /* start the added parameters where this fit ended (NULL: their defaults) */
+  const struct dx_effect *also; /* a second named effect switched on with add (NULL: none; pairs.c) */
+  int also_refit;               /* ... its values refitted rather than switched on */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
 } dx_change;
 

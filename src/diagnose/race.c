@@ -35,10 +35,12 @@ void dx_by_score(const dx_candidate *c, int n, int *order) {
 static void report(const dx_env *env, const dx_candidate *c, int is_refit, int count, int n) {
   const ab_fit_options *o = &env->o->fit;
   const char *name = is_refit ? "the current model, refitted" : c->effect;
+  const char *plus = c->with ? " + " : "", *with = c->with ? c->with : "";
   if (c->fitted)
-    ab_progressf(o->progress, o->progress_user, "  %d/%d %s: delta BIC %+.1f", count, n, name, c->delta_bic);
+    ab_progressf(o->progress, o->progress_user, "  %d/%d %s%s%s: delta BIC %+.1f", count, n, name, plus, with,
+                 c->delta_bic);
   else
-    ab_progressf(o->progress, o->progress_user, "  %d/%d %s: %s", count, n, name,
+    ab_progressf(o->progress, o->progress_user, "  %d/%d %s%s%s: %s", count, n, name, plus, with,
                  strncmp(c->failure, "abandoned", 9) == 0 ? "not competitive" : "fit failed");
 }
 

@@ -107,6 +107,36 @@ void dx_search_drop_added(dx_result *r, int effect, double delta_bic) {
   r->n_added--;
 }
 
+/* One effect of a chosen candidate into the model: what it retires goes
+ * (replaced), it is retired itself, and it joins the result's list. */
+static void take_one(dx_state *st, dx_candidate *entry) {
+  const dx_effect *e = &dx_effects[entry->index];
+  for (int k = 0; k < 2 && e->retires[k]; k++) {
+    int alt = dx_effect_index(e->retires[k]);
+    st->retired[alt] = 1;
+    if (st->cur.has[alt]) st->cur.has[alt] = 0, dx_search_drop_added(st->r, alt, NAN); /* replaced */
+  }
+  st->retired[entry->index] = 1;
+  st->cur.has[entry->index] = 1;
+  if (st->r->n_added < DX_MAX_ADDED) st->r->added[st->r->n_added++] = *entry;
+}
+
+void dx_search_take_named(dx_state *st, const dx_candidate *c, ab_fit **fit) {
+  dx_candidate first = *c;
+  take_one(st, &first);
+  if (c->with) { /* a pair: its second effect is in the model as its own entry, with the pair's fit */
+    dx_candidate second = first;
+    const dx_effect *e = &dx_effects[c->with_index];
+    second.index = c->with_index, second.refit = c->with_refit;
+    second.effect = c->with;
+    second.signature = e->signature;
+    second.with = first.effect, second.with_index = first.index, second.with_refit = first.refit;
+    take_one(st, &second);
+  }
+  dx_model_adopt(&st->cur, *fit, st->r->base_fit);
+  *fit = NULL;
+}
+
 dx_round *dx_search_new_round(dx_state *st, int kind) {
   if (st->r->n_rounds == DX_MAX_ROUNDS) return NULL;
   dx_round *round = &st->r->round[st->r->n_rounds++];

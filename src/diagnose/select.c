@@ -134,21 +134,6 @@ static int refit_from_unmoved(dx_state *st, dx_round *round, ab_fit **fits) {
   return status;
 }
 
-/* Adopt the chosen candidate of a named round. */
-static void take_named(dx_state *st, const dx_candidate *c, ab_fit **fit) {
-  const dx_effect *e = &dx_effects[c->index];
-  for (int k = 0; k < 2 && e->retires[k]; k++) {
-    int alt = dx_effect_index(e->retires[k]);
-    st->retired[alt] = 1;
-    if (st->cur.has[alt]) st->cur.has[alt] = 0, dx_search_drop_added(st->r, alt, NAN); /* replaced */
-  }
-  st->retired[c->index] = 1;
-  st->cur.has[c->index] = 1;
-  if (st->r->n_added < DX_MAX_ADDED) st->r->added[st->r->n_added++] = *c;
-  dx_model_adopt(&st->cur, *fit, st->r->base_fit);
-  *fit = NULL;
-}
-
 /* A model whose chi^2 is at its floor has no misfit for an effect to
  * explain a share of (dx_share_explained is NaN), so dx_significant would
  * refuse every candidate: the round is not fitted at all. On the bundled
@@ -318,7 +303,7 @@ static int forward_named(dx_state *st, int *status) {
   if (best < 0 && *status == AB_OK && !st->looking_ahead) return look_ahead(st, round, fits, n, status);
   if (best >= 0) {
     round->chosen = best;
-    take_named(st, &round->candidate[best], &fits[best]);
+    dx_search_take_named(st, &round->candidate[best], &fits[best]);
     *status = dx_search_relocate(st);
     if (*status == AB_OK) *status = polish(st);
   }
@@ -378,7 +363,7 @@ static int look_ahead(dx_state *st, dx_round *round, ab_fit **fits, int n, int *
                  "effect then completes the model", c->effect, 100 * c->share_explained, c->stats.chi2 / c->floor_chi2);
     st->cur.fit = NULL; /* saved.cur holds it */
     st->looking_ahead = 1;
-    take_named(st, &round->candidate[i], &fits[i]);
+    dx_search_take_named(st, &round->candidate[i], &fits[i]);
     int added = (*status = dx_search_relocate(st)) == AB_OK && forward_named(st, status);
     st->looking_ahead = 0;
     if (*status == AB_OK && added && model_at_floor(st)) {
@@ -475,13 +460,27 @@ static void progress_inadequate(dx_state *st) {
   progress(st, "not adequate: chi^2 %.3fx its floor (p %.2g);%s", m->excess, m->p_value, what);
 }
 
-static int search(dx_state *st) {
-  int status = AB_OK;
-  while (status == AB_OK && st->r->n_added < DX_MAX_ADDED && forward_named(st, &status)) {
-    int keep = st->r->added[st->r->n_added - 1].index;
-    while (status == AB_OK && backward(st, keep, &status)) {}
+/* Forward rounds of named effects, each followed by backward steps, until
+ * none is added; then, once, the pairs of laws (pairs.c), and the named
+ * rounds again after a pair. */
+static int named_rounds(dx_state *st) {
+  int status = AB_OK, paired = 0;
+  for (;;) {
+    while (status == AB_OK && st->r->n_added < DX_MAX_ADDED && forward_named(st, &status)) {
+      int keep = st->r->added[st->r->n_added - 1].index;
+      while (status == AB_OK && backward(st, keep, &status)) {}
+      if (status == AB_OK) dx_search_demote_containers(st, &status);
+    }
+    if (status != AB_OK || paired || st->located.adequate || st->r->n_added + 2 > DX_MAX_ADDED) return status;
+    paired = 1;
+    if (!dx_forward_pairs(st, &status)) return status;
+    while (status == AB_OK && backward(st, -1, &status)) {}
     if (status == AB_OK) dx_search_demote_containers(st, &status);
   }
+}
+
+static int search(dx_state *st) {
+  int status = named_rounds(st);
   if (status == AB_OK && !st->located.adequate) progress_inadequate(st);
   if (status == AB_OK && st->env.o->generic && dx_challenge_unsure(st, &status)) return status;
   if (status == AB_OK && st->env.o->generic && !st->located.adequate && misfit_left(st) &&

@@ -31,6 +31,15 @@ static void append(char *buf, size_t n, const char *fmt, ...) {
 /* The effects switched on (refits 0), the effects whose design values
  * were refitted (refits 1, each also with the value that moved) or all
  * added (refits -1), each with its delta BIC. */
+/* Is added[i]'s pair partner (dx_candidate.with) in the same list, after it
+ * (later > 0) or before it? */
+static int partner_listed(const dx_result *r, int refits, int i, int later) {
+  const dx_candidate *c = &r->added[i];
+  for (int j = later ? i + 1 : 0; c->with && j < (later ? r->n_added : i); j++)
+    if ((refits < 0 || r->added[j].refit == refits) && strcmp(r->added[j].effect, c->with) == 0) return 1;
+  return 0;
+}
+
 static int names_of(const dx_result *r, int refits, char *out, size_t n) {
   out[0] = '\0';
   int count = 0, total = 0;
@@ -43,6 +52,9 @@ static int names_of(const dx_result *r, int refits, char *out, size_t n) {
     if (refits == 1 && j >= 0)
       append(out, n, "%s%s (%s %.4g +- %.2g, the design's %.4g; delta BIC %+.1f)", sep, dx_effects[c->index].name,
              c->param_name[j], c->param_value[j], c->param_stderr[j], c->magnitude_origin, c->delta_bic);
+    else if (partner_listed(r, refits, i, 1)) append(out, n, "%s%s", sep, c->effect); /* a pair: said with the second */
+    else if (partner_listed(r, refits, i, 0))
+      append(out, n, "%s%s (the two fitted together: delta BIC %+.1f)", sep, c->effect, c->delta_bic);
     else append(out, n, "%s%s (delta BIC %+.1f)", sep, refits == 1 ? dx_effects[c->index].name : c->effect, c->delta_bic);
     count++;
   }

@@ -164,7 +164,7 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
   }
   for (int i = 0; i < n; i++) {
     const dx_candidate *c = &round->candidate[i];
-    snprintf(cells[i][0], 512, "%s", c->effect);
+    snprintf(cells[i][0], 512, "%s%s%s", c->effect, c->with ? " + " : "", c->with ? c->with : "");
     snprintf(cells[i][1], 512, "%s", c->signature);
     snprintf(cells[i][2], 512, "%.2f", c->score);
     if (c->fitted) snprintf(cells[i][3], 512, "%+.1f", c->delta_bic);

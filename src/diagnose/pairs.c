@@ -1,0 +1,93 @@
+/* pairs.c -- two laws switched on at once, when no named effect alone helps.
+ *
+ * A law (a drag law, a friction law, Ekman spin-up, the support's own
+ * values: the effects the table marks fresh) changes how the ball follows
+ * the fluid or the rotor throughout the run-up, and the base model bends
+ * beta_fl, the friction and the nuisance values to what it lacks. With two
+ * laws missing, each alone can fit worse than that bent model, or be
+ * stopped in the race, so no forward round adds either: on Ekman spin-up
+ * with rolling friction (mu_r 1.74e-3) both were "not competitive" in
+ * round 1, nothing was added and the diagnosis ended partly explained with
+ * a rotor_speed correction, while the two fitted together from the design's
+ * values reach the floor (RMS psi 0.00468 rad, noise 0.004) in 2.4 s.
+ *
+ * So once the named rounds add nothing and the model is not adequate,
+ * every pair of such laws of different kinds (their correction families
+ * differ) is fitted afresh, together, as a race. A pair is two guesses at
+ * once: it is taken only if it reaches the floor, with BIC down by more
+ * than the threshold and every parameter identified; both effects then
+ * enter the model as their own entries, and the backward step tests each
+ * for removal as it does any added effect.
+ */
+#include <string.h>
+
+#include "search.h"
+
+/* Can effect e join a pair in the current model (and as a refit of the
+ * design's values?): the conditions of a named round's candidate. */
+static int pair_member(const dx_state *st, const ab_design *d, int e, int *refit) {
+  const dx_effect *fx = &dx_effects[e];
+  if (!fx->fresh || st->cur.has[e] || st->retired[e]) return 0;
+  *refit = !fx->applicable || !fx->applicable(d);
+  return !*refit || (fx->refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1);
+}
+
+static int related(const dx_effect *a, const dx_effect *b) {
+  return a->family == b->family || (a->contains && strcmp(a->contains, b->name) == 0) ||
+         (b->contains && strcmp(b->contains, a->name) == 0);
+}
+
+/* The round's pairs into round->candidate[] and ch[]; their count. */
+static int list_pairs(const dx_state *st, dx_round *round, dx_change *ch) {
+  const ab_design *d = ab_fit_design(st->cur.fit);
+  int n = 0, refit_a, refit_b;
+  for (int a = 0; a < DX_N_EFFECTS; a++) {
+    if (!pair_member(st, d, a, &refit_a)) continue;
+    for (int b = a + 1; b < DX_N_EFFECTS && n < DX_MAX_CANDIDATES; b++) {
+      if (!pair_member(st, d, b, &refit_b) || related(&dx_effects[a], &dx_effects[b])) continue;
+      dx_candidate *c = &round->candidate[n];
+      c->effect = refit_a ? dx_effects[a].refit_name : dx_effects[a].name;
+      c->with = refit_b ? dx_effects[b].refit_name : dx_effects[b].name;
+      c->with_index = b, c->with_refit = refit_b;
+      c->signature = "two laws at once, fitted afresh: alone, each left the base parameters bent by the other";
+      c->kind = DX_NAMED, c->index = a, c->refit = refit_a;
+      ch[n++] = (dx_change){.kind = DX_NAMED, .add = a, .remove = -1, .refit = refit_a, .afresh = 1,
+                            .also = &dx_effects[b], .also_refit = refit_b};
+    }
+  }
+  return n;
+}
+
+/* The rule for a pair: at the floor, BIC down by more than the threshold,
+ * nothing on an arbitrary bound, a real share of the misfit explained. */
+static int pair_significant(const dx_candidate *c, const dx_options *o) {
+  return c->fitted && !c->screened && c->identified && c->delta_bic < -o->bic_threshold && dx_at_floor(c, o) &&
+         c->share_explained >= o->min_share;
+}
+
+int dx_forward_pairs(dx_state *st, int *status) {
+  dx_change ch[DX_MAX_CANDIDATES];
+  dx_round *round = dx_search_new_round(st, DX_NAMED);
+  if (!round) return 0;
+  int n = list_pairs(st, round, ch);
+  round->n_candidates = n;
+  if (n == 0) {
+    st->r->n_rounds--;
+    return 0;
+  }
+  progress(st, "round %d: no named effect alone helps; fitting %d pairs of laws together, afresh", st->r->n_rounds, n);
+  ab_fit *fits[DX_MAX_CANDIDATES] = {0};
+  dx_search_race_all(st, n, NULL, ch, round->candidate, fits, NULL);
+  int best = -1;
+  for (int i = 0; i < n; i++)
+    if (pair_significant(&round->candidate[i], st->env.o) &&
+        (best < 0 || round->candidate[i].delta_bic < round->candidate[best].delta_bic))
+      best = i;
+  if (best >= 0) {
+    round->chosen = best;
+    dx_search_take_named(st, &round->candidate[best], &fits[best]);
+    *status = dx_search_relocate(st);
+  }
+  for (int i = 0; i < n; i++) ab_fit_destroy(fits[i]);
+  return best >= 0;
+}
