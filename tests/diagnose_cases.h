@@ -204,11 +204,17 @@ static inline int run_case(const dx_case *c) {
     if (!(r.final.rms_angle_rad < r.base.rms_angle_rad)) printf("FAIL %s: fit did not improve\n", c->name), failures++;
     failures += check_truth(c, &r);
   }
-  /* every scanned candidate ends at least as good as its own scan */
+  /* every candidate scanned over the whole recording ends at least as
+   * good as its own scan there. A scan over the first seconds only (the
+   * drag law's, t <= 8 s) is repaired by a fit from its point on the whole
+   * recording, which goes down there but may rise on those seconds: beside
+   * a bushing under a constant-C_D design the drag law's cost on t <= 8 s
+   * went from the scan's 7.8e6 to 1.1e7 as the whole fell */
   for (int k = 0; k < r.n_rounds; k++)
     for (int i = 0; i < r.round[k].n_candidates; i++) {
       const dx_candidate *cd = &r.round[k].candidate[i];
-      if (cd->fitted && isfinite(cd->scan_cost) && !(cd->fit_cost <= cd->scan_cost * (1 + 1e-9)))
+      if (cd->fitted && isfinite(cd->scan_cost) && !(cd->scan_horizon_s > 0) &&
+          !(cd->fit_cost <= cd->scan_cost * (1 + 1e-9)))
         printf("FAIL %s: %s fit %.6g worse than its scan %.6g\n", c->name, cd->effect, cd->fit_cost, cd->scan_cost),
             failures++;
     }

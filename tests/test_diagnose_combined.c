@@ -73,6 +73,15 @@ static const dx_case cases[] = {
      .record = {"ekman_spinup.enabled=true", "friction.model=rolling", "friction.mu_r=1.74e-3"},
      .expect = {"rolling_friction", "ekman_spinup"}, .truth_key = {"friction.mu_r"}, .truth = {1.74e-3},
      .noise = 0.004, .seed = 260647},
+    /* the bushing took 99.9 % of the misfit with the Coulomb mu on its
+     * bound (so not identified), nothing was added and a beta_time
+     * correction was left at 1090 times the floor (select.c, look_ahead) */
+    {"bushing_viscoelastic + drag law from a constant-C_D design",
+     .record = {"bushing_viscoelastic.enabled=true", "bushing_viscoelastic.stiffness2_n_m=1473",
+                "bushing_viscoelastic.damping2_n_s_m=20", "drag.wall_kappa_inf=1.01"},
+     .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"bushing_viscoelastic", "drag_reynolds"},
+     .truth_key = {"bushing_viscoelastic.stiffness2_n_m", "drag.wall_kappa_inf"}, .truth = {1473, 1.01},
+     .noise = 0.003, .seed = 128498},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

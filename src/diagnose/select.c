@@ -317,8 +317,13 @@ static int forward_named(dx_state *st, int *status) {
  * too: on a support 11 % stiffer (omega_1 55.7 rad/s against the design's
  * 50) with a 48 um race eccentricity, the support's refit took chi^2 from
  * 1.9e10 to 4.3 times the floor, nothing else came near, no named effect
- * was added and a support_law correction was left at 3.5 times. Such a
- * candidate, the round's best by BIC and significant but for the floor,
+ * was added and a support_law correction was left at 3.5 times. Likewise
+ * a base value the second effect bends may end on a bound: on a bushing
+ * (1473 N/m, 20 N s/m) under a constant-C_D design with the wall law's
+ * drag in the recording, the bushing took 99.9 % of the misfit with the
+ * Coulomb mu on its bound, so it was not identified, and a beta_time
+ * correction was left at 1090 times the floor. Such a candidate, the
+ * round's best by BIC and significant but for the floor and that bound,
  * is taken tentatively and one more named round fitted from it; it stays
  * only if an effect added there brings the model to the floor, else the
  * model is as it was (the round fitted from it stays in the report with
@@ -333,10 +338,13 @@ static int completing_candidate(const dx_state *st, const dx_round *round) {
       best = i;
   if (best < 0) return -1;
   const dx_candidate *c = &round->candidate[best];
-  if (!dx_completes_only(c) || dx_at_floor(c, o) || !(c->share_explained >= DX_LOOKAHEAD_SHARE)) return -1;
+  if (dx_at_floor(c, o) || !(c->share_explained >= DX_LOOKAHEAD_SHARE)) return -1;
+  if (c->identified && !dx_completes_only(c)) return -1; /* refused for reasons of its own */
   dx_options beside = *o; /* the floor is the pair's to reach */
   beside.adequate_excess = INFINITY;
-  return dx_significant(c, &beside, st->cur.stats.chi2) ? best : -1;
+  dx_candidate as_if = *c; /* a base value it left on a bound may be the second effect's doing */
+  as_if.identified = 1;
+  return dx_significant(&as_if, &beside, st->cur.stats.chi2) ? best : -1;
 }
 
 static int model_at_floor(const dx_state *st) {
