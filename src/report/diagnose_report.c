@@ -185,10 +185,11 @@ static void candidate_table(rp_html *h, const dx_round *round, int k) {
     for (int col = 0; col < 7; col++) ptr[i * 7 + col] = cells[i][col];
   }
   char caption[128];
+  int pairs = n > 0 && round->candidate[0].with;
   snprintf(caption, sizeof caption,
            round->kind == DX_GENERIC ? "Round %d: every correction family ranked, the best screened and fitted"
-                                     : "Round %d: every candidate switched on and fitted, or stopped where it could no "
-                                       "longer win",
+           : pairs ? "Round %d: pairs of laws switched on together and fitted afresh, one taken only at the floor"
+                   : "Round %d: every candidate switched on and fitted, or stopped where it could no longer win",
            k + 1);
   rp_html_table(h, caption, 7, header, n, ptr);
   free(cells), free(ptr);
@@ -272,7 +273,12 @@ int rp_diagnose_report_write(ab_ctx *ctx, const dx_result *r, const char *design
                        "away and dropped if they no longer pass the same test. The candidates of a round "
                        "are fitted side by side as a race: one whose cost on a window of its fit already "
                        "says it cannot beat a finished candidate, or cannot explain a fifth of the misfit, is "
-                       "stopped there (\"not competitive\").");
+                       "stopped there (\"not competitive\"). A best candidate that explains 90 % of the "
+                       "misfit but stops short of the floor, or leaves a base value on a bound, is taken "
+                       "tentatively for one more round, and kept only if an effect added there brings the "
+                       "model to the floor. When no named effect is added, pairs of laws (drag, friction, "
+                       "Ekman spin-up, the support's values) are fitted together, and a pair that reaches the "
+                       "floor enters as two effects.");
   for (int k = 0; k < r->n_rounds; k++) candidate_table(h, &r->round[k], k);
 
   char path[4096], err[512];
