@@ -82,6 +82,25 @@ static const dx_case cases[] = {
      .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"bushing_viscoelastic", "drag_reynolds"},
      .truth_key = {"bushing_viscoelastic.stiffness2_n_m", "drag.wall_kappa_inf"}, .truth = {1473, 1.01},
      .noise = 0.003, .seed = 128498},
+    /* a race eccentricity of 431 um entered first and the result was
+     * partly explained; the pairs of laws on the base model replace it
+     * (pairs.c) */
+    {"ekman_spinup + static_rolling_friction (a pair on the base model)",
+     .record = {"friction.model=static_rolling", "friction.mu_r=0.00125", "friction.mu_s=0.00578",
+                "ekman_spinup.enabled=true"},
+     .expect = {"static_rolling_friction", "ekman_spinup"}, .truth_key = {"friction.mu_r"}, .truth = {1.25e-3},
+     .noise = 0.003, .seed = 332921},
+    /* rolling friction, then race lobes of 14 um entered, and a rotor_speed
+     * correction was left partly explaining. The values are not checked:
+     * 11 of the 23 drive-bootstrap replicates make this model jump (the
+     * ball near its break-away), and the standard errors that holds
+     * (mu_r 1.3849e-3 +- 0.11, kappa 1.3729 +- 3.2e2; truth 1.38e-3, 1.38)
+     * would pass anything */
+    {"drag law + static_rolling_friction from a constant-C_D design (a pair on the base model)",
+     .record = {"friction.model=static_rolling", "friction.mu_r=0.00138", "friction.mu_s=0.0103",
+                "drag.wall_kappa_inf=1.38"},
+     .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"drag_reynolds", "static_rolling_friction"},
+     .noise = 0.004, .seed = 44319},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

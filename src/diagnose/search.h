@@ -52,8 +52,10 @@ int dx_search_demote_containers(dx_state *st, int *status);
 /* Adopt the chosen named candidate c (both effects of a pair) and its fit,
  * which the model takes (*fit becomes NULL). */
 void dx_search_take_named(dx_state *st, const dx_candidate *c, ab_fit **fit);
-/* The round of pairs of laws (pairs.c): returns 1 if a pair was added. */
-int dx_forward_pairs(dx_state *st, int *status);
+/* The round of pairs of laws (pairs.c), on the current model or on the
+ * base one (on_base: a pair taken replaces the named effects); returns 1
+ * if a pair was added. */
+int dx_forward_pairs(dx_state *st, int on_base, int *status);
 /* A new round of the given kind, or NULL when there are DX_MAX_ROUNDS. */
 dx_round *dx_search_new_round(dx_state *st, int kind);
 /* The generic round (generic_round.c): returns 1 if a correction was added. */

@@ -481,7 +481,7 @@ static int named_rounds(dx_state *st) {
     }
     if (status != AB_OK || paired || st->located.adequate || st->r->n_added + 2 > DX_MAX_ADDED) return status;
     paired = 1;
-    if (!dx_forward_pairs(st, &status)) return status;
+    if (!dx_forward_pairs(st, st->r->n_added > 0, &status)) return status;
     while (status == AB_OK && backward(st, -1, &status)) {}
     if (status == AB_OK) dx_search_demote_containers(st, &status);
   }
