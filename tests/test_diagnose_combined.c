@@ -101,6 +101,14 @@ static const dx_case cases[] = {
                 "drag.wall_kappa_inf=1.38"},
      .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"drag_reynolds", "static_rolling_friction"},
      .noise = 0.004, .seed = 44319},
+    /* a bushing entered for the stiffer support and a rotor_speed correction
+     * was left; the pair of the drag law and the support's values on the
+     * base model replaces it (pairs.c) */
+    {"drag law + rotor support 14.9 % stiffer from a constant-C_D design (a pair on the base model)",
+     .record = {"rotor.natural_frequency_rad_s=57.43", "drag.wall_kappa_inf=2.23"},
+     .diagnose = {"drag.law=constant", "drag.cd=0.74"}, .expect = {"drag_reynolds", "rotor_support_values"},
+     .truth_key = {"rotor.natural_frequency_rad_s", "drag.wall_kappa_inf"}, .truth = {57.43, 2.23},
+     .noise = 0.006, .seed = 653283},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }
