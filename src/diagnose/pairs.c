@@ -34,10 +34,8 @@
  * design's values?): the conditions of a named round's candidate; on the
  * base model (on_base) whatever the current model holds. */
 static int pair_member(const dx_state *st, const ab_design *d, int on_base, int e, int *refit) {
-  const dx_effect *fx = &dx_effects[e];
-  if (!fx->fresh || (!on_base && (st->cur.has[e] || st->retired[e]))) return 0;
-  *refit = !fx->applicable || !fx->applicable(d);
-  return !*refit || (fx->refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1);
+  if (!dx_effects[e].fresh || (!on_base && (st->cur.has[e] || st->retired[e]))) return 0;
+  return dx_search_candidate_kind(st, d, e, refit);
 }
 
 static int related(const dx_effect *a, const dx_effect *b) {

@@ -49,6 +49,10 @@ void dx_search_drop_added(dx_result *r, int effect, double delta_bic);
  * replaced by the effect it contains where that does as well (contained.c);
  * 1 if one was. */
 int dx_search_demote_containers(dx_state *st, int *status);
+/* Can named effect e be a candidate in a model of design d, and is it then
+ * a refit of the design's values (*refit: the design has it on, or it is
+ * always in the model)? */
+int dx_search_candidate_kind(const dx_state *st, const ab_design *d, int e, int *refit);
 /* Adopt the chosen named candidate c (both effects of a pair) and its fit,
  * which the model takes (*fit becomes NULL). */
 void dx_search_take_named(dx_state *st, const dx_candidate *c, ab_fit **fit);

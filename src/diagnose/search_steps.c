@@ -107,6 +107,11 @@ void dx_search_drop_added(dx_result *r, int effect, double delta_bic) {
   r->n_added--;
 }
 
+int dx_search_candidate_kind(const dx_state *st, const ab_design *d, int e, int *refit) {
+  *refit = !dx_effects[e].applicable || !dx_effects[e].applicable(d); /* NULL: always in the model */
+  return !*refit || (dx_effects[e].refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1);
+}
+
 /* One effect of a chosen candidate into the model: what it retires goes
  * (replaced), it is retired itself, and it joins the result's list. */
 static void take_one(dx_state *st, dx_candidate *entry) {

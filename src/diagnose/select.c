@@ -255,8 +255,8 @@ static int forward_named(dx_state *st, int *status) {
   for (int e = 0; e < DX_N_EFFECTS; e++) {
     if (st->cur.has[e] || st->retired[e] || !(st->previous_delta[e] < 0)) continue;
     /* an effect the design has on is a candidate too, at other values */
-    int refit = !dx_effects[e].applicable || !dx_effects[e].applicable(d); /* NULL: always in the model */
-    if (refit && !(dx_effects[e].refit_name && dx_effect_on(st->ctx, st->env.design, e) == 1)) continue;
+    int refit;
+    if (!dx_search_candidate_kind(st, d, e, &refit)) continue;
     dx_candidate *c = &round->candidate[n];
     c->effect = refit ? dx_effects[e].refit_name : dx_effects[e].name;
     c->signature = dx_effects[e].signature;
