@@ -350,6 +350,18 @@ static int holds_unsure(const dx_state *st) {
   return 0;
 }
 
+/* Is the model adequate only at the edge of the floor's spread (its whole
+ * chi^2 improbable at DX_CHALLENGE_P, though no phase or window reaches
+ * the systematic test's 1e-4)? A correct model lands there one time in a
+ * hundred; named effects standing in for physics they do not have land
+ * there often. An unbalance shrinking 10 % during the run was taken by a
+ * race eccentricity and race lobes at 1.49 times the floor (p 1.1e-4,
+ * RMS psi 0.0046 rad for a noise of 0.004). */
+#define DX_CHALLENGE_P 0.01
+static int at_floor_edge(const dx_state *st) {
+  return st->r->n_added > 0 && st->located.p_value < DX_CHALLENGE_P;
+}
+
 /* A named effect whose size stays within two standard errors of zero may
  * be standing in for physics it does not have. On the washer-like rig a
  * dry friction of 0.2 N in the rotor's bearing was taken by a viscoelastic
@@ -362,9 +374,10 @@ static int holds_unsure(const dx_state *st) {
  * it as a race against the current model (one whose window already costs
  * more than the whole current model stops there), and the best that
  * reaches the floor with a BIC lower by more than the threshold replaces
- * the named effects. */
+ * the named effects. The same challenge meets a model at the edge of its
+ * floor (at_floor_edge). */
 int dx_challenge_unsure(dx_state *st, int *status) {
-  if (!st->located.adequate || !holds_unsure(st)) return 0;
+  if (!st->located.adequate || !(holds_unsure(st) || at_floor_edge(st))) return 0;
   dx_round *round = dx_search_new_round(st, DX_GENERIC);
   if (!round) return 0;
   dx_model base = {0};
@@ -372,15 +385,21 @@ int dx_challenge_unsure(dx_state *st, int *status) {
   dx_model_set_misfit(&base, &st->r->mismatch);
   dx_change ch[DX_MAX_CANDIDATES];
   int n = 0;
+  const char *why = holds_unsure(st) ? "on the base model, challenging an effect of unsure size"
+                                     : "on the base model, challenging named effects at the edge of the floor";
   for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++, n++) {
     dx_candidate *c = &round->candidate[n];
-    c->effect = corr_families[f].name, c->signature = "on the base model, challenging an effect of unsure size";
+    c->effect = corr_families[f].name, c->signature = why;
     c->kind = DX_GENERIC, c->index = f;
     ch[n] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .from = &base};
   }
   round->n_candidates = n;
-  progress(st, "round %d: an added effect's size is unsure; %d correction families on the base model challenge it",
-           st->r->n_rounds, n);
+  if (holds_unsure(st))
+    progress(st, "round %d: an added effect's size is unsure; %d correction families on the base model challenge it",
+             st->r->n_rounds, n);
+  else
+    progress(st, "round %d: the model is at the edge of its floor (p %.2g); %d correction families on the base "
+                 "model challenge its named effects", st->r->n_rounds, st->located.p_value, n);
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
   for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
   int pick[DX_GENERIC_FULL_FITS], k = 0, taken[DX_MAX_CANDIDATES] = {0};

@@ -64,8 +64,9 @@ int dx_forward_pairs(dx_state *st, int on_base, int *status);
 dx_round *dx_search_new_round(dx_state *st, int kind);
 /* The generic round (generic_round.c): returns 1 if a correction was added. */
 int dx_forward_generic(dx_state *st, int *status);
-/* The challenge of named effects whose size the recording does not show
- * (generic_round.c): 1 if a correction on the base model replaced them. */
+/* The challenge of named effects whose size the recording does not show,
+ * or that leave the model at the edge of its floor (generic_round.c): 1
+ * if a correction on the base model replaced them. */
 int dx_challenge_unsure(dx_state *st, int *status);
 
 #endif
