@@ -244,12 +244,33 @@ static void rescue_fallen(dx_state *st, dx_round *round, const dx_change *ch, ab
 
 static int look_ahead(dx_state *st, dx_round *round, ab_fit **fits, int n, int *status);
 
+/* After an effect is added, a model whose chi^2 lies above its floor by
+ * no more than the noise's spread (p above DX_CONFIRM_P, no phase or
+ * window systematic) gets no further named round. On the proof cases
+ * every such round (static rolling friction at p 0.18, the bushing 0.38,
+ * the mark offset 0.33, rolling friction at 0.008 rad 0.26, the drag law
+ * beside an eccentricity 0.13) added nothing and took 6-9 s. A model
+ * under its floor but far above the noise alone (a wide floor, see
+ * dx_model_set_misfit) still gets its round: with rolling friction at
+ * 0.008 rad static rolling friction stood at 0.19 times its floor (p
+ * 0.79) and that round found a 49 um race eccentricity. */
+#define DX_CONFIRM_P 0.05
+static int within_noise_of_floor(dx_state *st) {
+  if (st->r->n_added == 0 || st->looking_ahead || !st->located.adequate || !(st->located.p_value > DX_CONFIRM_P) ||
+      !(st->cur.stats.chi2 > st->cur.floor_chi2))
+    return 0;
+  st->r->stopped_at_floor = 1;
+  progress(st, "chi^2 is within the noise of its floor (%.3fx, p %.2g): no further effect is sought",
+           st->cur.stats.chi2 / st->cur.floor_chi2, st->located.p_value);
+  return 1;
+}
+
 /* One forward round over the named effects; returns 1 if one was added. */
 static int forward_named(dx_state *st, int *status) {
   dx_change ch[DX_MAX_CANDIDATES];
   const ab_design *d = ab_fit_design(st->cur.fit);
   int n = 0;
-  if (!misfit_left(st)) return 0;
+  if (!misfit_left(st) || within_noise_of_floor(st)) return 0;
   dx_round *round = dx_search_new_round(st, DX_NAMED);
   if (!round) return 0;
   for (int e = 0; e < DX_N_EFFECTS; e++) {
