@@ -14,12 +14,23 @@
 /* The unbalance grows by EXTRA_UNBALANCE_GROWTH m_u r_u t / t_end along
  * its mark (a shaft's thermal bow, a shifting load): a force rotating with
  * the rotor, with its angular acceleration's part. */
+static inline void unbalance_change(double share, const mdl_params *p, const mdl_extra_state *s, double *rotor) {
+  double dU = share * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
+  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
+  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+}
+
 static inline void growing_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
                                      double *rotor, double *fluid) {
   (void)u, (void)ball, (void)fluid;
-  double dU = EXTRA_UNBALANCE_GROWTH * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
-  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
-  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+  unbalance_change(EXTRA_UNBALANCE_GROWTH, p, s, rotor);
+}
+
+/* The unbalance falls by 10 % over the run (a load that is flung off). */
+static inline void shrinking_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
+                                       double *rotor, double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  unbalance_change(-0.10, p, s, rotor);
 }
 
 /* Dry friction in the rotor's bearing (a rub, a seal on the shaft): a

@@ -10,12 +10,13 @@
  * critical speed splits; the base model's fit leaves 4.2 rad RMS), explained
  * since the families are also fitted on the base model from zero, and the
  * support's dry friction, a growing unbalance, turbulent spin-up and a
- * hardening support. The last case is no hook but a strong drag in one of
+ * hardening support. The case before the last is no hook but a strong drag in one of
  * the correction's own laws (slip_fluid's square root, 5.4 mN at the slip
  * R Omega_nom: the ball synchronises 2.7 s sooner): the base fit bends so
  * far (beta_fl 3.2 times its value) that the family is ranked low and
  * screened from there in vain; it must still be found, from the design's
- * values, and its size recovered. */
+ * values, and its size recovered. The last is an unbalance falling by
+ * 10 %, which named effects took at the edge of the floor. */
 #include "diagnose_cases.h"
 #include "extra_forces.h"
 
@@ -98,6 +99,11 @@ static const dx_case cases[] = {
     {"a strong drag in slip_fluid's square-root law (5.4 mN)", .record = {"correction.family=slip_fluid",
      "correction.c4=5.4"}, .seed = 61, .noise = 0.004, .generic = "slip_fluid", .must_explain = 1,
      .truth_key = {"correction.c4"}, .truth = {5.4}},
+    /* the challenge of named effects at the edge of the floor
+     * (generic_round.c, at_floor_edge): a race eccentricity and race lobes
+     * took it at 1.49 times the floor, p 1.1e-4, and were called explained */
+    {"unbalance falling 10 % during the run (rotor side, in time)", .seed = 148, .noise = 0.004,
+     .extra = shrinking_unbalance, .generic = "unbalance_time", .must_explain = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }
