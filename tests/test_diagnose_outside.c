@@ -15,8 +15,9 @@
  * R Omega_nom: the ball synchronises 2.7 s sooner): the base fit bends so
  * far (beta_fl 3.2 times its value) that the family is ranked low and
  * screened from there in vain; it must still be found, from the design's
- * values, and its size recovered. The last is an unbalance falling by
- * 10 %, which named effects took at the edge of the floor. */
+ * values, and its size recovered. Then an unbalance falling by 10 %,
+ * which named effects took at the edge of the floor, and windage, which
+ * the time family took beside a race eccentricity. */
 #include "diagnose_cases.h"
 #include "extra_forces.h"
 
@@ -78,6 +79,15 @@ static void hardening_support(void *u, const mdl_params *p, const mdl_extra_stat
   rotor[1] += -k3_n_m3 * r2 * s->y;
 }
 
+/* Windage: a push on the ball growing with the square of the rotor speed,
+ * 0.4 mN at nominal speed. */
+static void windage(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                    double *fluid) {
+  (void)u, (void)rotor, (void)fluid;
+  double r = s->omega / p->nominal;
+  for (int k = 0; k < s->n_balls; k++) ball[k] += 0.4e-3 * r * r;
+}
+
 static const dx_case cases[] = {
     {"tilted rotor axis (lab-fixed force on the ball)", .seed = 41, .noise = 0.004, .extra = tilted_axis,
      .generic = "lab_harmonic", .must_explain = 1},
@@ -104,6 +114,11 @@ static const dx_case cases[] = {
      * took it at 1.49 times the floor, p 1.1e-4, and were called explained */
     {"unbalance falling 10 % during the run (rotor side, in time)", .seed = 148, .noise = 0.004,
      .extra = shrinking_unbalance, .generic = "unbalance_time", .must_explain = 1},
+    /* time and rotor_speed are one coordinate on the ramp: time was named,
+     * beside a race eccentricity, before the twin of a family refitted on
+     * the base model was refitted there too (generic_round.c, ramp_twin) */
+    {"windage (a push on the ball in the rotor speed squared)", .seed = 151, .noise = 0.004, .extra = windage,
+     .generic = "rotor_speed", .must_explain = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

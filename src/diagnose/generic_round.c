@@ -82,6 +82,20 @@ static void pick_on_base(const dx_round *round, const dx_change *ch, int add, in
   }
 }
 
+/* Families whose coordinates are one on a ramp run-up (t / t_ramp =
+ * Omega / Omega_nom until the nominal speed): only the time after the ramp
+ * tells them apart, and on top of named effects that took a share of the
+ * misfit one may fit where the other does not. A windage push on the ball
+ * growing with Omega^2 (the test hook) left time best on the current model,
+ * with a race eccentricity of round 1 (rotor_speed there: delta BIC -35411
+ * against -61458); rotor_speed on the base model from zero reaches the
+ * floor without the eccentricity. So the twin of each family refitted on
+ * the base model is refitted there too. */
+#define DX_ON_BASE_MAX (2 * DX_GENERIC_ON_BASE + DX_N_EFFECTS) /* fitted on the base model at most */
+static const int ramp_twin[AB_N_CORR_FAMILIES] = {
+    [AB_CORR_TIME] = AB_CORR_ROTOR_SPEED, [AB_CORR_ROTOR_SPEED] = AB_CORR_TIME,
+    [AB_CORR_BETA_TIME] = AB_CORR_BETA_SPEED, [AB_CORR_BETA_SPEED] = AB_CORR_BETA_TIME};
+
 /* The families fitted in full on the current model that did best, fitted
  * in full on the base model too, from zero on growing windows. A named
  * effect can take a share of physics it does not have: on a viscous race
@@ -96,21 +110,23 @@ static void pick_on_base(const dx_round *round, const dx_change *ch, int add, in
  * of the misfit), then lobes and eccentricity; the families best on top of
  * them were a drift in time and a speed-dependent push, and rotor_side,
  * the bushing's family, was fitted on the base only through this rule.
+ * The ramp twin of each best family is fitted there too (ramp_twin).
  * Replacing the named effects is then dx_search_choose()'s decision, by BIC. */
 static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
-  int pick[DX_GENERIC_ON_BASE + DX_N_EFFECTS], k = 0, used[DX_MAX_CANDIDATES] = {0};
+  int pick[DX_ON_BASE_MAX], k = 0, used[DX_MAX_CANDIDATES] = {0};
   for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
     int best = best_full_fit(st, round, ch, used, 1);
     if (best < 0) break;
     used[best] = 1;
     pick_on_base(round, ch, ch[best].add, pick, &k);
+    if (ramp_twin[ch[best].add] != AB_CORR_NONE) pick_on_base(round, ch, ramp_twin[ch[best].add], pick, &k);
   }
   for (int e = 0; e < DX_N_EFFECTS; e++)
     if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_on_base(round, ch, dx_effects[e].family, pick, &k);
   if (k == 0) return;
-  dx_change full[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
-  dx_candidate c[DX_GENERIC_ON_BASE + DX_N_EFFECTS];
-  ab_fit *refits[DX_GENERIC_ON_BASE + DX_N_EFFECTS] = {0};
+  dx_change full[DX_ON_BASE_MAX];
+  dx_candidate c[DX_ON_BASE_MAX];
+  ab_fit *refits[DX_ON_BASE_MAX] = {0};
   for (int i = 0; i < k; i++) {
     full[i] = ch[pick[i]], full[i].screen = 0;
     c[i] = round->candidate[pick[i]], c[i].fitted = 0;
