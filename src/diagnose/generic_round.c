@@ -393,7 +393,8 @@ static int at_floor_edge(const dx_state *st) {
  * the named effects. The same challenge meets a model at the edge of its
  * floor (at_floor_edge). */
 int dx_challenge_unsure(dx_state *st, int *status) {
-  if (!st->located.adequate || !(holds_unsure(st) || at_floor_edge(st))) return 0;
+  int unsure = holds_unsure(st);
+  if (!st->located.adequate || !(unsure || at_floor_edge(st))) return 0;
   dx_round *round = dx_search_new_round(st, DX_GENERIC);
   if (!round) return 0;
   dx_model base = {0};
@@ -401,8 +402,8 @@ int dx_challenge_unsure(dx_state *st, int *status) {
   dx_model_set_misfit(&base, &st->r->mismatch);
   dx_change ch[DX_MAX_CANDIDATES];
   int n = 0;
-  const char *why = holds_unsure(st) ? "on the base model, challenging an effect of unsure size"
-                                     : "on the base model, challenging named effects at the edge of the floor";
+  const char *why = unsure ? "on the base model, challenging an effect of unsure size"
+                           : "on the base model, challenging named effects at the edge of the floor";
   for (int f = 1; f < AB_N_CORR_FAMILIES && n < DX_MAX_CANDIDATES; f++, n++) {
     dx_candidate *c = &round->candidate[n];
     c->effect = corr_families[f].name, c->signature = why;
@@ -410,7 +411,7 @@ int dx_challenge_unsure(dx_state *st, int *status) {
     ch[n] = (dx_change){.kind = DX_GENERIC, .add = f, .remove = -1, .from = &base};
   }
   round->n_candidates = n;
-  if (holds_unsure(st))
+  if (unsure)
     progress(st, "round %d: an added effect's size is unsure; %d correction families on the base model challenge it",
              st->r->n_rounds, n);
   else

@@ -43,7 +43,7 @@ static int related(const dx_effect *a, const dx_effect *b) {
          (b->contains && strcmp(b->contains, a->name) == 0);
 }
 
-/* The round's pairs on model `from` (base: NULL, the current one) into
+/* The round's pairs on the base model (NULL: on the current one) into
  * round->candidate[] and ch[]; their count. */
 static int list_pairs(const dx_state *st, const dx_model *base, dx_round *round, dx_change *ch) {
   const ab_design *d = ab_fit_design(base ? base->fit : st->cur.fit);
