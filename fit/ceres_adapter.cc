@@ -1,13 +1,15 @@
 // ceres_adapter.cc -- the only C++ in autobal: a ceres::Problem with one
 // parameter block, bounds, an optional robust loss, Levenberg-Marquardt with
 // a dense QR solver (a handful of parameters, a thousand residuals), and
-// ceres::Covariance for the standard errors.
+// the covariance from the solution's Jacobian (covariance_of below).
 #include "ceres_adapter.h"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 #include <glog/logging.h>
 
+#include <Eigen/Dense>
+
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -62,6 +64,48 @@ void silence_glog() {
   std::call_once(once, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
 }
 
+// The covariance (J^T J)^-1 of x at the solution, by a thin SVD of J with
+// its columns scaled to unit norm. Not ceres::Covariance: its pseudo-inverse
+// works on J^T J, where a singular value of J below 1e-7 of the largest is
+// lost in rounding, and it reports no variance along such a direction. On an
+// unbalance drifting in powers of t (eight coefficients beside the base's
+// four parameters) three directions fell below that: coefficients that trade
+// against each other by hundreds of g mm came out at +- 1 g mm. Here every
+// direction J resolves is kept, however poorly determined; one it does not
+// (below kUnresolved of the largest, or a parameter that moves nothing) is
+// left out of the inverse, and each parameter with a share in it is marked
+// unresolved: its variance is not known, not small.
+constexpr double kUnresolved = 1e-12;
+
+bool covariance_of(ceres::Problem &problem, int np, fit_outcome *out) {
+  ceres::CRSMatrix crs;
+  double cost = 0;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs)) return false;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, np);
+  for (int r = 0; r < crs.num_rows; r++)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; k++) J(r, crs.cols[k]) = crs.values[k];
+  if (!J.allFinite()) return false;
+  Eigen::VectorXd norm = J.colwise().norm();
+  for (int j = 0; j < np; j++)
+    if (!(norm(j) > 0)) norm(j) = 1;  // a column of zeros: its direction is unresolved below
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J * norm.cwiseInverse().asDiagonal(), Eigen::ComputeThinV);
+  const Eigen::VectorXd &sv = svd.singularValues();
+  const Eigen::MatrixXd &V = svd.matrixV();
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(np, np);
+  for (int i = 0; i < np; i++) {
+    if (sv(i) > kUnresolved * sv(0)) {
+      cov += V.col(i) * V.col(i).transpose() / (sv(i) * sv(i));
+      continue;
+    }
+    for (int j = 0; j < np; j++)
+      if (std::fabs(V(j, i)) > 1e-6) out->unresolved[j] = 1;
+  }
+  cov = norm.cwiseInverse().asDiagonal() * cov * norm.cwiseInverse().asDiagonal();
+  for (int i = 0; i < np; i++)
+    for (int j = 0; j < np; j++) out->covariance[i * np + j] = cov(i, j);
+  return true;
+}
+
 }  // namespace
 
 extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out) {
@@ -104,14 +148,7 @@ extern "C" int fit_ceres_solve(const fit_problem *p, double *x, fit_outcome *out
     }
 
     if (!p->want_covariance) return 0;
-    ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.null_space_rank = -1;  // pseudo-inverse: report, do not fail, on rank loss
-    cov_options.num_threads = 1;
-    ceres::Covariance covariance(cov_options);
-    std::vector<std::pair<const double *, const double *>> blocks = {{x, x}};
-    if (covariance.Compute(blocks, &problem))
-      out->covariance_ok = covariance.GetCovarianceBlock(x, x, out->covariance);
+    out->covariance_ok = covariance_of(problem, p->n_params, out);
     return 0;
   } catch (const std::exception &e) {
     std::snprintf(out->message, sizeof out->message, "Ceres: %s", e.what());

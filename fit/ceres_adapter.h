@@ -28,7 +28,7 @@ typedef struct fit_problem {
   double loss_scale;           /* in residual units (residuals are in sigmas) */
   int max_iterations;
   double function_tolerance, parameter_tolerance, gradient_tolerance;
-  int want_covariance;         /* 0: skip ceres::Covariance (its Jacobian costs a simulation) */
+  int want_covariance;         /* 0: skip the covariance (its Jacobian costs a simulation) */
   /* Optional: why the last failed call of residuals failed (e.g. CVODES's
    * flag and time), appended to the message when Ceres gives up, so the
    * reason is not lost behind "Residual and Jacobian evaluation failed". */
@@ -41,6 +41,8 @@ typedef struct fit_outcome {
   int converged;                   /* Ceres reported convergence */
   int covariance_ok;               /* covariance below is valid */
   double covariance[FIT_MAX_PARAMS * FIT_MAX_PARAMS]; /* of x, row-major */
+  int unresolved[FIT_MAX_PARAMS];  /* 1: moves along a direction the Jacobian does not resolve;
+                                      its variance is left out of covariance (not known) */
   char message[512];               /* Ceres's termination message, or the error */
 } fit_outcome;
 

@@ -469,11 +469,13 @@ static int job_covariance(fit_job *job) {
     f->stderr_[j] = f->at_bound[j] ? NAN : sqrt(cov[j * np + j]) * job->scale[j];
     f->stderr_ls[j] = f->at_bound[j] ? NAN : sqrt(job->best.outcome.covariance[j * np + j]) * job->scale[j];
     f->stderr_geom[j] = f->at_bound[j] ? NAN : sqrt(cov_geom[j * np + j]) * job->scale[j];
+    if (job->best.outcome.unresolved[j] && !f->at_bound[j]) f->stderr_[j] = f->stderr_ls[j] = INFINITY;
   }
   for (int i = 0; i < np; i++)
     for (int j = 0; j < np; j++) {
       double den = sqrt(cov[i * np + i] * cov[j * np + j]);
-      f->corr[i * AB_FIT_MAX_PARAMS + j] = den > 0 && !f->at_bound[i] && !f->at_bound[j] ? cov[i * np + j] / den : NAN;
+      int known = isfinite(f->stderr_[i]) && isfinite(f->stderr_[j]);
+      f->corr[i * AB_FIT_MAX_PARAMS + j] = den > 0 && known ? cov[i * np + j] / den : NAN;
     }
   return AB_OK;
 }

@@ -423,7 +423,9 @@ const char *ab_fit_param_name(const ab_fit *f, int i);
 double ab_fit_value(const ab_fit *f, int i);
 double ab_fit_initial_value(const ab_fit *f, int i);
 /* Standard error: least squares plus the drive's share (drive_bootstrap)
- * and the geometry's (geometry_tolerance). */
+ * and the geometry's (geometry_tolerance). INFINITY when the recording does
+ * not resolve the parameter (it trades exactly against others, or moves
+ * nothing): its uncertainty is not known, and its correlations are NAN. */
 double ab_fit_stderr(const ab_fit *f, int i);
 double ab_fit_stderr_least_squares(const ab_fit *f, int i);
 /* The part of the standard error the geometry tolerance alone gives. */

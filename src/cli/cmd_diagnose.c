@@ -1,5 +1,6 @@
 /* cmd_diagnose.c -- `autobal diagnose DESIGN REC.csv`: what the model
  * leaves out of a recording, added, refitted, and shown. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,7 +97,10 @@ static void print_text(const dx_result *r) {
   if (r->has_generic) {
     printf("generic correction %s (%s):", r->generic.name, r->generic.unit);
     for (int j = 0; j < r->generic.n_terms; j++)
-      printf(" %s = %.4g +- %.2g;", r->generic.term_name[j], r->generic.value[j], r->generic.stderr_[j]);
+      if (isinf(r->generic.stderr_[j]))
+        printf(" %s = %.4g (not resolved);", r->generic.term_name[j], r->generic.value[j]);
+      else
+        printf(" %s = %.4g +- %.2g;", r->generic.term_name[j], r->generic.value[j], r->generic.stderr_[j]);
     printf("\n");
   }
   printf("final model's parameters:");

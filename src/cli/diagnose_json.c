@@ -7,7 +7,9 @@
  * explained, partly_explained or unexplained. base and final also hold
  * their fitted parameters (the final model's values are the diagnosis's
  * answer: with every effect it kept). A parameter on a bound has
- * "at_bound": true and a null standard error.
+ * "at_bound": true and a null standard error; one the recording does not
+ * resolve (it trades exactly against others) "resolved": false and a null
+ * standard error.
  */
 #include <math.h>
 #include <stdio.h>
@@ -16,7 +18,8 @@
 #include "diagnose/diagnose.h"
 #include "io/json.h"
 
-/* A fit's parameters: name, value, stderr (null on a bound), at_bound. */
+/* A fit's parameters: name, value, stderr (null on a bound or unresolved),
+ * at_bound, resolved. */
 static void json_fit_params(json_writer *w, const ab_fit *f) {
   json_begin_array(w, "params");
   for (int j = 0; f && j < ab_fit_n_params(f); j++) {
@@ -27,6 +30,7 @@ static void json_fit_params(json_writer *w, const ab_fit *f) {
     if (at_bound) json_null(w, "stderr");
     else json_number(w, "stderr", ab_fit_stderr(f, j));
     json_bool(w, "at_bound", at_bound);
+    json_bool(w, "resolved", !isinf(ab_fit_stderr(f, j)));
     json_end_object(w);
   }
   json_end_array(w);

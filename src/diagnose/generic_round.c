@@ -70,11 +70,13 @@ static int best_full_fit(const dx_state *st, const dx_round *round, const dx_cha
   return best;
 }
 
-/* Slot of family `add` on the base model into pick[], unless it is there
- * already or was fitted in full. */
-static void pick_on_base(const dx_round *round, const dx_change *ch, int add, int *pick, int *k) {
+/* Slot of family `add` on the base model (on_base) or the current one into
+ * pick[], unless it is there already or was fitted in full. */
+static void pick_slot(const dx_round *round, const dx_change *ch, int add, int on_base, int *pick, int *k) {
   for (int j = 0; j < round->n_candidates; j++) {
-    if (!ch[j].from || ch[j].add != add || (round->candidate[j].fitted && !round->candidate[j].screened)) continue;
+    if ((ch[j].from != NULL) != on_base || ch[j].add != add ||
+        (round->candidate[j].fitted && !round->candidate[j].screened))
+      continue;
     for (int i = 0; i < *k; i++)
       if (pick[i] == j) return;
     pick[(*k)++] = j;
@@ -90,7 +92,11 @@ static void pick_on_base(const dx_round *round, const dx_change *ch, int add, in
  * with a race eccentricity of round 1 (rotor_speed there: delta BIC -35411
  * against -61458); rotor_speed on the base model from zero reaches the
  * floor without the eccentricity. So the twin of each family refitted on
- * the base model is refitted there too. */
+ * the base model is refitted there too; and with no named effect (the
+ * current model is the base), the twin of each best family is fitted in
+ * full beside it: a push on the ball growing with Omega left time fitted
+ * in full at the floor, rotor_speed only screened (-65854 against
+ * -305409 by BIC). */
 #define DX_ON_BASE_MAX (2 * DX_GENERIC_ON_BASE + DX_N_EFFECTS) /* fitted on the base model at most */
 static const int ramp_twin[AB_N_CORR_FAMILIES] = {
     [AB_CORR_TIME] = AB_CORR_ROTOR_SPEED, [AB_CORR_ROTOR_SPEED] = AB_CORR_TIME,
@@ -112,17 +118,17 @@ static const int ramp_twin[AB_N_CORR_FAMILIES] = {
  * the bushing's family, was fitted on the base only through this rule.
  * The ramp twin of each best family is fitted there too (ramp_twin).
  * Replacing the named effects is then dx_search_choose()'s decision, by BIC. */
-static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
+static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits, int on_base) {
   int pick[DX_ON_BASE_MAX], k = 0, used[DX_MAX_CANDIDATES] = {0};
   for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
     int best = best_full_fit(st, round, ch, used, 1);
     if (best < 0) break;
     used[best] = 1;
-    pick_on_base(round, ch, ch[best].add, pick, &k);
-    if (ramp_twin[ch[best].add] != AB_CORR_NONE) pick_on_base(round, ch, ramp_twin[ch[best].add], pick, &k);
+    if (on_base) pick_slot(round, ch, ch[best].add, 1, pick, &k);
+    if (ramp_twin[ch[best].add] != AB_CORR_NONE) pick_slot(round, ch, ramp_twin[ch[best].add], on_base, pick, &k);
   }
-  for (int e = 0; e < DX_N_EFFECTS; e++)
-    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_on_base(round, ch, dx_effects[e].family, pick, &k);
+  for (int e = 0; e < DX_N_EFFECTS && on_base; e++)
+    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_slot(round, ch, dx_effects[e].family, 1, pick, &k);
   if (k == 0) return;
   dx_change full[DX_ON_BASE_MAX];
   dx_candidate c[DX_ON_BASE_MAX];
@@ -131,7 +137,10 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
     full[i] = ch[pick[i]], full[i].screen = 0;
     c[i] = round->candidate[pick[i]], c[i].fitted = 0;
   }
-  progress(st, "fitting %d families on the base model too (the best on the current one, those of its named effects)", k);
+  if (on_base)
+    progress(st, "fitting %d families on the base model too (the best on the current one, those of its named effects)", k);
+  else
+    progress(st, "fitting %d ramp twins of the best families in full", k);
   dx_search_race_all(st, k, NULL, full, c, refits, round);
   for (int i = 0; i < k; i++) {
     round->candidate[pick[i]] = c[i];
@@ -346,7 +355,7 @@ int dx_forward_generic(dx_state *st, int *status) {
   ab_fit *fits[DX_MAX_CANDIDATES] = {0};
   screen_best_by_gain(st, round, ch, fits);
   refit_best_screened(st, round, ch, fits);
-  if (on_base) refit_on_base(st, round, ch, fits);
+  refit_on_base(st, round, ch, fits, on_base);
   if (!any_at_floor(st, round, fits)) refit_afresh(st, round, ch, fits);
   if (!any_at_floor(st, round, fits)) race_afresh(st, round, ch, fits);
   int best = dx_search_choose(st, round);
