@@ -36,7 +36,7 @@ static int replicate_residuals(const ab_design *d, const fit_data *base, const f
     data.loss_scale = base->loss_scale;
     status = fit_eval_init(&e, d, &data, s->n_params, s->names, s->scale);
   }
-  if (status == AB_OK) status = fit_eval_set_horizon(&e, base->t[base->n - 1]);
+  if (status == AB_OK) status = fit_eval_set_horizon(&e, s->t_end_s);
   if (status == AB_OK && fit_eval_residuals(&e, s->x, r, NULL) != 0) status = AB_ERR_FIT;
   fit_eval_free(&e);
   fit_data_free(&data);
@@ -135,7 +135,7 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
   if (drive_rep) *drive_rep = NULL, *n_rep = 0;
   if (n_flipped) *n_flipped = 0;
   if (n_boot < 2) return AB_OK;
-  if (fit_eval_set_horizon(e0, base->t[base->n - 1]) != AB_OK)
+  if (fit_eval_set_horizon(e0, s->t_end_s) != AB_OK)
     return ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: %s", ab_ctx_errmsg(e0->ctx));
   size_t nr = fit_eval_n_residuals(e0);
   double *r0 = malloc(nr * sizeof *r0), *J = malloc(nr * (size_t)np * sizeof *J);

@@ -125,6 +125,7 @@ typedef struct fit_drive_setup {
   const double *cov_x;   /* least-squares covariance of x, n_params^2 */
   const double *start_psi; /* per ball */
   int n_boot, n_threads;
+  double t_end_s;        /* the fit's last time: residuals on t <= t_end_s */
 } fit_drive_setup;
 
 /* dx = -cov_x J^T (r - r0): the Gauss-Newton step of a residual change

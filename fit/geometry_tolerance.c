@@ -93,11 +93,11 @@ static int accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr,
   return 0;
 }
 
-/* An evaluator of the fitted keys and the geometry's, on the whole recording. */
+/* An evaluator of the fitted keys and the geometry's, on the fit's span. */
 static int evaluator(fit_eval *e, const ab_design *d, const fit_data *data, int n, const char *const *names,
-                     const double *scale) {
+                     const double *scale, double t_end_s) {
   int status = fit_eval_init(e, d, data, n, names, scale);
-  return status == AB_OK ? fit_eval_set_horizon(e, data->t[data->n - 1]) : status;
+  return status == AB_OK ? fit_eval_set_horizon(e, t_end_s) : status;
 }
 
 int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *data, const fit_drive_setup *s,
@@ -117,8 +117,8 @@ int fit_geometry_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *dat
   for (int k = 0; k < ng; k++) x[np + k] = 1;
   fit_eval e0, eg;
   memset(&eg, 0, sizeof eg);
-  int status = evaluator(&e0, d, data, np, names, scale);
-  if (status == AB_OK) status = evaluator(&eg, d, data, np + ng, names, scale);
+  int status = evaluator(&e0, d, data, np, names, scale, s->t_end_s);
+  if (status == AB_OK) status = evaluator(&eg, d, data, np + ng, names, scale, s->t_end_s);
   size_t nr = status == AB_OK ? fit_eval_n_residuals(&e0) : 0;
   double *r0 = nr ? malloc(nr * sizeof *r0) : NULL, *rg = nr ? malloc(nr * sizeof *rg) : NULL;
   double *J = nr ? malloc(nr * (size_t)np * sizeof *J) : NULL;

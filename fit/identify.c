@@ -66,6 +66,7 @@ int ab_fit_options_check(ab_ctx *ctx, const ab_fit_options *o) {
   REQUIRE(o->max_iterations >= 1, "max_iterations %d must be at least 1", o->max_iterations);
   REQUIRE(o->beam >= 1 && o->beam <= FIT_BEAM_MAX, "beam %d is not 1 to %d", o->beam, FIT_BEAM_MAX);
   REQUIRE(o->first_horizon_s >= 0, "first_horizon_s %g is negative", o->first_horizon_s);
+  REQUIRE(o->end_s >= 0, "end_s %g is negative", o->end_s);
   REQUIRE(o->horizon_growth > 1, "horizon_growth %g must exceed 1", o->horizon_growth);
   REQUIRE(o->n_starts >= 1 && o->n_starts <= FIT_STARTS_MAX, "n_starts %d is not 1 to %d", o->n_starts,
           FIT_STARTS_MAX);
@@ -147,7 +148,8 @@ typedef struct fit_job {
   int np, key[AB_FIT_MAX_PARAMS], n_starts, n_threads, n_beam;
   double start[AB_FIT_MAX_PARAMS], scale[AB_FIT_MAX_PARAMS];
   double lower[AB_FIT_MAX_PARAMS], upper[AB_FIT_MAX_PARAMS]; /* scaled */
-  double t_end, horizon;
+  double t_end, horizon; /* the fit's last time (end_s or the recording's), its current stage's */
+  double t_data_end;     /* the recording's last time: the series run to it */
   double start_psi[AB_MAX_BALLS]; /* each ball's in the design */
   fit_data data;
   fit_eval *evals; /* one per thread */
@@ -268,7 +270,11 @@ static int job_prepare(fit_job *job) {
     if (status != AB_OK)
       return ab_fail(job->ctx, status, "%s", job->evals[k].ctx ? ab_ctx_errmsg(job->evals[k].ctx) : "fit evaluator");
   }
-  job->t_end = job->data.t[job->data.n - 1];
+  job->t_data_end = job->t_end = job->data.t[job->data.n - 1];
+  if (o->end_s > 0) job->t_end = fmin(job->t_end, o->end_s);
+  if (o->end_s > 0 && job->t_end < job->data.t[0] + 1.0)
+    return ab_fail(job->ctx, AB_ERR_ARG, "end_s %g leaves less than 1 s of the recording (it starts at %g s)", o->end_s,
+                   job->data.t[0]);
   job->horizon = fmin(o->first_horizon_s > 0 ? o->first_horizon_s : job->t_end, job->t_end);
   return AB_OK;
 }
@@ -453,7 +459,8 @@ static int job_covariance(fit_job *job) {
                job->o->drive_bootstrap);
   fit_drive_setup setup = {.n_params = np, .names = (const char *const *)f->name, .scale = job->scale,
                            .x = job->best.x, .cov_x = cov, .start_psi = job->start_psi,
-                           .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads};
+                           .n_boot = job->o->drive_bootstrap, .n_threads = job->n_threads,
+                           .t_end_s = job->t_end};
   int status = fit_drive_covariance(job->ctx, f->fitted, &job->data, &job->evals[0], &setup, cov_drive,
                                     job->drive_var, &f->drive_rep, &f->n_drive_rep, &f->summary.n_drive_flipped);
   if (status == AB_OK)
@@ -484,7 +491,7 @@ static int job_covariance(fit_job *job) {
 static int job_finish(fit_job *job) {
   fit_eval *e = &job->evals[0];
   ab_fit *f = job->f;
-  if (fit_eval_set_horizon(e, job->t_end) != AB_OK) return ab_fail(job->ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(e->ctx));
+  if (fit_eval_set_horizon(e, job->t_data_end) != AB_OK) return ab_fail(job->ctx, AB_ERR_FIT, "%s", ab_ctx_errmsg(e->ctx));
   double *r = malloc(fit_eval_n_residuals(e) * sizeof *r);
   if (!r) return ab_fail(job->ctx, AB_ERR_NOMEM, "out of memory: residuals");
   fit_eval_forget(e); /* the series below read the sim: it must hold this run */

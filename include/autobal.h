@@ -351,6 +351,8 @@ typedef struct ab_fit_options {
   int (*stage_check)(void *user, double cost, double horizon_s, int converged);
   void *stage_check_user;
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
+  double end_s;           /* fit on t <= end_s only (0: the whole recording); the series and the
+                             summary's RMS still cover every frame, the model run on past end_s */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */
   int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */

@@ -16,8 +16,10 @@
  * far (beta_fl 3.2 times its value) that the family is ranked low and
  * screened from there in vain; it must still be found, from the design's
  * values, and its size recovered. Then an unbalance falling by 10 %,
- * which named effects took at the edge of the floor, and windage, which
- * the time family took beside a race eccentricity. */
+ * which named effects took at the edge of the floor, windage, which
+ * the time family took beside a race eccentricity, and an unbalance that
+ * jumps, which no family follows: the named effects beside the correction
+ * must not be kept as its explanation. */
 #include "diagnose_cases.h"
 #include "extra_forces.h"
 
@@ -79,6 +81,16 @@ static void hardening_support(void *u, const mdl_params *p, const mdl_extra_stat
   rotor[1] += -k3_n_m3 * r2 * s->y;
 }
 
+/* The unbalance jumps by 6 % along its mark at 12 s, over half a second
+ * (a load that shifts): unbalance_time's powers of t cannot follow it. */
+static void unbalance_jump(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
+                           double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  double dU = 0.06 * 0.5 * (1 + tanh((s->t - 12.0) / 0.5)) * p->unbalance, w2 = s->omega * s->omega;
+  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
+  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+}
+
 /* Windage: a push on the ball growing with the square of the rotor speed,
  * 0.4 mN at nominal speed. */
 static void windage(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
@@ -119,6 +131,12 @@ static const dx_case cases[] = {
      * the base model was refitted there too (generic_round.c, ramp_twin) */
     {"windage (a push on the ball in the rotor speed squared)", .seed = 151, .noise = 0.004, .extra = windage,
      .generic = "rotor_speed", .must_explain = 1},
+    /* taken by unbalance_time with a race eccentricity and race lobes
+     * beside it, called explained, while the covariance dropped the
+     * directions in which the powers of t trade (ceres_adapter.cc): the
+     * two passed their size tests beside them and stayed */
+    {"unbalance jumping 6 % at 12 s (rotor side, a step)", .seed = 165, .noise = 0.004, .extra = unbalance_jump,
+     .generic = "unbalance_time"},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -1,8 +1,10 @@
 /* test_fit.c -- beta_fl and mu recovered from synthetic recordings of the
  * reference rig, starting 30 % off: three value pairs at two noise levels,
  * and with 5 % of frames dropped. Each estimate lies within 3 standard
- * errors of the truth and beta_fl within 5 %. (Recordings are always
- * wrapped to (-pi, pi], as a camera gives them.) */
+ * errors of the truth and beta_fl within 5 %. A fit on the first half
+ * only (end_s) recovers them too, with standard errors no smaller than the
+ * whole recording's, and its series still cover every frame. (Recordings
+ * are always wrapped to (-pi, pi], as a camera gives them.) */
 #include <math.h>
 #include <string.h>
 #include <stdarg.h>
@@ -150,6 +152,41 @@ static void test_bounds_around_a_design(void **state) {
   ab_design_destroy(d);
 }
 
+static void test_first_half_only(void **state) {
+  (void)state;
+  ab_design *d = load_reference(ctx);
+  ab_recording *rec = synthetic(ctx, d, 720e-6, 1.5e-4, 0.004, 0, 110);
+  ab_fit_options o;
+  ab_fit_options_default(&o);
+  o.n_starts = 1;
+  /* the geometry's share grows where psi is sensitive, after the span
+   * (beta_fl +- 1.6e-6 on the whole with it, 9.9e-8 on the first half):
+   * without it the whole recording must know more than its half */
+  o.geometry_tolerance = 0;
+  ab_fit *whole = NULL, *half = NULL;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &whole), AB_OK);
+  o.end_s = 12.5;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &half), AB_OK);
+  double truth[2] = {720e-6, 1.5e-4};
+  for (int j = 0; j < 2; j++) {
+    double v = ab_fit_value(half, j), se = ab_fit_stderr(half, j), se_whole = ab_fit_stderr(whole, j);
+    printf("t <= 12.5 s: %s = %.6g +- %.2g (%+.2f se; the whole: +- %.2g)\n", ab_fit_param_name(half, j), v, se,
+           (v - truth[j]) / se, se_whole);
+    assert_true(isfinite(se) && fabs(v - truth[j]) <= 3 * se);
+    assert_true(se >= 0.9 * se_whole); /* less data: no better known (0.9 for the bootstrap's own noise) */
+  }
+  assert_int_equal(ab_fit_n_series(half), ab_fit_n_series(whole));
+  const double *t = ab_fit_series(half, AB_FS_T), *psi = ab_fit_series(half, AB_FS_PSI_FIT);
+  size_t n = ab_fit_n_series(half);
+  assert_true(t[n - 1] > 20 && isfinite(psi[n - 1])); /* the model run on past end_s */
+  o.end_s = 0.5; /* under 1 s of recording: refused */
+  ab_fit *none = NULL;
+  assert_int_equal(ab_fit_run(ctx, d, rec, &o, &none), AB_ERR_ARG);
+  ab_fit_destroy(whole), ab_fit_destroy(half);
+  ab_recording_destroy(rec);
+  ab_design_destroy(d);
+}
+
 static int setup(void **state) {
   (void)state;
   ctx = ab_ctx_create();
@@ -170,6 +207,7 @@ int main(void) {
       cmocka_unit_test(test_dropped_frames),
       cmocka_unit_test(test_stage_costs_bound_the_final),
       cmocka_unit_test(test_bounds_around_a_design),
+      cmocka_unit_test(test_first_half_only),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -14,7 +14,7 @@
 static const char *help =
     "usage: autobal fit DESIGN REC.csv [--params K1,K2,...] [--set KEY=VALUE ...] [--speed]\n"
     "                   [--loss none|huber|cauchy] [--loss-scale S] [--starts N] [--geometry-tol R]\n"
-    "                   [--threads N]\n"
+    "                   [--end S] [--threads N]\n"
     "                   [--columns OLD=NEW,...] [--json] [--report DIR]\n"
     "\n"
     "Identify parameters of DESIGN from a recording REC.csv (docs/recording-format.md: rotor and ball angles\n"
@@ -44,6 +44,9 @@ static const char *help =
     "  --geometry-tol R relative one-sigma tolerance of the rig's geometry (track radius, ball\n"
     "                   diameter and mass, those not fitted; default 1e-3, 0 off): what it moves\n"
     "                   the fitted values by is added to their standard errors\n"
+    "  --end S          fit on t <= S seconds only (the rest of the recording is still shown,\n"
+    "                   the model run on past S): a stretch where the camera lost the ball, or\n"
+    "                   a check that the values hold on part of the run\n"
     "  --threads N      starts run in parallel on N threads (default: OpenMP's choice)\n"
     "  --columns MAP    read a camera tool's own column names: OLD=NEW pairs, comma-separated,\n"
     "                   e.g. --columns time=t_s,disc=rotor_angle_rad,ball=ball_angle_rad\n"
@@ -93,7 +96,7 @@ static int check_params(ab_ctx *ctx, const char *cmd, const ab_fit_options *o) {
 }
 
 static int emit_json(const char *cmd, const char *design, const char *rec, const ab_fit *fit,
-                     const ab_fit_summary *s) {
+                     const ab_fit_summary *s, double end_s) {
   ab_buf b = {0};
   json_writer w;
   json_init(&w, &b, 1);
@@ -101,6 +104,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
   json_begin_object(&w, NULL);
   json_string(&w, "design", design);
   json_string(&w, "recording", rec);
+  json_number(&w, "end_s", end_s > 0 ? end_s : NAN); /* null: the whole recording */
   json_begin_array(&w, "params");
   for (int i = 0; i < np; i++) {
     json_begin_object(&w, NULL);
@@ -157,14 +161,16 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
 }
 
 static void print_text(const char *design, const char *rec, const ab_fit *fit,
-                       const ab_fit_summary *s) {
+                       const ab_fit_summary *s, double end_s) {
   int np = ab_fit_n_params(fit), w = 9;
   for (int i = 0; i < np; i++) {
     int l = (int)strlen(ab_fit_param_name(fit, i));
     if (l > w) w = l;
   }
-  printf("%s fitted to %s: %ld frames, %s\n\n", design, rec, s->n_frames,
+  printf("%s fitted to %s: %ld frames, %s\n", design, rec, s->n_frames,
          s->converged ? "converged" : "NOT converged");
+  if (end_s > 0) printf("  on t <= %g s only (--end); the RMS below covers every frame\n", end_s);
+  printf("\n");
   printf("  %-*s  %25s  %9s  %12s\n", w, "parameter", "value +- stderr", "rel. err", "start");
   for (int i = 0; i < np; i++) {
     double v = ab_fit_value(fit, i), e = ab_fit_stderr(fit, i);
@@ -252,6 +258,9 @@ static int on_option(void *user, int val, const char *arg) {
     return o->loss_scale > 0 ? CLI_OK : cli_usage(cmd, "--loss-scale must be positive");
   case 'n': return cli_parse_count(cmd, "--starts", arg, 1, 100000, &o->n_starts);
   case 'G': return cli_geometry_tol(cmd, arg, &o->geometry_tolerance);
+  case 'e':
+    if (cli_number(cmd, "--end", arg, &o->end_s)) return CLI_USAGE;
+    return o->end_s > 0 ? CLI_OK : cli_usage(cmd, "--end must be positive (seconds)");
   default: a->columns = arg; return CLI_OK;
   }
 }
@@ -279,8 +288,8 @@ static int run(const char *cmd, const cli_common *c, fit_args *a, const char *de
   }
   ab_fit_summary s;
   if (rc == CLI_OK && ab_fit_get_summary(fit, &s) != AB_OK) rc = cli_report(ctx, cmd);
-  if (rc == CLI_OK && c->json) rc = emit_json(cmd, design_path, rec_path, fit, &s);
-  else if (rc == CLI_OK) print_text(design_path, rec_path, fit, &s), fflush(stdout);
+  if (rc == CLI_OK && c->json) rc = emit_json(cmd, design_path, rec_path, fit, &s, a->o.end_s);
+  else if (rc == CLI_OK) print_text(design_path, rec_path, fit, &s, a->o.end_s), fflush(stdout);
   if (rc == CLI_OK && c->report) {
     cli_progress("fit: writing %s/index.html", c->report);
     fit_drag_law law;
@@ -307,6 +316,7 @@ int cmd_fit(int argc, char **argv) {
                                       {"loss-scale", required_argument, 0, 'L'},
                                       {"starts", required_argument, 0, 'n'},
                                       {"geometry-tol", required_argument, 0, 'G'},
+                                      {"end", required_argument, 0, 'e'},
                                       {"columns", required_argument, 0, 'c'},
                                       {0, 0, 0, 0}};
   cli_spec spec = {cmd, help, CLI_OPT_SET | CLI_OPT_JSON | CLI_OPT_REPORT | CLI_OPT_THREADS, own,

@@ -12,10 +12,6 @@
  * Whether it is significant is judge.c's rule.
  */
 #include <gsl/gsl_cdf.h>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_blas.h>
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_linalg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -284,51 +280,6 @@ static int run_afresh(ab_ctx *ctx, const dx_env *env, const plist *p, const ab_f
   return s;
 }
 
-/* The correction's coefficients tested together: the Wald statistic
- * c' S^-1 c on their covariance (correlations and standard errors that
- * hold the drive's share), as the normal z of the same p-value. One
- * coefficient at a time can miss a term the recording bears out: on an
- * unbalance growing during the run, unbalance_time took chi^2 from 962 to
- * 640, and its clearest coefficient was 34.7 +- 55.9 (the powers of t are
- * nearly collinear). S is inverted on the eigenvectors of the correlation
- * matrix, each direction counted once as a degree of freedom: directions
- * with no information (an eigenvalue below 1e-12 of the largest, where the
- * powers trade exactly) and coefficients the fit does not resolve (an
- * infinite standard error) add nothing to the statistic, as they should,
- * where a Cholesky factor of S fails on them. NAN when nothing is left. */
-static double correction_joint_z(const ab_fit *f) {
-  int idx[AB_FIT_MAX_PARAMS], k = 0;
-  for (int j = 0; j < ab_fit_n_params(f); j++)
-    if (strncmp(ab_fit_param_name(f, j), "correction.", 11) == 0 && isfinite(ab_fit_stderr(f, j)) &&
-        ab_fit_stderr(f, j) > 0)
-      idx[k++] = j;
-  if (k == 0) return NAN;
-  gsl_matrix *r = gsl_matrix_alloc((size_t)k, (size_t)k), *u = gsl_matrix_alloc((size_t)k, (size_t)k);
-  gsl_vector *lambda = gsl_vector_alloc((size_t)k);
-  gsl_eigen_symmv_workspace *ws = gsl_eigen_symmv_alloc((size_t)k);
-  double z = NAN;
-  if (r && u && lambda && ws) {
-    for (int a = 0; a < k; a++)
-      for (int b = 0; b < k; b++) gsl_matrix_set(r, (size_t)a, (size_t)b, a == b ? 1 : ab_fit_correlation(f, idx[a], idx[b]));
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (gsl_eigen_symmv(r, lambda, u, ws) == GSL_SUCCESS) {
-      double top = gsl_vector_max(lambda), wald = 0;
-      int df = 0;
-      for (int i = 0; i < k; i++) {
-        double l = gsl_vector_get(lambda, (size_t)i), proj = 0;
-        if (!(l > 1e-12 * top)) continue;
-        for (int a = 0; a < k; a++) proj += gsl_matrix_get(u, (size_t)a, (size_t)i) * ab_fit_value(f, idx[a]) / ab_fit_stderr(f, idx[a]);
-        wald += proj * proj / l, df++;
-      }
-      double p = df > 0 ? gsl_cdf_chisq_Q(wald, df) : NAN;
-      z = !(df > 0) ? NAN : p > 0 ? gsl_cdf_ugaussian_Qinv(0.5 * p) : sqrt(wald);
-    }
-    gsl_set_error_handler(old);
-  }
-  gsl_matrix_free(r), gsl_matrix_free(u), gsl_vector_free(lambda), gsl_eigen_symmv_free(ws);
-  return z;
-}
-
 void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, dx_candidate *c) {
   const dx_effect *e = ch->kind == DX_NAMED && ch->add >= 0 ? &dx_effects[ch->add] : NULL;
   c->kind = ch->kind;
@@ -375,7 +326,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
     if (ch->kind == DX_GENERIC && strncmp(name, "correction.", 11) == 0 && z > best_z) best_z = z, c->magnitude = j;
   }
   if (isfinite(c->scan_cost)) c->fit_cost = cost_until(f, c->scan_horizon_s > 0 ? c->scan_horizon_s : INFINITY);
-  c->joint_z = ch->kind == DX_GENERIC ? correction_joint_z(f) : NAN;
+  c->joint_z = ch->kind == DX_GENERIC ? dx_correction_joint_z(f) : NAN;
 }
 
 /* The design and parameter list of the change. */

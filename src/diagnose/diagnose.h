@@ -457,6 +457,10 @@ void dx_model_set_misfit(dx_model *m, const dx_mismatch *located);
 /* dx_locate of the model's fit into out, and its misfit from it. */
 int dx_model_locate(ab_ctx *ctx, dx_model *m, double adequate_excess, dx_mismatch *out);
 double dx_floor_chi2(const ab_fit *fit);
+/* A correction's coefficients in fit f tested together: the Wald
+ * statistic on their covariance as the normal z of its p-value (judge.c;
+ * NAN when f has none the fit resolves). */
+double dx_correction_joint_z(const ab_fit *f);
 
 /* The parameters a candidate's fit will free (names[n], at their values in
  * the design scanned), for a scan that ranks its points by one
@@ -486,5 +490,8 @@ double dx_scan(const dx_env *env, const dx_effect *e, ab_ctx *ctx, ab_design *d,
 void dx_write_verdict(dx_result *r);
 /* The generic correction's description and shape (generic.c). */
 void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, dx_generic *g);
+/* Its terms, standard errors and shape as fit holds them: the final model's,
+ * once named effects beside it were removed and the model refitted. */
+void dx_generic_read_fit(const ab_fit *fit, dx_generic *g);
 
 #endif

@@ -22,10 +22,14 @@ void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, d
   g->n_terms = info->n_terms;
   g->rms_angle_rad = c->stats.rms_angle_rad;
   g->delta_bic = c->delta_bic;
-  for (int j = 0; j < info->n_terms; j++) {
+  for (int j = 0; j < info->n_terms; j++) g->term_name[j] = info->term[j];
+  dx_generic_read_fit(fit, g);
+}
+
+void dx_generic_read_fit(const ab_fit *fit, dx_generic *g) {
+  for (int j = 0; j < g->n_terms; j++) {
     char key[32];
     snprintf(key, sizeof key, "correction.c%d", j);
-    g->term_name[j] = info->term[j];
     g->value[j] = g->stderr_[j] = NAN;
     for (int k = 0; k < ab_fit_n_params(fit); k++)
       if (strcmp(ab_fit_param_name(fit, k), key) == 0) g->value[j] = ab_fit_value(fit, k), g->stderr_[j] = ab_fit_stderr(fit, k);

@@ -539,6 +539,7 @@ int dx_diagnose(ab_ctx *ctx, const ab_design *d, const ab_recording *rec, const 
   if (status == AB_OK) status = search(&st);
   r->final_fit = st.cur.fit;
   if (status == AB_OK) {
+    if (r->has_generic) dx_generic_read_fit(st.cur.fit, &r->generic); /* removals refitted it */
     r->final = st.cur.stats;
     r->final_mismatch = st.located;
     dx_write_verdict(r);

@@ -40,6 +40,18 @@ grep -q 'fluid.beta_fl' "$TMP/fit.txt" || fail "text output lacks the parameter:
 grep -q 'cost' "$TMP/fit.txt" || fail "text output lacks the costs"
 grep -q 'friction.mu' "$TMP/fit.txt" && fail "--params fluid.beta_fl also fitted friction.mu"
 
+# --end: the first 12 s only, said in the JSON; beta_fl still within 5 % (the
+# JSON's params say resolved and not at a bound).
+"$AUTOBAL" fit "$D" "$REC" --end 12 --starts 1 --threads 1 --json > "$TMP/end.json" || fail "fit --end failed"
+grep -q '"end_s": 12,' "$TMP/end.json" || fail "fit --end JSON lacks end_s 12"
+grep -q '"resolved": true' "$TMP/end.json" || fail "fit JSON lacks resolved"
+grep -q '"at_bound": false' "$TMP/end.json" || fail "fit JSON lacks at_bound"
+beta=$(grep -A1 '"name": "fluid.beta_fl"' "$TMP/end.json" | sed -n 's/.*"value": \([-0-9.eE+]*\).*/\1/p')
+awk -v b="$beta" 'BEGIN { exit !(b > 0.95 * 720e-6 && b < 1.05 * 720e-6) }' \
+  || fail "beta_fl on t <= 12 s = '$beta', expected 720e-6 within 5 %"
+expect_error end-negative "--end must be positive" -- "$AUTOBAL" fit "$D" "$REC" --end -3
+expect_error end-too-short "leaves less than 1 s" -- "$AUTOBAL" fit "$D" "$REC" --end 0.5
+
 # Every bad recording: non-zero exit, message names the file and a line.
 for f in "$SRC"/tests/data/bad-recordings/*.csv; do
   name=$(basename "$f")
@@ -61,7 +73,7 @@ expect_error one-argument "DESIGN and REC.csv" -- "$AUTOBAL" fit "$D"
 
 "$AUTOBAL" fit --help > "$TMP/help" || fail "fit --help"
 grep -q 'usage: autobal fit' "$TMP/help" || fail "fit --help lacks usage"
-for w in --params --set --speed --loss --starts --threads --json --report psi; do
+for w in --params --set --speed --loss --starts --end --threads --json --report psi; do
   grep -q -- "$w" "$TMP/help" || fail "fit --help does not mention $w"
 done
 finish
