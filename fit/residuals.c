@@ -178,7 +178,7 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   return 0;
 }
 
-/* A fit asks for the same run again: Ceres's covariance and then the
+/* A fit asks for the same run again: the covariance (its Jacobian) and then the
  * drive bootstrap want the Jacobian at the optimum the last iteration
  * evaluated, and Ceres ends each solve with the cost of a point it has
  * just evaluated. So the last run of each kind is kept and handed out
