@@ -92,11 +92,11 @@ static int accumulate(const fit_drive_setup *s, size_t nr, const double *J, cons
  * is fragile, not that the data may lie far from it: it is left out of the
  * floor and kept in the covariance. */
 
-static int flipped(const fit_data *base, const double *r0, const double *r) {
+static int flipped(const fit_data *base, size_t nr, const double *r0, const double *r) {
   double sum = 0;
   long rows = 0;
   for (int k = 0; k < base->n_balls; k++)
-    for (size_t i = 0; i < base->n; i++) {
+    for (size_t i = 0; i < base->n && fit_row(base, i, k, 0) < nr; i++) { /* nr: the fit's span */
       size_t row = fit_row(base, i, k, 0);
       double dr = r[row] - r0[row];
       if (isfinite(dr)) sum += dr * dr, rows++;
@@ -115,7 +115,7 @@ static void drive_floor(const fit_data *base, size_t nr, const double *r0, const
       size_t row = fit_row(base, i, k, 0);
       double sum = 0;
       int used = 0;
-      for (int b = 0; b < n_boot; b++) {
+      for (int b = 0; b < n_boot && row < nr; b++) { /* past the fit's span (end_s): no share */
         if (failed[b]) continue;
         double dr = rb[(size_t)b * nr + row] - r0[row];
         if (!isfinite(dr)) dr = 0;
@@ -157,7 +157,7 @@ int fit_drive_covariance(ab_ctx *ctx, const ab_design *d, const fit_data *base, 
   if (status == AB_OK && used < 2) status = ab_fail(ctx, AB_ERR_FIT, "drive bootstrap: no replicate simulated");
   int flips = 0;
   for (int b = 0; status == AB_OK && b < n_boot; b++)
-    if (!failed[b] && flipped(base, r0, rb + (size_t)b * nr)) failed[b] = 1, flips++, used--;
+    if (!failed[b] && flipped(base, nr, r0, rb + (size_t)b * nr)) failed[b] = 1, flips++, used--;
   if (n_flipped) *n_flipped = flips;
   double *rep = status == AB_OK && drive_rep ? calloc((size_t)used * base->n_balls * base->n, sizeof *rep) : NULL;
   if (status == AB_OK && drive_rep && !rep) status = ab_fail(ctx, AB_ERR_NOMEM, "out of memory: drive replicates");

@@ -77,14 +77,17 @@ static int accumulate(const fit_drive_setup *s, const fit_data *data, size_t nr,
   int np = s->n_params;
   double dx[AB_FIT_MAX_PARAMS], sum = 0;
   fit_gauss_newton_step(np, nr, J, dr, NULL, s->cov_x, dx);
+  size_t in_span = 0;
   for (size_t i = 0; i < data->n; i++) {
     size_t row = fit_row(data, i, 0, 0);
+    dev[i] = 0;
+    if (row >= nr) continue; /* past the fit's span (end_s) */
     double left = dr[row];
     for (int j = 0; j < np; j++) left += J[row * (size_t)np + j] * dx[j];
     dev[i] = isfinite(left) ? left : 0;
-    sum += dev[i] * dev[i];
+    sum += dev[i] * dev[i], in_span++;
   }
-  if (sum > FIT_FLIP_CHI2 * (double)data->n) {
+  if (sum > FIT_FLIP_CHI2 * (double)in_span) {
     memset(dev, 0, data->n * sizeof *dev);
     return 1;
   }

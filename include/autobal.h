@@ -352,7 +352,8 @@ typedef struct ab_fit_options {
   void *stage_check_user;
   double first_horizon_s; /* progressive horizon starts here (default 8 s) */
   double end_s;           /* fit on t <= end_s only (0: the whole recording); the series and the
-                             summary's RMS still cover every frame, the model run on past end_s */
+                             summary's RMS still cover every frame, the model run on past end_s
+                             (past it the floor holds the camera's noise only, no drive share) */
   double horizon_growth;  /* and grows by this factor (default 1.5) */
   int n_starts;           /* starting points of the first stage (default 5) */
   int n_threads;          /* starts run in parallel (default 0 = OpenMP's choice) */
