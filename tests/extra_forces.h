@@ -11,13 +11,18 @@
 
 #define EXTRA_UNBALANCE_GROWTH 0.15 /* of m_u r_u over the run, along the mark */
 
-/* The unbalance grows by EXTRA_UNBALANCE_GROWTH m_u r_u t / t_end along
- * its mark (a shaft's thermal bow, a shifting load): a force rotating with
- * the rotor, with its angular acceleration's part. */
+/* The force of an unbalance change of dU_kg_m along the mark: rotating
+ * with the rotor, with its angular acceleration's part. */
+static inline void unbalance_shift(double dU_kg_m, const mdl_extra_state *s, double *rotor) {
+  double w2 = s->omega * s->omega;
+  rotor[0] += dU_kg_m * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
+  rotor[1] += dU_kg_m * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+}
+
+/* The unbalance changes by share m_u r_u t / t_end along its mark (grown
+ * by EXTRA_UNBALANCE_GROWTH: a shaft's thermal bow, a shifting load). */
 static inline void unbalance_change(double share, const mdl_params *p, const mdl_extra_state *s, double *rotor) {
-  double dU = share * p->unbalance * s->t / p->end, w2 = s->omega * s->omega;
-  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
-  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+  unbalance_shift(share * p->unbalance * s->t / p->end, s, rotor);
 }
 
 static inline void growing_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,

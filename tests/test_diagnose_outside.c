@@ -86,9 +86,7 @@ static void hardening_support(void *u, const mdl_params *p, const mdl_extra_stat
 static void unbalance_jump(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
                            double *fluid) {
   (void)u, (void)ball, (void)fluid;
-  double dU = 0.06 * 0.5 * (1 + tanh((s->t - 12.0) / 0.5)) * p->unbalance, w2 = s->omega * s->omega;
-  rotor[0] += dU * (w2 * cos(s->phi) + s->alpha * sin(s->phi));
-  rotor[1] += dU * (w2 * sin(s->phi) - s->alpha * cos(s->phi));
+  unbalance_shift(0.06 * 0.5 * (1 + tanh((s->t - 12.0) / 0.5)) * p->unbalance, s, rotor);
 }
 
 /* Windage: a push on the ball growing with the square of the rotor speed,
