@@ -180,8 +180,10 @@ double dx_correction_joint_z(const ab_fit *f) {
         for (int a = 0; a < k; a++) proj += gsl_matrix_get(u, (size_t)a, (size_t)i) * ab_fit_value(f, idx[a]) / ab_fit_stderr(f, idx[a]);
         wald += proj * proj / l, df++;
       }
-      double p = df > 0 ? gsl_cdf_chisq_Q(wald, df) : NAN;
-      z = !(df > 0) ? NAN : p > 0 ? gsl_cdf_ugaussian_Qinv(0.5 * p) : sqrt(wald);
+      if (df > 0) {
+        double p = gsl_cdf_chisq_Q(wald, df);
+        z = p > 0 ? gsl_cdf_ugaussian_Qinv(0.5 * p) : sqrt(wald);
+      }
     }
     gsl_set_error_handler(old);
   }
