@@ -164,7 +164,7 @@ static inline int run_case(const dx_case *c) {
   printf("    verdict: %s\n", r.verdict);
   for (int j = 0; r.has_generic && j < r.generic.n_terms; j++)
     printf("    %s %s: %.4g +- %.2g %s\n", r.generic.name, r.generic.term_name[j], r.generic.value[j],
-           r.generic.stderr_[j], r.generic.unit);
+           r.generic.stderr_[j], r.generic.term_unit[j]);
   for (int k = 0; getenv("AUTOBAL_TEST_VERBOSE") && k < r.n_rounds; k++)
     for (int i = 0; i < r.round[k].n_candidates; i++) {
       const dx_candidate *cd = &r.round[k].candidate[i];

@@ -31,6 +31,18 @@ static inline void growing_unbalance(void *u, const mdl_params *p, const mdl_ext
   unbalance_change(EXTRA_UNBALANCE_GROWTH, p, s, rotor);
 }
 
+/* The unbalance jumps by 6 % along its mark at 12 s, over half a second
+ * (a load that shifts): unbalance_time's powers of t cannot follow it. */
+#define EXTRA_JUMP_SHARE 0.06
+#define EXTRA_JUMP_AT_S 12.0
+#define EXTRA_JUMP_WIDTH_S 0.5
+static inline void unbalance_jump(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
+                                  double *rotor, double *fluid) {
+  (void)u, (void)ball, (void)fluid;
+  double share = EXTRA_JUMP_SHARE * 0.5 * (1 + tanh((s->t - EXTRA_JUMP_AT_S) / EXTRA_JUMP_WIDTH_S));
+  unbalance_shift(share * p->unbalance, s, rotor);
+}
+
 /* The unbalance falls by 10 % over the run (a load that is flung off). */
 static inline void shrinking_unbalance(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball,
                                        double *rotor, double *fluid) {

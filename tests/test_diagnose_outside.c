@@ -18,8 +18,8 @@
  * values, and its size recovered. Then an unbalance falling by 10 %,
  * which named effects took at the edge of the floor, windage, which
  * the time family took beside a race eccentricity, and an unbalance that
- * jumps, which no family follows: the named effects beside the correction
- * must not be kept as its explanation. */
+ * jumps, which unbalance_step must follow (its onset scanned) while the
+ * named effects that entered first must go. */
 #include "diagnose_cases.h"
 #include "extra_forces.h"
 
@@ -81,14 +81,6 @@ static void hardening_support(void *u, const mdl_params *p, const mdl_extra_stat
   rotor[1] += -k3_n_m3 * r2 * s->y;
 }
 
-/* The unbalance jumps by 6 % along its mark at 12 s, over half a second
- * (a load that shifts): unbalance_time's powers of t cannot follow it. */
-static void unbalance_jump(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
-                           double *fluid) {
-  (void)u, (void)ball, (void)fluid;
-  unbalance_shift(0.06 * 0.5 * (1 + tanh((s->t - 12.0) / 0.5)) * p->unbalance, s, rotor);
-}
-
 /* Windage: a push on the ball growing with the square of the rotor speed,
  * 0.4 mN at nominal speed. */
 static void windage(void *u, const mdl_params *p, const mdl_extra_state *s, double *ball, double *rotor,
@@ -132,9 +124,14 @@ static const dx_case cases[] = {
     /* taken by unbalance_time with a race eccentricity and race lobes
      * beside it, called explained, while the covariance dropped the
      * directions in which the powers of t trade (ceres_adapter.cc): the
-     * two passed their size tests beside them and stayed */
+     * two passed their size tests beside them and stayed; then
+     * unbalance_time alone, partly explained (powers of t cannot jump),
+     * before unbalance_step, whose onset is scanned. The truth: 6 % of
+     * 512 g mm along the mark, at 12 s, over a tanh width of 0.5 s
+     * (hypot(c3, 0.02 s) = 0.5 s) */
     {"unbalance jumping 6 % at 12 s (rotor side, a step)", .seed = 165, .noise = 0.004, .extra = unbalance_jump,
-     .generic = "unbalance_time"},
+     .generic = "unbalance_step", .must_explain = 1, .truth_key = {"correction.c0", "correction.c2", "correction.c3"},
+     .truth = {30.72, 12.0, 0.4996}},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -46,7 +46,8 @@ static const char *help =
     "   forces fixed in space; slip_race / slip_fluid: a friction or drag law; rotor_speed; time;\n"
     "   beta_time / beta_speed / fluid_slip: fluid coupling; rotor_side / support_law: the\n"
     "   support, linear and direction-dependent or isotropic and nonlinear; unbalance_time: an\n"
-    "   unbalance that changes during the run), each on the current\n"
+    "   unbalance that changes during the run; unbalance_step: one that changes once, its\n"
+    "   onset scanned over the run), each on the current\n"
     "   model and on the base model: ranked by one Gauss-Newton step, those near the best\n"
     "   screened, the three most promising fitted in full; add the best significant one;\n"
     "7. judge the final model with the same tests as the base.\n"
@@ -95,12 +96,14 @@ static void print_text(const dx_result *r) {
     printf("removed %s after round %d (delta BIC %+.1f)\n", r->removed[i].effect.effect, r->removed[i].round,
            r->removed[i].delta_bic);
   if (r->has_generic) {
-    printf("generic correction %s (%s):", r->generic.name, r->generic.unit);
-    for (int j = 0; j < r->generic.n_terms; j++)
-      if (isinf(r->generic.stderr_[j]))
-        printf(" %s = %.4g (not resolved);", r->generic.term_name[j], r->generic.value[j]);
-      else
-        printf(" %s = %.4g +- %.2g;", r->generic.term_name[j], r->generic.value[j], r->generic.stderr_[j]);
+    const dx_generic *g = &r->generic;
+    printf("generic correction %s (%s):", g->name, g->unit);
+    for (int j = 0; j < g->n_terms; j++) {
+      /* a term in another unit than the family's says so */
+      const char *unit = strcmp(g->term_unit[j], g->unit) != 0 ? g->term_unit[j] : "";
+      if (isinf(g->stderr_[j])) printf(" %s = %.4g%s%s (not resolved);", g->term_name[j], g->value[j], *unit ? " " : "", unit);
+      else printf(" %s = %.4g +- %.2g%s%s;", g->term_name[j], g->value[j], g->stderr_[j], *unit ? " " : "", unit);
+    }
     printf("\n");
   }
   printf("final model's parameters:");

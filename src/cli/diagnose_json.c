@@ -150,6 +150,7 @@ static void json_generic(json_writer *w, const dx_result *r) {
   for (int j = 0; j < g->n_terms; j++) {
     json_begin_object(w, NULL);
     json_string(w, "name", g->term_name[j]);
+    json_string(w, "unit", g->term_unit[j]);
     json_number(w, "value", g->value[j]);
     json_number(w, "stderr", g->stderr_[j]);
     json_end_object(w);

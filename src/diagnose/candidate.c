@@ -100,12 +100,12 @@ static void free_values(const dx_effect *e, const ab_design *d, plist *p) {
   for (int k = 0; k < 3; k++) plist_add(p, dx_effect_param(e, d, k));
 }
 
-static int generic_on(ab_ctx *ctx, ab_design *d, int family, plist *p) {
-  int s = ab_design_set(ctx, d, "correction.family", corr_families[family].name);
-  for (int j = 0; j < corr_families[family].n_terms && s == AB_OK; j++) {
+static int generic_on(ab_ctx *ctx, ab_design *d, const dx_change *ch, plist *p) {
+  int s = ab_design_set(ctx, d, "correction.family", corr_families[ch->add].name);
+  if (s == AB_OK) s = dx_generic_start(ctx, d, ch->add, ch);
+  for (int j = 0; j < corr_families[ch->add].n_terms; j++) {
     char key[32];
     snprintf(key, sizeof key, "correction.c%d", j);
-    s = ab_design_set_number(ctx, d, key, 0);
     plist_add(p, key);
   }
   return s;
@@ -337,7 +337,7 @@ static int build_change(const dx_env *env, ab_ctx *ctx, const dx_model *current,
   int s = AB_OK;
   if (ch->remove >= 0) s = switch_off(env, ctx, d, &dx_effects[ch->remove], p);
   if (s == AB_OK && ch->remove_generic) s = generic_off(ctx, d, p);
-  if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch->add, p);
+  if (s == AB_OK && ch->add >= 0 && ch->kind == DX_GENERIC) s = generic_on(ctx, d, ch, p);
   if (s == AB_OK && ch->add >= 0 && ch->kind == DX_NAMED) {
     const dx_effect *e = &dx_effects[ch->add];
     /* A refit starts at the design's values, the current optimum, where
@@ -533,7 +533,7 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   ab_ctx_destroy(ctx);
 }
 
-void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c) {
+void dx_rank_change(const dx_env *env, const dx_model *current, dx_change *ch, dx_candidate *c) {
   const dx_model *from = ch->from ? ch->from : current;
   c->linear_gain = c->linear_rank = NAN;
   ab_ctx *ctx = ab_ctx_create();
@@ -543,6 +543,7 @@ void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change 
   memset(&scratch, 0, sizeof scratch);
   int status = ctx ? ab_design_copy(ctx, ab_fit_design(from->fit), &d) : AB_ERR_NOMEM;
   if (status == AB_OK) status = build_change(env, ctx, from, ch, d, &p, &scratch, NULL, NULL);
+  if (status == AB_OK && ch->kind == DX_GENERIC) status = dx_generic_scan(env, ctx, d, ch->add, ch);
   /* Ranked by what the step leaves on the whole recording. An average over
    * the screening's windows (8 s, 16 s, all) was tried: a model that is
    * fine until the critical speed and far off after it then ranked its

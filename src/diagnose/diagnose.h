@@ -159,7 +159,7 @@ typedef struct dx_generic {
   int family;
   const char *name, *interpretation, *acts_on, *variable, *shape_unit, *unit;
   int n_terms;
-  const char *term_name[AB_CORR_MAX_TERMS];
+  const char *term_name[AB_CORR_MAX_TERMS], *term_unit[AB_CORR_MAX_TERMS];
   double value[AB_CORR_MAX_TERMS], stderr_[AB_CORR_MAX_TERMS];
   double rms_angle_rad, delta_bic;
   double shape_x[DX_SHAPE_POINTS], shape_y[DX_SHAPE_POINTS]; /* its shape, for the report */
@@ -384,6 +384,8 @@ typedef struct dx_change {
   const struct dx_effect *also; /* a second named effect switched on with add (NULL: none; pairs.c) */
   int also_refit;               /* ... its values refitted rather than switched on */
   const struct dx_model *from; /* change this model instead of the current one (NULL: current) */
+  int has_scanned; /* a correction's scanned term has its start (generic_start.c) */
+  double scanned;  /* ... that start */
 } dx_change;
 
 /* One candidate's entry in a race: its fit's stage check (race_check.c). A
@@ -427,7 +429,16 @@ void dx_by_score(const dx_candidate *c, int n, int *order);
  * recording; c->linear_rank, the log of the chi^2 it leaves there (lower
  * is better; comparable across the models changed, since all are judged
  * on the same data); NAN if the run fails. */
-void dx_rank_change(const dx_env *env, const dx_model *current, const dx_change *ch, dx_candidate *c);
+void dx_rank_change(const dx_env *env, const dx_model *current, dx_change *ch, dx_candidate *c);
+
+/* Where correction family's terms start (generic_start.c): 0 for linear
+ * terms, a share of the run for the others, ch's scanned value (if any)
+ * for the scanned one. dx_generic_scan sets that value in ch and d: the
+ * best of a scan across the run by the Gauss-Newton step of the family's
+ * linear terms (d holds the family at its starts). */
+int dx_generic_scanned(int family);
+int dx_generic_start(ab_ctx *ctx, ab_design *d, int family, const dx_change *ch);
+int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx_change *ch);
 /* Fill c with fit f judged against the model `current` (what dx_fit_change
  * does after its fit; also used to judge an effect already in the model
  * against the model without it). */

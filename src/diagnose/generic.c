@@ -22,7 +22,8 @@ void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, d
   g->n_terms = info->n_terms;
   g->rms_angle_rad = c->stats.rms_angle_rad;
   g->delta_bic = c->delta_bic;
-  for (int j = 0; j < info->n_terms; j++) g->term_name[j] = info->term[j];
+  for (int j = 0; j < info->n_terms; j++)
+    g->term_name[j] = info->term[j], g->term_unit[j] = info->term_unit[j] ? info->term_unit[j] : info->unit;
   dx_generic_read_fit(fit, g);
 }
 

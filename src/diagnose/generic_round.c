@@ -166,12 +166,17 @@ static int best_ranked(const dx_round *round, const dx_change *ch, const int *ta
  * short fit each): at least the best of each model changed (the current
  * one and the base without the named effects) and DX_GENERIC_SCREENS_MIN
  * in all, at most DX_GENERIC_SCREENS; the others keep only their predicted
- * gain. A screening fit costs about ten runs: screening all 18 was most of
+ * gain. A family with a scanned term (generic_start.c) is screened on
+ * both models whatever its rank: its step is taken at a grid point of the
+ * onset, with the width at its start, and understates it more than a
+ * linear family's. An unbalance jumping 6 % at 12 s of 25: on the base
+ * model unbalance_step's step removed 90.3 %, the powers of t's 94.3 %
+ * and rotor_harmonic's 92.4 %, and it went unscreened. A screening fit costs about ten runs: screening all 18 was most of
  * a diagnosis that needs a correction. Families that act alike come close
  * in the ranking (a viscous race film: slip against the race 95.0 %,
  * against the fluid 95.4 %, three others between): the screening and the
  * full fits decide among them. */
-static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits) {
+static void screen_best_by_gain(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits) {
   int n = round->n_candidates, pick[DX_GENERIC_SCREENS], k = 0, taken[DX_MAX_CANDIDATES] = {0};
 #pragma omp parallel for num_threads(st->n_threads) schedule(dynamic, 1)
   for (int i = 0; i < n; i++) dx_rank_change(&st->env, &st->cur, &ch[i], &round->candidate[i]);
@@ -179,6 +184,8 @@ static void screen_best_by_gain(dx_state *st, dx_round *round, const dx_change *
     int i = best_ranked(round, ch, taken, pass);
     if (i >= 0) taken[i] = 1, pick[k++] = i;
   }
+  for (int i = 0; i < n && k < DX_GENERIC_SCREENS; i++)
+    if (!taken[i] && ch[i].has_scanned && isfinite(round->candidate[i].linear_rank)) taken[i] = 1, pick[k++] = i;
   const int none_taken[DX_MAX_CANDIDATES] = {0};
   int top = best_ranked(round, ch, none_taken, -1);
   while (k < DX_GENERIC_SCREENS) {

@@ -49,7 +49,18 @@
  *                   omega_fl: 0.01 beta D_ref sum_j c_j N_j(D / D_ref), N =
  *                   dry, square root, quadratic, cubic (not linear: that is
  *                   beta_fl), D_ref the lag of the ramp, alpha J_fl / beta:
- *                   turbulent or nonlinear spin-up, a seal dragging the fluid.
+ *                   turbulent or nonlinear spin-up, a seal dragging the fluid;
+ *   unbalance_step  the rotor's unbalance changes once, around one moment:
+ *                   1e-6 (c0 + i c1) H(t) (Omega^2 - i alpha), H = (1 +
+ *                   tanh((t - c2) / w)) / 2, w = hypot(c3, w_min): a load
+ *                   that shifts, a part that comes loose, laundry that
+ *                   moves. unbalance_time's powers of t cannot jump: on a
+ *                   6 % jump over half a second they left a mismatch before
+ *                   it. The onset c2 and the width c3 (s) are not linear in
+ *                   the force; the diagnosis scans the onset (its start
+ *                   values, src/diagnose). w_min keeps the step one the
+ *                   integrator resolves in a few steps, and hypot keeps the
+ *                   width's derivative smooth through c3 = 0.
  * B_j are uniform cubic B-splines covering [0, 1] (see bspline). A B-spline in the slip speed
  * was tried first: its knots cannot resolve both the creep of the
  * positioning phase and the run-up's metres per second, and a plain
@@ -68,6 +79,7 @@
 #define SUPPORT_SHAPE_MAX 5.0    /* plotted whirl radii, of eps */
 #define FLUID_LAG_MIN 0.01       /* D_ref at least this share of Omega_nom */
 #define FLUID_SHAPE_MAX 3.0      /* plotted lags, of D_ref */
+#define STEP_WIDTH_MIN_S 0.02    /* unbalance_step's sharpest change, s */
 
 #define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
@@ -128,6 +140,11 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "lag of the fluid behind the rotor, rad/s", "% of beta D_ref",
          "the fluid's spin-up torque is not proportional to its lag behind the rotor: turbulent or nonlinear "
          "spin-up (a torque growing with the square of the lag), a seal or baffle dragging the fluid"},
+    [AB_CORR_UNBALANCE_STEP] =
+        {"unbalance_step", 4, {"x", "y", "onset", "width"}, "g mm", "rotor", "time, s", "g mm",
+         "the rotor's unbalance changes once, around one moment (x along the unbalance, y ahead of it): a load "
+         "that shifts, a part that comes loose or moves, laundry that falls into place",
+         {NULL, NULL, "s", "s"}},
 };
 
 /* Uniform cubic B-spline j of n at x in [0, 1] (clamped there). The n
@@ -242,6 +259,12 @@ static double complex unbalance_change(const double *c, double x) {
   return 1e-6 * u;
 }
 
+/* unbalance_step's change of the unbalance at time t, kg m, rotor frame. */
+static double complex unbalance_step(const double *c, double t) {
+  double width_s = hypot(c[3], STEP_WIDTH_MIN_S);
+  return 1e-6 * (c[0] + I * c[1]) * 0.5 * (1 + tanh((t - c[2]) / width_s));
+}
+
 static double support_eps(const mdl_params *p) {
   return fmax(p->M_tot > 0 ? p->unbalance / p->M_tot : 0, SUPPORT_EPS_MIN_M);
 }
@@ -259,6 +282,7 @@ double complex corr_rotor_force(const mdl_params *p, double t, double complex w,
   if (p->corr_family == AB_CORR_UNBALANCE_TIME) /* as rotor_unbalance_force */
     return unbalance_change(p->corr_c, p->end > 0 ? fmin(fmax(t / p->end, 0.0), 1.0) : 0) *
            (omega * omega - I * alpha);
+  if (p->corr_family == AB_CORR_UNBALANCE_STEP) return unbalance_step(p->corr_c, t) * (omega * omega - I * alpha);
   if (p->corr_family != AB_CORR_SUPPORT_LAW) return 0.0;
   /* isotropic: the law has the same form in the rotor frame, with the
    * fixed frame's velocity z' e^{-i phi} = w' + i Omega w */
@@ -284,6 +308,7 @@ double corr_shape(const mdl_params *p, double x) {
   case AB_CORR_SUPPORT_LAW: return 100 * cabs(support_law(c, x, I * x));
   case AB_CORR_UNBALANCE_TIME: return 1e6 * cabs(unbalance_change(c, p->end > 0 ? x / p->end : 0));
   case AB_CORR_FLUID_SLIP: return 100 * fluid_lag_law(c, x / plotted_lag_ref(p));
+  case AB_CORR_UNBALANCE_STEP: return 1e6 * cabs(unbalance_step(c, x));
   default: return 0.0;
   }
 }
@@ -296,7 +321,7 @@ void corr_shape_range(const mdl_params *p, double *lo, double *hi) {
   case AB_CORR_ROTOR_SPEED: case AB_CORR_BETA_SPEED: *lo = 0, *hi = 1; return;
   case AB_CORR_TIME: case AB_CORR_BETA_TIME: *lo = 0, *hi = p->end; return;
   case AB_CORR_SUPPORT_LAW: *lo = 0, *hi = SUPPORT_SHAPE_MAX; return;
-  case AB_CORR_UNBALANCE_TIME: *lo = 0, *hi = p->end; return;
+  case AB_CORR_UNBALANCE_TIME: case AB_CORR_UNBALANCE_STEP: *lo = 0, *hi = p->end; return;
   case AB_CORR_FLUID_SLIP: *lo = 0, *hi = FLUID_SHAPE_MAX * plotted_lag_ref(p); return;
   default: *lo = 0, *hi = 2 * M_PI; return;
   }

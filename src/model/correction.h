@@ -21,6 +21,7 @@ typedef struct corr_family_info {
   const char *variable;       /* the shape's abscissa (corr_shape) */
   const char *shape_unit;     /* the shape's ordinate */
   const char *interpretation; /* what kind of physics has this form */
+  const char *term_unit[AB_CORR_MAX_TERMS]; /* of coefficient j where it is not unit (NULL: unit) */
 } corr_family_info;
 
 extern const corr_family_info corr_families[AB_N_CORR_FAMILIES];

@@ -107,7 +107,7 @@ static void generic_section(rp_html *h, const dx_result *r) {
     snprintf(cells[j][1], 64, "%.4g", g->value[j]);
     if (isinf(g->stderr_[j])) snprintf(cells[j][2], 64, "not resolved (trades against the others)");
     else snprintf(cells[j][2], 64, "%.2g", g->stderr_[j]);
-    snprintf(cells[j][3], 64, "%s", g->unit);
+    snprintf(cells[j][3], 64, "%s", g->term_unit[j]);
     for (int c = 0; c < 4; c++) ptr[j * 4 + c] = cells[j][c];
   }
   rp_html_table(h, "Coefficients of the correction", 4, header, g->n_terms, ptr);

@@ -1,0 +1,81 @@
+/* generic_start.c -- where a correction family's fit starts.
+ *
+ * Most families are linear in their coefficients and start at 0, where the
+ * model is the current one. A term that is not linear cannot start there:
+ * at a force of 0 its derivative is 0 too, and Levenberg-Marquardt would
+ * never move it. unbalance_step's width starts at a share of the run, and
+ * its onset, which the recording decides and whose cost has a valley at
+ * every stretch the step could fill, is scanned: at each of
+ * GENERIC_SCAN_POINTS values across the run one run with the sensitivities
+ * of the family's linear terms alone predicts, by its Gauss-Newton step,
+ * what the family would leave there (ab_fit_linear_gain), and the rank and
+ * the fits start from the best. A hard-coded onset (the middle of the run)
+ * was a fit away from a jump at 12 s of 25 only by luck; a recording's
+ * located mismatch was no guide either, since the base fit spreads a step
+ * over the run (its worst window lay 5-11 s, before the jump).
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "core/design.h"
+#include "diagnose.h"
+#include "model/correction.h"
+
+#define GENERIC_SCAN_POINTS 24 /* onsets across the run: about 1 s apart on the reference rig */
+
+typedef struct generic_start {
+  int n_linear;   /* its linear terms c0 .. c(n-1), what the scan's steps fit (0: no scan) */
+  int scan_term;  /* the term scanned */
+  double end_share[AB_CORR_MAX_TERMS]; /* start of each term, a share of the run's end time */
+} generic_start;
+
+static const generic_start starts[AB_N_CORR_FAMILIES] = {
+    /* onset scanned; width 1 % of the run (0.25 s on 25 s), within the
+     * camera's resolution and well above the model's sharpest step */
+    [AB_CORR_UNBALANCE_STEP] = {.n_linear = 2, .scan_term = 2, .end_share = {0, 0, 0.5, 0.01}},
+};
+
+static void term_key(int j, char *key, size_t size) { snprintf(key, size, "correction.c%d", j); }
+
+static double run_end_s(const ab_design *d) {
+  double end = d->value[AB_KEY_DRIVE_END];
+  return isfinite(end) && end > 0 ? end : 0;
+}
+
+int dx_generic_scanned(int family) { return family > 0 && family < AB_N_CORR_FAMILIES && starts[family].n_linear > 0; }
+
+int dx_generic_start(ab_ctx *ctx, ab_design *d, int family, const dx_change *ch) {
+  const generic_start *g = &starts[family];
+  double end = run_end_s(d);
+  int s = AB_OK;
+  for (int j = 0; j < corr_families[family].n_terms && s == AB_OK; j++) {
+    char key[32];
+    term_key(j, key, sizeof key);
+    double v = g->end_share[j] * end;
+    if (dx_generic_scanned(family) && j == g->scan_term && ch && ch->has_scanned) v = ch->scanned;
+    s = ab_design_set_number(ctx, d, key, v);
+  }
+  return s;
+}
+
+int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx_change *ch) {
+  if (!dx_generic_scanned(family) || ch->has_scanned) return AB_OK;
+  const generic_start *g = &starts[family];
+  double end = run_end_s(d), best_step = INFINITY, best = g->end_share[g->scan_term] * end;
+  char keys[AB_CORR_MAX_TERMS][32], scan_key[32];
+  const char *names[AB_CORR_MAX_TERMS];
+  for (int j = 0; j < g->n_linear; j++) term_key(j, keys[j], sizeof keys[j]), names[j] = keys[j];
+  term_key(g->scan_term, scan_key, sizeof scan_key);
+  int s = AB_OK;
+  for (int k = 0; k < GENERIC_SCAN_POINTS && s == AB_OK && end > 0; k++) {
+    double value = end * (k + 0.5) / GENERIC_SCAN_POINTS, now, step;
+    s = ab_design_set_number(ctx, d, scan_key, value);
+    /* a point whose run fails is no candidate; the others still are */
+    if (s == AB_OK && ab_fit_linear_gain(ctx, d, env->m, INFINITY, g->n_linear, names, &now, &step) == AB_OK &&
+        step < best_step)
+      best_step = step, best = value;
+  }
+  if (s == AB_OK) s = ab_design_set_number(ctx, d, scan_key, best);
+  if (s == AB_OK) ch->has_scanned = 1, ch->scanned = best;
+  return s;
+}
