@@ -157,6 +157,7 @@ double ab_fit_stderr(const ab_fit *f, int i) { return valid(f, i) ? f->stderr_[i
 double ab_fit_stderr_least_squares(const ab_fit *f, int i) { return valid(f, i) ? f->stderr_ls[i] : NAN; }
 double ab_fit_stderr_geometry(const ab_fit *f, int i) { return valid(f, i) ? f->stderr_geom[i] : NAN; }
 int ab_fit_at_bound(const ab_fit *f, int i) { return valid(f, i) ? f->at_bound[i] : 0; }
+int ab_fit_resolved(const ab_fit *f, int i) { return valid(f, i) && !isinf(ab_fit_stderr(f, i)); }
 double ab_fit_lower_bound(const ab_fit *f, int i) { return valid(f, i) ? f->lower[i] : NAN; }
 double ab_fit_upper_bound(const ab_fit *f, int i) { return valid(f, i) ? f->upper[i] : NAN; }
 double ab_fit_correlation(const ab_fit *f, int i, int j) {

@@ -436,6 +436,9 @@ double ab_fit_stderr_geometry(const ab_fit *f, int i);
 /* 1 if parameter i ended on a bound of its search box (its standard error
  * is then NAN: the curvature there says nothing about the uncertainty). */
 int ab_fit_at_bound(const ab_fit *f, int i);
+/* 1 if the recording resolves parameter i (its standard error is finite or,
+ * at a bound, NAN), 0 if it does not (INFINITY, above). */
+int ab_fit_resolved(const ab_fit *f, int i);
 double ab_fit_lower_bound(const ab_fit *f, int i);
 double ab_fit_upper_bound(const ab_fit *f, int i);
 double ab_fit_correlation(const ab_fit *f, int i, int j);

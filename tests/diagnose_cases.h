@@ -169,7 +169,7 @@ static inline int run_case(const dx_case *c) {
     for (int i = 0; i < r.round[k].n_candidates; i++) {
       const dx_candidate *cd = &r.round[k].candidate[i];
       printf("    round %d %s%-24s %s dBIC %+.1f %s\n", k + 1, i == r.round[k].chosen ? "*" : " ", cd->effect,
-             cd->fitted ? (cd->screened ? "screened" : "fitted") : "FAILED", cd->delta_bic, cd->fitted ? "" : cd->failure);
+             cd->fitted ? (cd->screened ? "screened" : "fitted") : "FAILED", cd->delta_bic, cd->failure);
     }
   if (c->generic) {
     /* Out of the library: no named effect may be given as the explanation;

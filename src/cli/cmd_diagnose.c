@@ -81,7 +81,7 @@ static void print_text(const dx_result *r) {
     for (int i = 0; i < r->round[k].n_candidates; i++) {
       const dx_candidate *c = &r->round[k].candidate[i];
       printf("  %s %-24s %+10.1f  %s\n", i == r->round[k].chosen ? "*" : " ", c->effect, c->delta_bic,
-             c->fitted ? "" : c->failure);
+             c->failure); /* a fitted one's: why it is not its form */
     }
   }
   for (int i = 0; i < r->n_added; i++) {

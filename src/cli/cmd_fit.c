@@ -114,7 +114,7 @@ static int emit_json(const char *cmd, const char *design, const char *rec, const
     json_number(&w, "initial", ab_fit_initial_value(fit, i));
     json_number(&w, "stderr_geometry", ab_fit_stderr_geometry(fit, i));
     json_bool(&w, "at_bound", ab_fit_at_bound(fit, i));
-    json_bool(&w, "resolved", !isinf(ab_fit_stderr(fit, i))); /* false: the recording does not determine it */
+    json_bool(&w, "resolved", ab_fit_resolved(fit, i)); /* false: the recording does not determine it */
     json_end_object(&w);
   }
   json_end_array(&w);
@@ -188,7 +188,7 @@ static void print_text(const char *design, const char *rec, const ab_fit *fit,
     printf("  %-*s  %25s  %9s  %12s\n", w, ab_fit_param_name(fit, i), ve, rel, start);
   }
   for (int i = 0; i < np; i++)
-    if (isinf(ab_fit_stderr(fit, i)))
+    if (!ab_fit_resolved(fit, i))
       printf("\n  %s is not resolved by this recording: it trades exactly against the other parameters\n"
              "  (or moves nothing), so its standard error is not known, not small\n", ab_fit_param_name(fit, i));
   if (s->geometry_tolerance > 0)

@@ -30,7 +30,7 @@ static void json_fit_params(json_writer *w, const ab_fit *f) {
     if (at_bound) json_null(w, "stderr");
     else json_number(w, "stderr", ab_fit_stderr(f, j));
     json_bool(w, "at_bound", at_bound);
-    json_bool(w, "resolved", !isinf(ab_fit_stderr(f, j)));
+    json_bool(w, "resolved", ab_fit_resolved(f, j));
     json_end_object(w);
   }
   json_end_array(w);
@@ -132,7 +132,7 @@ static void json_candidate(json_writer *w, const dx_candidate *c, int confirmed,
   json_number(w, "fit_cost", c->fit_cost);
   json_number(w, "score", c->score);
   json_number(w, "linear_gain", c->kind == DX_GENERIC ? c->linear_gain : NAN);
-  if (!c->fitted) json_string(w, "failure", c->failure);
+  if (!c->fitted || c->failure[0]) json_string(w, "failure", c->failure); /* fitted: not its family's form */
   json_end_object(w);
 }
 

@@ -295,6 +295,7 @@ void dx_describe(const dx_model *current, const dx_change *ch, const ab_fit *f, 
   c->share_explained = dx_share_explained(current, c->stats.chi2);
   c->n_params = ab_fit_n_params(f);
   c->identified = !any_arbitrary_bound(f);
+  if (ch->kind == DX_GENERIC && !dx_generic_form_ok(ch->add, f, c->failure, sizeof c->failure)) c->identified = 0;
   c->magnitude = -1;
   c->magnitude_origin = 0;
   c->floor_chi2 = dx_floor_chi2(f);
@@ -520,9 +521,9 @@ void dx_fit_change(const dx_env *env, const dx_model *current, const dx_change *
   }
   if (status == AB_OK) status = repair(ctx, env, ch, c, &p, &fo, d, from, &f);
   if (status == AB_OK) {
-    dx_describe(current, ch, f, c);
-    c->screened = ch->screen;
     c->failure[0] = '\0'; /* a "not screened" the ranking left, fitted afresh after all */
+    dx_describe(current, ch, f, c); /* may say why a fit is not the family's form */
+    c->screened = ch->screen;
     *out = f;
   } else {
     snprintf(c->failure, sizeof c->failure, "%s", ctx ? ab_ctx_errmsg(ctx) : "out of memory");

@@ -439,6 +439,10 @@ void dx_rank_change(const dx_env *env, const dx_model *current, dx_change *ch, d
 int dx_generic_scanned(int family);
 int dx_generic_start(ab_ctx *ctx, ab_design *d, int family, const dx_change *ch);
 int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx_change *ch);
+/* Has fit f's correction of a family with a scanned term the form the
+ * family means (its moment inside the run, its width short of a share of
+ * it)? If not, why says so. */
+int dx_generic_form_ok(int family, const ab_fit *f, char *why, size_t why_size);
 /* Fill c with fit f judged against the model `current` (what dx_fit_change
  * does after its fit; also used to judge an effect already in the model
  * against the model without it). */

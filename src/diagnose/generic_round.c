@@ -97,13 +97,15 @@ static void pick_slot(const dx_round *round, const dx_change *ch, int add, int o
  * full beside it: a push on the ball growing with Omega left time fitted
  * in full at the floor, rotor_speed only screened (-65854 against
  * -305409 by BIC). */
-#define DX_ON_BASE_MAX (2 * DX_GENERIC_ON_BASE + DX_N_EFFECTS) /* fitted on the base model at most */
+#define DX_ON_BASE_MAX (2 * AB_N_CORR_FAMILIES) /* every family on both models, at most */
 static const int ramp_twin[AB_N_CORR_FAMILIES] = {
     [AB_CORR_TIME] = AB_CORR_ROTOR_SPEED, [AB_CORR_ROTOR_SPEED] = AB_CORR_TIME,
     [AB_CORR_BETA_TIME] = AB_CORR_BETA_SPEED, [AB_CORR_BETA_SPEED] = AB_CORR_BETA_TIME};
 
 /* The families fitted in full on the current model that did best, fitted
- * in full on the base model too, from zero on growing windows. A named
+ * in full on the base model too (on_base), from their starts (generic_start.c)
+ * on growing windows, with the ramp twin of each (ramp_twin: on the base
+ * model, or with no named effect on the current one). A named
  * effect can take a share of physics it does not have: on a viscous race
  * film race_eccentricity entered first, and every family on top of it
  * stopped at 1.5 times the floor, while on the base model the families
@@ -116,9 +118,16 @@ static const int ramp_twin[AB_N_CORR_FAMILIES] = {
  * of the misfit), then lobes and eccentricity; the families best on top of
  * them were a drift in time and a speed-dependent push, and rotor_side,
  * the bushing's family, was fitted on the base only through this rule.
- * The ramp twin of each best family is fitted there too (ramp_twin).
+ * So is the family of a named effect a look-ahead took and dropped
+ * (select.c): it explained at least 90 % of the misfit and nothing named
+ * completed it. On a support 5 % softer in x at 0.008 rad noise the
+ * support's refit took 100 % and stopped at 1.66 times the floor (the
+ * mean stiffness, not its direction); rotor_side, its family, was only
+ * screened on the base model, where its 8 s window extrapolated badly
+ * (delta BIC +87327), and support_law's isotropic terms were left at
+ * 1.29 times the floor.
  * Replacing the named effects is then dx_search_choose()'s decision, by BIC. */
-static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits, int on_base) {
+static void refit_on_base_and_twins(dx_state *st, dx_round *round, dx_change *ch, ab_fit **fits, int on_base) {
   int pick[DX_ON_BASE_MAX], k = 0, used[DX_MAX_CANDIDATES] = {0};
   for (int taken = 0; taken < DX_GENERIC_ON_BASE; taken++) {
     int best = best_full_fit(st, round, ch, used, 1);
@@ -127,8 +136,11 @@ static void refit_on_base(dx_state *st, dx_round *round, dx_change *ch, ab_fit *
     if (on_base) pick_slot(round, ch, ch[best].add, 1, pick, &k);
     if (ramp_twin[ch[best].add] != AB_CORR_NONE) pick_slot(round, ch, ramp_twin[ch[best].add], on_base, pick, &k);
   }
-  for (int e = 0; e < DX_N_EFFECTS && on_base; e++)
-    if (st->cur.has[e] && dx_effects[e].family != AB_CORR_NONE) pick_slot(round, ch, dx_effects[e].family, 1, pick, &k);
+  for (int e = 0; e < DX_N_EFFECTS; e++) {
+    if (dx_effects[e].family == AB_CORR_NONE) continue;
+    if (st->cur.has[e] && on_base) pick_slot(round, ch, dx_effects[e].family, 1, pick, &k);
+    if (st->looked_ahead[e]) pick_slot(round, ch, dx_effects[e].family, on_base, pick, &k);
+  }
   if (k == 0) return;
   dx_change full[DX_ON_BASE_MAX];
   dx_candidate c[DX_ON_BASE_MAX];
@@ -300,7 +312,7 @@ static void note_rivals(const dx_state *st, const dx_round *round, int best, dx_
     int next = -1;
     for (int i = 0; i < round->n_candidates; i++) {
       const dx_candidate *c = &round->candidate[i];
-      if (i == best || !c->fitted || c->screened || strcmp(c->effect, chosen->effect) == 0 ||
+      if (i == best || !c->fitted || c->screened || !c->identified || strcmp(c->effect, chosen->effect) == 0 ||
           !dx_at_floor(c, st->env.o))
         continue;
       int seen = 0;
@@ -362,7 +374,7 @@ int dx_forward_generic(dx_state *st, int *status) {
   ab_fit *fits[DX_MAX_CANDIDATES] = {0};
   screen_best_by_gain(st, round, ch, fits);
   refit_best_screened(st, round, ch, fits);
-  refit_on_base(st, round, ch, fits, on_base);
+  refit_on_base_and_twins(st, round, ch, fits, on_base);
   if (!any_at_floor(st, round, fits)) refit_afresh(st, round, ch, fits);
   if (!any_at_floor(st, round, fits)) race_afresh(st, round, ch, fits);
   int best = dx_search_choose(st, round);
@@ -446,7 +458,7 @@ int dx_challenge_unsure(dx_state *st, int *status) {
   for (int j = 0; j < k; j++) {
     round->candidate[pick[j]] = sel[j], fits[pick[j]] = sel_fits[j];
     dx_mismatch m;
-    if (sel[j].fitted && sel[j].stats.bic < st->cur.stats.bic - st->env.o->bic_threshold &&
+    if (sel[j].fitted && sel[j].identified && sel[j].stats.bic < st->cur.stats.bic - st->env.o->bic_threshold &&
         (best < 0 || sel[j].stats.bic < round->candidate[best].stats.bic) &&
         dx_locate(st->ctx, sel_fits[j], st->env.o->adequate_excess, &m) == AB_OK && m.adequate)
       best = pick[j];

@@ -16,6 +16,7 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "core/design.h"
 #include "diagnose.h"
@@ -25,14 +26,22 @@
 
 typedef struct generic_start {
   int n_linear;   /* its linear terms c0 .. c(n-1), what the scan's steps fit (0: no scan) */
-  int scan_term;  /* the term scanned */
+  int scan_term;  /* the term scanned: a moment in the run, which must end inside it */
   double end_share[AB_CORR_MAX_TERMS]; /* start of each term, a share of the run's end time */
+  int width_term;        /* a duration that makes the form what it is (0: none) */
+  double max_width_share; /* ... at most this share of the run */
 } generic_start;
 
+/* unbalance_step: onset scanned; width from 1 % of the run (0.25 s on
+ * 25 s), within the camera's resolution and well above the model's
+ * sharpest step, and at most 10 % (a change whose tanh is wider is spread
+ * over the run: unbalance_time's form). Unbounded, a step of width 26.8
+ * +- 92 s centred at 7.2 +- 46 s took an unbalance falling 10 % linearly,
+ * 12.7 below unbalance_time in BIC with half its terms, and was called
+ * a change "around one moment". */
 static const generic_start starts[AB_N_CORR_FAMILIES] = {
-    /* onset scanned; width 1 % of the run (0.25 s on 25 s), within the
-     * camera's resolution and well above the model's sharpest step */
-    [AB_CORR_UNBALANCE_STEP] = {.n_linear = 2, .scan_term = 2, .end_share = {0, 0, 0.5, 0.01}},
+    [AB_CORR_UNBALANCE_STEP] = {.n_linear = 2, .scan_term = 2, .end_share = {0, 0, 0.5, 0.01}, .width_term = 3,
+                                .max_width_share = 0.1},
 };
 
 static void term_key(int j, char *key, size_t size) { snprintf(key, size, "correction.c%d", j); }
@@ -78,4 +87,31 @@ int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx
   if (s == AB_OK) s = ab_design_set_number(ctx, d, scan_key, best);
   if (s == AB_OK) ch->has_scanned = 1, ch->scanned = best;
   return s;
+}
+
+/* A fitted value of term j of fit f's correction (NAN: not fitted). */
+static double fitted_term(const ab_fit *f, int j) {
+  char key[32];
+  term_key(j, key, sizeof key);
+  for (int k = 0; k < ab_fit_n_params(f); k++)
+    if (strcmp(ab_fit_param_name(f, k), key) == 0) return ab_fit_value(f, k);
+  return NAN;
+}
+
+int dx_generic_form_ok(int family, const ab_fit *f, char *why, size_t why_size) {
+  if (!dx_generic_scanned(family)) return 1;
+  const generic_start *g = &starts[family];
+  const corr_family_info *info = &corr_families[family];
+  double end = run_end_s(ab_fit_design(f)), at = fitted_term(f, g->scan_term);
+  if (isfinite(at) && end > 0 && !(at >= 0 && at <= end)) {
+    snprintf(why, why_size, "not its form: %s %.3g s outside the run (0-%.3g s)", info->term[g->scan_term], at, end);
+    return 0;
+  }
+  double width = g->width_term > 0 ? fabs(fitted_term(f, g->width_term)) : NAN;
+  if (isfinite(width) && end > 0 && width > g->max_width_share * end) {
+    snprintf(why, why_size, "not its form: %s %.3g s, more than %.0f %% of the run (a change spread over it)",
+             info->term[g->width_term], width, 100 * g->max_width_share);
+    return 0;
+  }
+  return 1;
 }

@@ -20,6 +20,7 @@ typedef struct dx_state {
   dx_mismatch located;              /* of the current model */
   int n_threads;
   int looking_ahead;                /* in the round fitted from a completing candidate (select.c) */
+  int looked_ahead[DX_N_EFFECTS];   /* taken tentatively by a look-ahead that no effect completed */
 } dx_state;
 
 /* Progress lines go to the fit options' callback, as the fits' own do (a

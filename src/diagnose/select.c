@@ -404,6 +404,7 @@ static int look_ahead(dx_state *st, dx_round *round, ab_fit **fits, int n, int *
       r->n_added = kept.n_added, r->n_removed = kept.n_removed, r->stopped_at_floor = kept.stopped_at_floor;
       memcpy(r->added, kept.added, sizeof kept.added), memcpy(r->removed, kept.removed, sizeof kept.removed);
       for (int k = rounds_before; k < r->n_rounds; k++) r->round[k].chosen = -1;
+      st->looked_ahead[round->candidate[i].index] = 1; /* its family is fitted in the generic round */
       if (*status == AB_OK) progress(st, "no effect completed it: the model stays as it was");
       i = -1;
     }
