@@ -143,7 +143,9 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
     [AB_CORR_UNBALANCE_STEP] =
         {"unbalance_step", 4, {"x", "y", "onset", "width"}, "g mm", "rotor", "time, s", "g mm",
          "the rotor's unbalance changes once, around one moment (x along the unbalance, y ahead of it): a load "
-         "that shifts, a part that comes loose or moves, laundry that falls into place",
+         "that shifts, a part that comes loose or moves, laundry that falls into place; or a steady force on the "
+         "balls that starts then (debris, a wiper), which in synchronous running moves them as a change of the "
+         "unbalance across its mark (y) does: the angles alone do not tell the two apart",
          {NULL, NULL, "s", "s"}},
 };
 
