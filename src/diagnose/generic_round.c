@@ -183,8 +183,9 @@ static int best_ranked(const dx_round *round, const dx_change *ch, const int *ta
  * onset, with the width at its start, and understates it more than a
  * linear family's. An unbalance jumping 6 % at 12 s of 25: on the base
  * model unbalance_step's step removed 90.3 %, the powers of t's 94.3 %
- * and rotor_harmonic's 92.4 %, and it went unscreened. A screening fit costs about ten runs: screening all 18 was most of
- * a diagnosis that needs a correction. Families that act alike come close
+ * and rotor_harmonic's 92.4 %, and it went unscreened. A screening fit
+ * costs about ten runs: screening all 18 was most of a diagnosis that
+ * needs a correction. Families that act alike come close
  * in the ranking (a viscous race film: slip against the race 95.0 %,
  * against the fluid 95.4 %, three others between): the screening and the
  * full fits decide among them. */
