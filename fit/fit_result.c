@@ -151,6 +151,11 @@ static int valid(const ab_fit *f, int i) { return f && i >= 0 && i < f->n; }
 
 int ab_fit_n_params(const ab_fit *f) { return f ? f->n : 0; }
 const char *ab_fit_param_name(const ab_fit *f, int i) { return valid(f, i) ? f->name[i] : NULL; }
+int ab_fit_param_index(const ab_fit *f, const char *name) {
+  for (int i = 0; f && name && i < f->n; i++)
+    if (strcmp(f->name[i], name) == 0) return i;
+  return -1;
+}
 double ab_fit_value(const ab_fit *f, int i) { return valid(f, i) ? f->value[i] : NAN; }
 double ab_fit_initial_value(const ab_fit *f, int i) { return valid(f, i) ? f->initial[i] : NAN; }
 double ab_fit_stderr(const ab_fit *f, int i) { return valid(f, i) ? f->stderr_[i] : NAN; }

@@ -423,6 +423,8 @@ int ab_fit_run_prepared(ab_ctx *ctx, const ab_design *d, const ab_measurement *m
 void ab_fit_destroy(ab_fit *f);
 int ab_fit_n_params(const ab_fit *f);
 const char *ab_fit_param_name(const ab_fit *f, int i);
+/* Index of the fitted parameter of design key `name`, -1 if it was not fitted. */
+int ab_fit_param_index(const ab_fit *f, const char *name);
 double ab_fit_value(const ab_fit *f, int i);
 double ab_fit_initial_value(const ab_fit *f, int i);
 /* Standard error: least squares plus the drive's share (drive_bootstrap)

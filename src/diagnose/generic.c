@@ -31,9 +31,9 @@ void dx_generic_read_fit(const ab_fit *fit, dx_generic *g) {
   for (int j = 0; j < g->n_terms; j++) {
     char key[32];
     snprintf(key, sizeof key, "correction.c%d", j);
-    g->value[j] = g->stderr_[j] = NAN;
-    for (int k = 0; k < ab_fit_n_params(fit); k++)
-      if (strcmp(ab_fit_param_name(fit, k), key) == 0) g->value[j] = ab_fit_value(fit, k), g->stderr_[j] = ab_fit_stderr(fit, k);
+    int k = ab_fit_param_index(fit, key);
+    g->value[j] = k >= 0 ? ab_fit_value(fit, k) : NAN;
+    g->stderr_[j] = k >= 0 ? ab_fit_stderr(fit, k) : NAN;
   }
   mdl_params p;
   char err[128];

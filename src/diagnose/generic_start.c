@@ -16,7 +16,6 @@
  */
 #include <math.h>
 #include <stdio.h>
-#include <string.h>
 
 #include "core/design.h"
 #include "diagnose.h"
@@ -93,9 +92,8 @@ int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx
 static double fitted_term(const ab_fit *f, int j) {
   char key[32];
   term_key(j, key, sizeof key);
-  for (int k = 0; k < ab_fit_n_params(f); k++)
-    if (strcmp(ab_fit_param_name(f, k), key) == 0) return ab_fit_value(f, k);
-  return NAN;
+  int k = ab_fit_param_index(f, key);
+  return k >= 0 ? ab_fit_value(f, k) : NAN;
 }
 
 int dx_generic_form_ok(int family, const ab_fit *f, char *why, size_t why_size) {

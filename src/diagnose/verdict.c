@@ -146,18 +146,12 @@ static void sensitive_sentence(const dx_mismatch *m, char *out, size_t n) {
          "beyond its standard errors.", cause, shown > 1 ? "those stretches" : "that stretch");
 }
 
-static int final_index(const ab_fit *fit, const char *name) {
-  for (int j = 0; j < ab_fit_n_params(fit); j++)
-    if (strcmp(ab_fit_param_name(fit, j), name) == 0) return j;
-  return -1;
-}
-
 /* The effect's own parameter the final fit knows least, relatively. */
 static int least_known(const ab_fit *fit, const dx_effect *e) {
   int at = -1;
   double worst = -1;
   for (int k = 0; k < 3 && e->params[k]; k++) {
-    int j = final_index(fit, e->params[k]);
+    int j = ab_fit_param_index(fit, e->params[k]);
     double rel = j < 0 ? NAN : ab_fit_stderr(fit, j) / fabs(ab_fit_value(fit, j));
     if (j >= 0 && rel > worst) worst = rel, at = j;
   }
@@ -170,7 +164,7 @@ int dx_size_unsure(const dx_result *r, int i, dx_unsure *u) {
 
 int dx_size_unsure_in(const ab_fit *fit, const dx_candidate *c, dx_unsure *u) {
   if (!fit || (c->magnitude < 0 && !c->size_by_lr)) return 0;
-  int at = c->size_by_lr ? least_known(fit, &dx_effects[c->index]) : final_index(fit, c->param_name[c->magnitude]);
+  int at = c->size_by_lr ? least_known(fit, &dx_effects[c->index]) : ab_fit_param_index(fit, c->param_name[c->magnitude]);
   if (at < 0) return 0;
   u->name = ab_fit_param_name(fit, at);
   u->value = ab_fit_value(fit, at), u->stderr_ = ab_fit_stderr(fit, at);
