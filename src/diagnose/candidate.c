@@ -105,7 +105,7 @@ static int generic_on(ab_ctx *ctx, ab_design *d, const dx_change *ch, plist *p) 
   if (s == AB_OK) s = dx_generic_start(ctx, d, ch->add, ch);
   for (int j = 0; j < corr_families[ch->add].n_terms; j++) {
     char key[32];
-    snprintf(key, sizeof key, "correction.c%d", j);
+    dx_correction_key(j, key, sizeof key);
     plist_add(p, key);
   }
   return s;

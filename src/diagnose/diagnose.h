@@ -437,6 +437,8 @@ void dx_rank_change(const dx_env *env, const dx_model *current, dx_change *ch, d
  * best of a scan across the run by the Gauss-Newton step of the family's
  * linear terms (d holds the family at its starts). */
 int dx_generic_scanned(int family);
+/* The design key of correction coefficient j, correction.cj. */
+void dx_correction_key(int j, char *key, size_t size);
 int dx_generic_start(ab_ctx *ctx, ab_design *d, int family, const dx_change *ch);
 int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx_change *ch);
 /* Has fit f's correction of a family with a scanned term the form the

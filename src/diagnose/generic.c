@@ -30,7 +30,7 @@ void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, d
 void dx_generic_read_fit(const ab_fit *fit, dx_generic *g) {
   for (int j = 0; j < g->n_terms; j++) {
     char key[32];
-    snprintf(key, sizeof key, "correction.c%d", j);
+    dx_correction_key(j, key, sizeof key);
     int k = ab_fit_param_index(fit, key);
     g->value[j] = k >= 0 ? ab_fit_value(fit, k) : NAN;
     g->stderr_[j] = k >= 0 ? ab_fit_stderr(fit, k) : NAN;

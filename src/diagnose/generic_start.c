@@ -43,7 +43,7 @@ static const generic_start starts[AB_N_CORR_FAMILIES] = {
                                 .max_width_share = 0.1},
 };
 
-static void term_key(int j, char *key, size_t size) { snprintf(key, size, "correction.c%d", j); }
+void dx_correction_key(int j, char *key, size_t size) { snprintf(key, size, "correction.c%d", j); }
 
 static double run_end_s(const ab_design *d) {
   double end = d->value[AB_KEY_DRIVE_END];
@@ -58,7 +58,7 @@ int dx_generic_start(ab_ctx *ctx, ab_design *d, int family, const dx_change *ch)
   int s = AB_OK;
   for (int j = 0; j < corr_families[family].n_terms && s == AB_OK; j++) {
     char key[32];
-    term_key(j, key, sizeof key);
+    dx_correction_key(j, key, sizeof key);
     double v = g->end_share[j] * end;
     if (dx_generic_scanned(family) && j == g->scan_term && ch && ch->has_scanned) v = ch->scanned;
     s = ab_design_set_number(ctx, d, key, v);
@@ -72,8 +72,8 @@ int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx
   double end = run_end_s(d), best_step = INFINITY, best = g->end_share[g->scan_term] * end;
   char keys[AB_CORR_MAX_TERMS][32], scan_key[32];
   const char *names[AB_CORR_MAX_TERMS];
-  for (int j = 0; j < g->n_linear; j++) term_key(j, keys[j], sizeof keys[j]), names[j] = keys[j];
-  term_key(g->scan_term, scan_key, sizeof scan_key);
+  for (int j = 0; j < g->n_linear; j++) dx_correction_key(j, keys[j], sizeof keys[j]), names[j] = keys[j];
+  dx_correction_key(g->scan_term, scan_key, sizeof scan_key);
   int s = AB_OK;
   for (int k = 0; k < GENERIC_SCAN_POINTS && s == AB_OK && end > 0; k++) {
     double value = end * (k + 0.5) / GENERIC_SCAN_POINTS, now, step;
@@ -91,7 +91,7 @@ int dx_generic_scan(const dx_env *env, ab_ctx *ctx, ab_design *d, int family, dx
 /* A fitted value of term j of fit f's correction (NAN: not fitted). */
 static double fitted_term(const ab_fit *f, int j) {
   char key[32];
-  term_key(j, key, sizeof key);
+  dx_correction_key(j, key, sizeof key);
   int k = ab_fit_param_index(f, key);
   return k >= 0 ? ab_fit_value(f, k) : NAN;
 }
