@@ -51,6 +51,44 @@ static inline ab_recording *synthetic(ab_ctx *ctx, ab_design *d, double beta, do
   return rec;
 }
 
+/* A prepared recording of the reference rig at (beta, mu) with the
+ * assignments record_sets (NULL-terminated, or NULL: physics the design
+ * the recording is fitted with leaves out), and that design: the reference
+ * at (beta, mu). */
+typedef struct recorded_rig {
+  ab_ctx *ctx;
+  ab_design *d;
+  ab_recording *rec;
+  ab_measurement *m;
+} recorded_rig;
+
+static inline void record_rig(recorded_rig *f, const char *const *record_sets, double beta, double mu, double noise,
+                              unsigned long seed) {
+  f->ctx = ab_ctx_create();
+  f->d = load_reference(f->ctx);
+  for (int i = 0; record_sets && record_sets[i]; i++)
+    if (ab_design_set_assignment(f->ctx, f->d, record_sets[i]) != AB_OK) {
+      fprintf(stderr, "%s\n", ab_ctx_errmsg(f->ctx));
+      exit(1);
+    }
+  f->rec = synthetic(f->ctx, f->d, beta, mu, noise, 0, seed);
+  if (ab_measurement_prepare(f->ctx, f->rec, 1.0, 0, &f->m) != AB_OK) {
+    fprintf(stderr, "%s\n", ab_ctx_errmsg(f->ctx));
+    exit(1);
+  }
+  ab_design_destroy(f->d);
+  f->d = load_reference(f->ctx);
+  set_number(f->ctx, f->d, "fluid.beta_fl", beta);
+  set_number(f->ctx, f->d, "friction.mu", mu);
+}
+
+static inline void release_rig(recorded_rig *f) {
+  ab_measurement_destroy(f->m);
+  ab_recording_destroy(f->rec);
+  ab_design_destroy(f->d);
+  ab_ctx_destroy(f->ctx);
+}
+
 /* Fit beta and mu from values 30 % off (beta low, mu high). */
 static inline ab_fit *fit_from_off(ab_ctx *ctx, ab_design *d, const ab_recording *rec, double beta,
                             double mu) {

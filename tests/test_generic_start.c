@@ -42,32 +42,21 @@ static void test_starts(void **state) {
 
 static void test_scan_finds_onset(void **state) {
   (void)state;
-  ab_ctx *ctx = ab_ctx_create();
-  ab_design *d = load_reference(ctx);
   const char *step[] = {"correction.family=unbalance_step", "correction.c0=30", "correction.c2=13.3",
-                        "correction.c3=0.3"};
-  for (int k = 0; k < 4; k++) assert_int_equal(ab_design_set_assignment(ctx, d, step[k]), AB_OK);
-  ab_recording *rec = synthetic(ctx, d, BETA, MU, 0.004, 0, 11);
-  ab_measurement *m = NULL;
-  assert_int_equal(ab_measurement_prepare(ctx, rec, 1.0, 0, &m), AB_OK);
-  ab_design_destroy(d);
-  d = load_reference(ctx);
-  set_number(ctx, d, "fluid.beta_fl", BETA);
-  set_number(ctx, d, "friction.mu", MU);
-  assert_int_equal(ab_design_set(ctx, d, "correction.family", "unbalance_step"), AB_OK);
+                        "correction.c3=0.3", NULL};
+  recorded_rig f;
+  record_rig(&f, step, BETA, MU, 0.004, 11);
+  assert_int_equal(ab_design_set(f.ctx, f.d, "correction.family", "unbalance_step"), AB_OK);
   dx_change ch = {.kind = DX_GENERIC, .add = AB_CORR_UNBALANCE_STEP};
-  assert_int_equal(dx_generic_start(ctx, d, AB_CORR_UNBALANCE_STEP, &ch), AB_OK);
-  dx_env env = {.design = d, .m = m};
-  assert_int_equal(dx_generic_scan(&env, ctx, d, AB_CORR_UNBALANCE_STEP, &ch), AB_OK);
-  double spacing_s = value(d, "drive.end_s") / 24;
+  assert_int_equal(dx_generic_start(f.ctx, f.d, AB_CORR_UNBALANCE_STEP, &ch), AB_OK);
+  dx_env env = {.design = f.d, .m = f.m};
+  assert_int_equal(dx_generic_scan(&env, f.ctx, f.d, AB_CORR_UNBALANCE_STEP, &ch), AB_OK);
+  double spacing_s = value(f.d, "drive.end_s") / 24;
   printf("step at %.2f s: the scan's onset %.3f s (grid spacing %.3f s)\n", ONSET_S, ch.scanned, spacing_s);
   assert_true(ch.has_scanned);
   assert_true(fabs(ch.scanned - ONSET_S) <= spacing_s);
-  assert_true(value(d, "correction.c2") == ch.scanned); /* the design starts there too */
-  ab_measurement_destroy(m);
-  ab_recording_destroy(rec);
-  ab_design_destroy(d);
-  ab_ctx_destroy(ctx);
+  assert_true(value(f.d, "correction.c2") == ch.scanned); /* the design starts there too */
+  release_rig(&f);
 }
 
 int main(void) {

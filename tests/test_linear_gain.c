@@ -18,41 +18,15 @@
 #define MU 1.5e-4
 static const char *const base_params[] = {"fluid.beta_fl", "friction.mu"};
 
-typedef struct fixture {
-  ab_ctx *ctx;
-  ab_design *d;
-  ab_recording *rec;
-  ab_measurement *m;
-} fixture;
-
-static void prepare(fixture *f, const char *const *record_sets) {
-  f->ctx = ab_ctx_create();
-  f->d = load_reference(f->ctx);
-  for (int i = 0; record_sets && record_sets[i]; i++) assert_int_equal(ab_design_set_assignment(f->ctx, f->d, record_sets[i]), AB_OK);
-  f->rec = synthetic(f->ctx, f->d, BETA, MU, 0.004, 0, 7);
-  assert_int_equal(ab_measurement_prepare(f->ctx, f->rec, 1.0, 0, &f->m), AB_OK);
-  ab_design_destroy(f->d);
-  f->d = load_reference(f->ctx);
-  set_number(f->ctx, f->d, "fluid.beta_fl", BETA);
-  set_number(f->ctx, f->d, "friction.mu", MU);
-}
-
-static void release(fixture *f) {
-  ab_measurement_destroy(f->m);
-  ab_recording_destroy(f->rec);
-  ab_design_destroy(f->d);
-  ab_ctx_destroy(f->ctx);
-}
-
-static void gain(fixture *f, int n, const char *const *names, double *now, double *step) {
+static void gain(recorded_rig *f, int n, const char *const *names, double *now, double *step) {
   assert_int_equal(ab_fit_linear_gain(f->ctx, f->d, f->m, INFINITY, n, names, now, step), AB_OK);
   assert_true(*step <= *now);
 }
 
 static void test_truth_and_off(void **state) {
   (void)state;
-  fixture f;
-  prepare(&f, NULL);
+  recorded_rig f;
+  record_rig(&f, NULL, BETA, MU, 0.004, 7);
   double now_truth, step_truth, now, step;
   gain(&f, 2, base_params, &now_truth, &step_truth);
   /* At the truth the residual is the camera's noise and the drive's (the rotor
@@ -65,7 +39,7 @@ static void test_truth_and_off(void **state) {
   assert_true(now > 3 * now_truth);          /* 0.3 % off is far outside the noise */
   /* one step takes off 98 % of the misfit (the run-up is that nonlinear in beta) */
   assert_true(step < now_truth + 0.02 * (now - now_truth));
-  release(&f);
+  release_rig(&f);
 }
 
 static void test_correction_families(void **state) {
@@ -73,8 +47,8 @@ static void test_correction_families(void **state) {
   static const char *const tilted[] = {"correction.family=lab_harmonic", "correction.c1=20", NULL};
   static const char *const names[] = {"fluid.beta_fl", "friction.mu", "correction.c0", "correction.c1",
                                       "correction.c2", "correction.c3"};
-  fixture f;
-  prepare(&f, tilted);
+  recorded_rig f;
+  record_rig(&f, tilted, BETA, MU, 0.004, 7);
   double now, step;
   assert_int_equal(ab_design_set(f.ctx, f.d, "correction.family", "lab_harmonic"), AB_OK);
   gain(&f, 6, names, &now, &step);
@@ -86,20 +60,20 @@ static void test_correction_families(void **state) {
   /* another family leaves far more: most of a smooth misfit is absorbed by
    * anything smooth, so the ranking goes by what is left */
   assert_true(step_other > 1.3 * step);
-  release(&f);
+  release_rig(&f);
 }
 
 static void test_no_correction_gains_noise(void **state) {
   (void)state;
   static const char *const names[] = {"fluid.beta_fl", "friction.mu", "correction.c0", "correction.c1",
                                       "correction.c2", "correction.c3"};
-  fixture f;
-  prepare(&f, NULL);
+  recorded_rig f;
+  record_rig(&f, NULL, BETA, MU, 0.004, 7);
   assert_int_equal(ab_design_set(f.ctx, f.d, "correction.family", "lab_harmonic"), AB_OK);
   double now, step;
   gain(&f, 6, names, &now, &step);
   assert_true(now - step < 0.15 * now); /* six parameters on noise */
-  release(&f);
+  release_rig(&f);
 }
 
 int main(void) {
