@@ -188,18 +188,35 @@ static int any_at_floor(const dx_state *st, const dx_round *round, int n) {
   return 0;
 }
 
+/* Place of candidate i among the round's first n fitted ones by delta
+ * BIC (1 the best), or 0 if it did not fit. */
+static int bic_rank(const dx_round *round, int n, int i) {
+  const dx_candidate *c = &round->candidate[i];
+  if (!c->fitted) return 0;
+  int rank = 1;
+  for (int j = 0; j < n; j++)
+    if (round->candidate[j].fitted && round->candidate[j].delta_bic < c->delta_bic) rank++;
+  return rank;
+}
+
 /* When no candidate of the round reaches the floor, those with an axis
  * their fit does not move (race lobes) are fitted again with every value
  * of it afresh (dx_change.orders_afresh, candidate.c), as a race against
- * the round. Only then: on a recording whose effect another candidate
- * explains, five fits afresh of a losing lobe candidate cost 20 s of a
- * 48 s diagnosis. */
+ * the round. Only then, and only a lobe candidate that fitted among the
+ * round's best DX_RESCUE_RANK by BIC: where the fits afresh found the
+ * lobes (the washer-like drum's 40 um, 58.6 um beside rolling friction),
+ * the candidate's own fit had been the round's best, with 99 % and 87 %
+ * of the misfit; where it was stopped or ranked lower (6th beside rolling
+ * friction's round 1, the tilted axis, the unbalance step) the pass found
+ * nothing and took 6-11 s each time, 9.5 s of a 33 s diagnosis. */
+#define DX_RESCUE_RANK 2
 static void rescue_orders(dx_state *st, dx_round *round, const dx_change *ch, ab_fit **fits, int n) {
   dx_change again[DX_MAX_CANDIDATES];
   int who[DX_MAX_CANDIDATES], k = 0;
   if (any_at_floor(st, round, n)) return;
   for (int i = 0; i < n; i++) {
-    if (ch[i].refit || !dx_effect_fixed_axis(&dx_effects[ch[i].add])) continue;
+    int rank = bic_rank(round, n, i);
+    if (ch[i].refit || !dx_effect_fixed_axis(&dx_effects[ch[i].add]) || rank < 1 || rank > DX_RESCUE_RANK) continue;
     who[k] = i, again[k] = ch[i], again[k++].orders_afresh = 1;
   }
   if (k == 0) return;
