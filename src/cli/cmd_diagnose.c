@@ -101,7 +101,8 @@ static void print_text(const dx_result *r) {
     for (int j = 0; j < g->n_terms; j++) {
       /* a term in another unit than the family's says so */
       const char *unit = strcmp(g->term_unit[j], g->unit) != 0 ? g->term_unit[j] : "";
-      if (isinf(g->stderr_[j])) printf(" %s = %.4g%s%s (not resolved);", g->term_name[j], g->value[j], *unit ? " " : "", unit);
+      if (g->at_bound[j]) printf(" %s = %.4g%s%s (at a bound: not resolved);", g->term_name[j], g->value[j], *unit ? " " : "", unit);
+      else if (isinf(g->stderr_[j])) printf(" %s = %.4g%s%s (not resolved);", g->term_name[j], g->value[j], *unit ? " " : "", unit);
       else printf(" %s = %.4g +- %.2g%s%s;", g->term_name[j], g->value[j], g->stderr_[j], *unit ? " " : "", unit);
     }
     printf("\n");

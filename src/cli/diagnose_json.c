@@ -153,6 +153,8 @@ static void json_generic(json_writer *w, const dx_result *r) {
     json_string(w, "unit", g->term_unit[j]);
     json_number(w, "value", g->value[j]);
     json_number(w, "stderr", g->stderr_[j]);
+    json_bool(w, "at_bound", g->at_bound[j]);
+    json_bool(w, "resolved", isfinite(g->stderr_[j]));
     json_end_object(w);
   }
   json_end_array(w);

@@ -161,6 +161,7 @@ typedef struct dx_generic {
   int n_terms;
   const char *term_name[AB_CORR_MAX_TERMS], *term_unit[AB_CORR_MAX_TERMS];
   double value[AB_CORR_MAX_TERMS], stderr_[AB_CORR_MAX_TERMS];
+  int at_bound[AB_CORR_MAX_TERMS]; /* ended on a bound of its range: not resolved (stderr_ NAN) */
   double rms_angle_rad, delta_bic;
   double shape_x[DX_SHAPE_POINTS], shape_y[DX_SHAPE_POINTS]; /* its shape, for the report */
   /* other families of its round that also came within adequate_excess of

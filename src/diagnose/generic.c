@@ -34,6 +34,7 @@ void dx_generic_read_fit(const ab_fit *fit, dx_generic *g) {
     int k = ab_fit_param_index(fit, key);
     g->value[j] = k >= 0 ? ab_fit_value(fit, k) : NAN;
     g->stderr_[j] = k >= 0 ? ab_fit_stderr(fit, k) : NAN;
+    g->at_bound[j] = k >= 0 && ab_fit_at_bound(fit, k);
   }
   mdl_params p;
   char err[128];

@@ -97,6 +97,22 @@ static void at_floor(const dx_mismatch *m, char *out, size_t n) {
               m->excess, m->p_value);
 }
 
+/* Terms the recording does not resolve: the fit left them on a bound of
+ * their range, or they trade exactly against others. A coupling's change
+ * after the ball has synchronised moves nothing (the fluid turns with the
+ * rotor and the balls): a warming fluid's last B-spline term ran to -1000 %. */
+static void unresolved_terms_sentence(const dx_generic *g, char *out, size_t n) {
+  int k = 0;
+  for (int j = 0; j < g->n_terms; j++) {
+    if (!g->at_bound[j] && isfinite(g->stderr_[j])) continue;
+    append(out, n, "%s%s (%s)", k++ ? ", " : " The recording does not resolve its term ", g->term_name[j],
+           g->at_bound[j] ? "at a bound of its range" : "it trades exactly against the others");
+  }
+  if (k > 0)
+    append(out, n, ": the correction's shape where %s is not known, and its size there means nothing.",
+           k > 1 ? "they act" : "it acts");
+}
+
 static void generic_sentence(const dx_result *r, char *out, size_t n) {
   if (!r->has_generic) return;
   const dx_generic *g = &r->generic;
@@ -105,6 +121,7 @@ static void generic_sentence(const dx_result *r, char *out, size_t n) {
   for (int k = 0; k < g->n_rivals; k++)
     append(out, n, "%s%s (BIC higher by %.1f)%s", k ? ", " : " Other forms come near the floor too: ", g->rival[k],
            g->rival_bic_above[k], k + 1 == g->n_rivals ? "; the recording tells them apart by BIC only." : "");
+  unresolved_terms_sentence(g, out, n);
 }
 
 /* A model that answers the rotor angle's noise with jumps is fragile:

@@ -23,9 +23,14 @@
  *   slip_fluid      the same laws of the slip against the fluid: a drag law;
  *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
  *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
- *   beta_time       beta_fl (1 + 0.01 sum_j c_j B_j(t / t_end)): fluid coupling
- *                   that changes during the run;
- *   beta_speed      beta_fl (1 + 0.01 sum_j c_j B_j(Omega / Omega_nom));
+ *   beta_time       beta_fl (1 + 0.01 sum_j c_j-1 (B_j(x) - B_j(0))), j = 1..5,
+ *                   x = t / t_end: fluid coupling that changes during the run,
+ *                   beta_fl its value at the start. A change from the start, so
+ *                   that it is not the fitted beta_fl itself: the six B_j sum
+ *                   to 1, and with all six terms one direction of the
+ *                   coefficients was beta_fl's (a warming fluid's B0..B5 came
+ *                   out +-7e4 % each, and beta_fl's standard error with them);
+ *   beta_speed      the same in x = Omega / Omega_nom: beta_fl at standstill;
  *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
  *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
  *                   direction-dependent stiffness and damping;
@@ -82,6 +87,7 @@
 #define STEP_WIDTH_MIN_S 0.02    /* unbalance_step's sharpest change, s */
 
 #define SPLINE6 {"B0", "B1", "B2", "B3", "B4", "B5"}
+#define SPLINE_CHANGE5 {"B1", "B2", "B3", "B4", "B5"} /* each less its value at x = 0 */
 #define SLIP_LAWS {"Coulomb", "viscous", "quadratic", "break-away", "square root"}
 
 const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
@@ -113,11 +119,11 @@ const corr_family_info corr_families[AB_N_CORR_FAMILIES] = {
          "a slow drift of the forces on the ball during the run, unrelated to speed or position: heating, a "
          "changing fill, a drifting camera or drive calibration"},
     [AB_CORR_BETA_TIME] =
-        {"beta_time", 6, SPLINE6, "%", "fluid coupling", "time, s", "% of beta_fl",
+        {"beta_time", 5, SPLINE_CHANGE5, "%", "fluid coupling", "time, s", "% of beta_fl",
          "the fluid's coupling to the rotor (beta_fl) changes during the run: the fluid warms and its viscosity "
          "falls, or the fill or its distribution changes"},
     [AB_CORR_BETA_SPEED] =
-        {"beta_speed", 6, SPLINE6, "%", "fluid coupling", "rotor speed / nominal speed", "% of beta_fl",
+        {"beta_speed", 5, SPLINE_CHANGE5, "%", "fluid coupling", "rotor speed / nominal speed", "% of beta_fl",
          "the fluid's coupling to the rotor (beta_fl) depends on the speed: a spin-up law other than the model's "
          "(boundary layers, secondary flow, a free surface)"},
     [AB_CORR_ROTOR_SIDE] =
@@ -170,6 +176,16 @@ static double spline_sum(const mdl_params *p, double x) {
   return s;
 }
 
+/* sum_j c_j-1 (B_j(x) - B_j(0)), j = 1..5, on the six B-splines of
+ * spline_sum: every spline of them that is zero at x = 0. */
+#define SPLINE_CHANGE_BASIS 6
+static double spline_change(const double *c, double x) {
+  double s = 0;
+  for (int j = 1; j < SPLINE_CHANGE_BASIS; j++)
+    s += c[j - 1] * (bspline(j, SPLINE_CHANGE_BASIS, x) - bspline(j, SPLINE_CHANGE_BASIS, 0.0));
+  return s;
+}
+
 static double harmonics(const double *c, int n_orders, double angle) {
   double s = 0;
   for (int k = 1; k <= n_orders; k++) s += c[2 * k - 2] * cos(k * angle) + c[2 * k - 1] * sin(k * angle);
@@ -219,7 +235,7 @@ double corr_beta_factor(const mdl_params *p, double t, double omega) {
   else if (p->corr_family == AB_CORR_BETA_SPEED) x = p->nominal > 0 ? omega / p->nominal : 0;
   else return 1.0;
   /* a coupling cannot change sign: keep it above 1 % of beta_fl */
-  return fmax(1.0 + 0.01 * spline_sum(p, x), 0.01);
+  return fmax(1.0 + 0.01 * spline_change(p->corr_c, x), 0.01);
 }
 
 static double complex rotor_side(const mdl_params *p, double complex w, double complex w_dot, double phi,
@@ -301,8 +317,8 @@ double corr_shape(const mdl_params *p, double x) {
   case AB_CORR_SLIP_FLUID: return slip_law(p, x, 1.0);
   case AB_CORR_ROTOR_SPEED: return spline_sum(p, x);
   case AB_CORR_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
-  case AB_CORR_BETA_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
-  case AB_CORR_BETA_SPEED: return spline_sum(p, x);
+  case AB_CORR_BETA_TIME: return spline_change(c, p->end > 0 ? x / p->end : 0);
+  case AB_CORR_BETA_SPEED: return spline_change(c, x);
   /* stiffness along direction theta: z = e^{i theta}, the radial part */
   case AB_CORR_ROTOR_SIDE: return c[0] + c[1] * cos(2 * x) + c[2] * sin(2 * x);
   /* the size of the force on a circular whirl z = x eps e^{i Omega_nom t}:

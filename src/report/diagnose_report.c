@@ -105,7 +105,8 @@ static void generic_section(rp_html *h, const dx_result *r) {
   for (int j = 0; j < g->n_terms; j++) {
     snprintf(cells[j][0], 64, "%s", g->term_name[j]);
     snprintf(cells[j][1], 64, "%.4g", g->value[j]);
-    if (isinf(g->stderr_[j])) snprintf(cells[j][2], 64, "not resolved (trades against the others)");
+    if (g->at_bound[j]) snprintf(cells[j][2], 64, "not resolved (at a bound of its range)");
+    else if (isinf(g->stderr_[j])) snprintf(cells[j][2], 64, "not resolved (trades against the others)");
     else snprintf(cells[j][2], 64, "%.2g", g->stderr_[j]);
     snprintf(cells[j][3], 64, "%s", g->term_unit[j]);
     for (int c = 0; c < 4; c++) ptr[j * 4 + c] = cells[j][c];
