@@ -71,6 +71,8 @@ typedef struct fit_eval {
   const char *const *names;
   const double *scale;
   size_t n_frames;       /* frames inside the current horizon */
+  int delay_param;       /* index of rotor.mark_delay_ms among the fitted, or -1 */
+  double *sens_row;      /* n_params: a Jacobian row as the recording sees it (residuals.c) */
   long n_sims, n_reused;
   double cvodes_time_s;
   /* The last run of each kind (0: residuals only, 1: with the Jacobian):
@@ -100,6 +102,17 @@ void fit_data_free(fit_data *d);
 /* Robust noise level of a smooth signal sampled at uniform frames: MAD of
  * fourth differences, which cancel any cubic trend (sigma, or NAN). */
 double fit_noise_sigma(size_t n, const double *t, const double *y);
+
+/* The recording's psi of the model's: a rotor angle taken delay_s late
+ * (rotor.mark_delay_ms) is the rotor's of delay_s before, and the model
+ * driven by it runs delay_s behind the ball, so the recorded psi is ahead
+ * of the model's by the ball's speed times delay_s (to first order: the
+ * ball's acceleration adds alpha delay_s^2 / 2, 2e-5 rad at 2 ms). */
+static inline double fit_recorded_psi(double psi, double ball_speed_rad_s, double delay_s) {
+  return psi + ball_speed_rad_s * delay_s;
+}
+/* The delay of e's sim as it stands, s. */
+double fit_eval_delay_s(fit_eval *e);
 
 /* A residual evaluator on its own sim, driven by the recorded rotor angle. */
 int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_params, const char *const *names, const double *scale);

@@ -55,7 +55,7 @@ typedef struct totals {
 /* Ball k's series and statistics, and its share of the frame's combined
  * series (AB_FS_PSI_CHI2, _FLOOR, _COUNT, zeroed before the first ball). */
 static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k, const double *drive_var,
-                      totals *tot) {
+                      double delay_s, totals *tot) {
   size_t n = data->n, at = (size_t)k * n;
   const double *psi = ab_sim_ball_psi(sim, k), *speed = ab_sim_ball_speed(sim, k);
   const double *psi_meas = data->psi + at, *speed_meas = data->ball_speed + at;
@@ -64,7 +64,8 @@ static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k,
   long n_psi = 0, n_speed = 0;
   for (size_t i = 0; i < n; i++) {
     size_t g = i + data->offset;
-    double rp = psi_meas[i] - psi[g], rs = speed_meas[i] - speed[g];
+    double psi_fit = fit_recorded_psi(psi[g], speed[g], delay_s);
+    double rp = psi_meas[i] - psi_fit, rs = speed_meas[i] - speed[g];
     double dv = drive_var ? drive_var[at + i] : 0; /* in sigma^2 */
     double gv = 0; /* the geometry tolerance's share, ball 0 */
     for (int key = 0; k == 0 && key < f->n_geom; key++) {
@@ -72,7 +73,7 @@ static void fill_ball(ab_fit *f, const fit_data *data, const ab_sim *sim, int k,
       gv += dev * dev;
     }
     S[AB_FS_PSI_MEAS][i] = psi_meas[i];
-    S[AB_FS_PSI_FIT][i] = psi[g];
+    S[AB_FS_PSI_FIT][i] = psi_fit;
     S[AB_FS_PSI_RESIDUAL][i] = rp;
     S[AB_FS_BALL_SPEED_MEAS][i] = speed_meas[i];
     S[AB_FS_BALL_SPEED_FIT][i] = speed[g];
@@ -130,7 +131,8 @@ int fit_fill_series(ab_ctx *ctx, ab_fit *f, const fit_data *data, fit_eval *e, c
     S[AB_FS_FLUID_SPEED_FIT][i] = fluid[g];
   }
   totals tot = {0};
-  for (int k = 0; k < f->n_balls; k++) fill_ball(f, data, e->sim, k, drive_var, &tot);
+  double delay_s = fit_eval_delay_s(e);
+  for (int k = 0; k < f->n_balls; k++) fill_ball(f, data, e->sim, k, drive_var, delay_s, &tot);
   summarise(f, data, &tot);
   drag_from_measurement(f->fitted, m, e->sim, S[AB_FS_RE_STAR], S[AB_FS_CD_STAR], S[AB_FS_CD_LAW]);
   return AB_OK;

@@ -40,11 +40,35 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
   if (status == AB_OK) status = ab_sim_set_stall_limit(e->sim, FIT_STALL_TURNS);
   if (status == AB_OK)
     status = ab_sim_use_drive(e->sim, data->drive);
+  e->delay_param = -1;
+  for (int j = 0; j < n_params; j++)
+    if (strcmp(names[j], "rotor.mark_delay_ms") == 0) e->delay_param = j;
+  if (status == AB_OK && !(e->sens_row = malloc((size_t)(n_params > 0 ? n_params : 1) * sizeof *e->sens_row)))
+    status = AB_ERR_NOMEM;
   return status;
+}
+
+double fit_eval_delay_s(fit_eval *e) {
+  double delay_ms = 0;
+  return ab_sim_get_value(e->sim, "rotor.mark_delay_ms", -1, &delay_ms) == AB_OK ? 1e-3 * delay_ms : 0.0;
+}
+
+/* Ball k's psi sensitivities at output g as the recording sees them
+ * (fit_recorded_psi): those of psi, the delay times those of the ball's
+ * speed and, for the delay itself, the ball's speed (per ms). Returns
+ * sens_psi's own row where no delay acts, else row. */
+static const double *recorded_sens(const fit_eval *e, const double *sens_psi, const double *sens_speed,
+                                   const double *speed, size_t g, double delay_s, double *row) {
+  size_t np = (size_t)e->n_params;
+  if (delay_s == 0 && e->delay_param < 0) return sens_psi + g * np;
+  for (size_t j = 0; j < np; j++) row[j] = sens_psi[g * np + j] + delay_s * sens_speed[g * np + j];
+  if (e->delay_param >= 0) row[e->delay_param] += 1e-3 * speed[g];
+  return row;
 }
 
 void fit_eval_free(fit_eval *e) {
   for (int k = 0; k < 2; k++) free(e->last[k].x), free(e->last[k].r), free(e->last[k].jac);
+  free(e->sens_row);
   ab_sim_destroy(e->sim);
   ab_ctx_destroy(e->ctx);
   memset(e, 0, sizeof *e);
@@ -162,13 +186,15 @@ static int simulate(fit_eval *e, const double *x, double *r, double *jacobian) {
   if (status != AB_OK) return 1; /* infeasible step: Ceres shrinks it */
 
   size_t np = (size_t)e->n_params;
+  double delay_s = fit_eval_delay_s(e);
   for (int k = 0; k < data->n_balls; k++) {
     const double *psi = ab_sim_ball_psi(e->sim, k), *speed = ab_sim_ball_speed(e->sim, k);
     const double *sens_psi = ab_sim_sens_psi_of(e->sim, k), *sens_speed = ab_sim_sens_ball_speed_of(e->sim, k);
     const double *psi_meas = data->psi + (size_t)k * data->n, *speed_meas = data->ball_speed + (size_t)k * data->n;
     for (size_t i = 0; i < e->n_frames; i++) {
       size_t g = i + data->offset, row = fit_row(data, i, k, 0);
-      fill(e, psi[g], psi_meas[i], data->sigma_psi[k], jacobian ? sens_psi + g * np : NULL, &r[row],
+      fill(e, fit_recorded_psi(psi[g], speed[g], delay_s), psi_meas[i], data->sigma_psi[k],
+           jacobian ? recorded_sens(e, sens_psi, sens_speed, speed, g, delay_s, e->sens_row) : NULL, &r[row],
            jacobian ? jacobian + row * np : NULL);
       if (data->use_speed)
         fill(e, speed[g], speed_meas[i], data->sigma_speed[k], jacobian ? sens_speed + g * np : NULL,

@@ -1,6 +1,7 @@
 /* test_diagnose_geometry.c -- hidden race eccentricity and lobes, Ekman
  * spin-up, virtual mass and bushing viscoelasticity, a virtual-mass
  * coefficient other than the design's, the camera's mark off the unbalance
+ * and the rotor angle taken late (mark_delay),
  * and a support stiffer than designed, as omega_1 and in N/m (see
  * diagnose_cases.h), recorded from
  * a geometry 0.1 % off the design's. */
@@ -51,6 +52,12 @@ static const dx_case cases[] = {
      .record = {"rotor.stiffness_n_m=8140", "rotor.damping_n_s_m=24.81"},
      .diagnose = {"rotor.stiffness_n_m=7383", "rotor.damping_n_s_m=23.63"}, .expect = {"rotor_support_values"},
      .truth_key = {"rotor.stiffness_n_m"}, .truth = {8140}, .noise = 0.004, .seed = 29, .geometry_off = 1},
+    /* the set-up again: the rotor angle taken 1.5 ms after the ball's (an
+     * encoder on another clock), psi ahead by 0.11 rad at nominal speed;
+     * without mark_delay an unbalance_time correction was named */
+    {"mark_delay: the rotor angle taken 1.5 ms late (an encoder and a camera on separate clocks)",
+     .record = {"rotor.mark_delay_ms=1.5"}, .expect = {"mark_delay"}, .truth_key = {"rotor.mark_delay_ms"},
+     .truth = {1.5}, .noise = 0.004, .seed = 33, .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

@@ -46,7 +46,7 @@ const char *dx_verdict_class_name(int c);
 #define DX_MAX_WINDOWS 32
 #define DX_MAX_ADDED 4
 #define DX_MAX_ROUNDS 8
-#define DX_N_EFFECTS 10
+#define DX_N_EFFECTS 11
 #define DX_MAX_CANDIDATES (2 * AB_N_CORR_FAMILIES) /* correction families on the current and the base model */
 #define DX_SHAPE_POINTS 96
 #define DX_MAX_RIVALS 3

@@ -29,6 +29,7 @@ static int ekman_applicable(const ab_design *d) { return value(d, AB_KEY_EKMAN_O
 static int vm_applicable(const ab_design *d) { return value(d, AB_KEY_VM_ON) == 0; }
 static int bush_applicable(const ab_design *d) { return value(d, AB_KEY_BUSH_ON) == 0; }
 static int mark_applicable(const ab_design *d) { return value(d, AB_KEY_ROTOR_MARK_OFFSET) == 0; }
+static int delay_applicable(const ab_design *d) { return value(d, AB_KEY_ROTOR_MARK_DELAY) == 0; }
 /* Static rolling starts from a fitted rolling model's mu_r when there is
  * one (the model it contains), else a typical rolling resistance. */
 static int static_start(ab_ctx *ctx, ab_design *d) {
@@ -212,6 +213,25 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .nested = 1, .size = 0, .completes_only = 1,
      .advice = "mark_offset is the set-up, not physics: the mark the recording's rotor angle follows is not at "
                "the unbalance; the design can take the fitted rotor.mark_offset_rad."},
+    /* The set-up too: the recording's rotor angle taken at another moment
+     * than its ball angles (an encoder and a camera on separate clocks,
+     * two trackers out of step). psi is then ahead by the ball's speed
+     * times the delay (fit_recorded_psi): nothing at rest, the most at
+     * nominal speed. Through a recording with the ball's angle 1.5 ms late
+     * (0.11 rad at nominal speed) an unbalance_time correction was named,
+     * "a shaft's thermal bow". Linear in the residual: one fit from 0. */
+    {.name = "mark_delay",
+     .signature = "psi ahead by the ball's speed times a constant time: nothing at rest, the most at nominal "
+                  "speed (the recording's rotor angle and ball angles are not taken at the same moment)",
+     .phase_weight = {0.3, 0.5, 0.6, 0.8, 1.0},
+     .applicable = delay_applicable,
+     .family = AB_CORR_NONE,
+     .refit_name = "mark_delay_values",
+     .params = {"rotor.mark_delay_ms"},
+     .nested = 1, .size = 0, .completes_only = 1,
+     .advice = "mark_delay is the set-up, not physics: the recording's rotor angle is taken at another moment "
+               "than its ball angles (separate clocks, trackers out of step); the design can take the fitted "
+               "rotor.mark_delay_ms."},
 };
 
 int dx_effect_index(const char *name) {

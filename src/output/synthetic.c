@@ -136,8 +136,13 @@ int io_make_recording(ab_ctx *ctx, const ab_design *d, const io_record_opts *o,
   if (status == AB_OK) {
     gsl_rng_set(rng, o->seed);
     const double *phi = ab_sim_column(sim, AB_COL_ROTOR_ANGLE), *phib = ab_sim_column(sim, AB_COL_BALL_ANGLE);
+    const double *omega = ab_sim_column(sim, AB_COL_ROTOR_SPEED);
+    /* a rotor angle taken late (rotor.mark_delay_ms): the rotor's angle
+     * delay_s before (to first order: the ramp's alpha delay_s^2 / 2 is
+     * 3e-5 rad at 2 ms) */
+    double delay_s = 1e-3 * d->value[AB_KEY_ROTOR_MARK_DELAY];
     for (size_t i = 0; i < n; i++) {
-      rotor[i] = phi[i] + gsl_ran_gaussian(rng, o->noise_rad);
+      rotor[i] = phi[i] - delay_s * omega[i] + gsl_ran_gaussian(rng, o->noise_rad);
       ball[i] = phib[i] + gsl_ran_gaussian(rng, o->noise_rad);
     }
     derive_speed(n, t, rotor, rotor_speed);
