@@ -23,13 +23,17 @@
  *   slip_fluid      the same laws of the slip against the fluid: a drag law;
  *   rotor_speed     1e-3 sum_j c_j B_j(Omega / Omega_nom): a speed-dependent push;
  *   time            1e-3 sum_j c_j B_j(t / t_end): a slow drift during the run;
- *   beta_time       beta_fl (1 + 0.01 sum_j c_j-1 (B_j(x) - B_j(0))), j = 1..5,
+ *   beta_time       beta_fl exp(0.01 sum_j c_j-1 (B_j(x) - B_j(0))), j = 1..5,
  *                   x = t / t_end: fluid coupling that changes during the run,
- *                   beta_fl its value at the start. A change from the start, so
- *                   that it is not the fitted beta_fl itself: the six B_j sum
- *                   to 1, and with all six terms one direction of the
- *                   coefficients was beta_fl's (a warming fluid's B0..B5 came
- *                   out +-7e4 % each, and beta_fl's standard error with them);
+ *                   beta_fl its value at the start (c in % for small changes).
+ *                   A change from the start, so that it is not the fitted
+ *                   beta_fl itself: the six B_j sum to 1, and with all six
+ *                   terms one direction of the coefficients was beta_fl's (a
+ *                   warming fluid's B0..B5 came out +-7e4 % each, and
+ *                   beta_fl's standard error with them). exp keeps the
+ *                   coupling positive without the flat floor of a clip
+ *                   (max(1 + 0.01 s, 0.01) left the warming fluid's fit 6 in
+ *                   BIC worse);
  *   beta_speed      the same in x = Omega / Omega_nom: beta_fl at standstill;
  *   rotor_side      fixed-frame support terms -k 0.01 (c0 z + (c1 + i c2) conj z)
  *                   - c 0.01 (c3 z' + (c4 + i c5) conj z'): extra isotropic and
@@ -234,8 +238,7 @@ double corr_beta_factor(const mdl_params *p, double t, double omega) {
   if (p->corr_family == AB_CORR_BETA_TIME) x = p->end > 0 ? t / p->end : 0;
   else if (p->corr_family == AB_CORR_BETA_SPEED) x = p->nominal > 0 ? omega / p->nominal : 0;
   else return 1.0;
-  /* a coupling cannot change sign: keep it above 1 % of beta_fl */
-  return fmax(1.0 + 0.01 * spline_change(p->corr_c, x), 0.01);
+  return exp(0.01 * spline_change(p->corr_c, x));
 }
 
 static double complex rotor_side(const mdl_params *p, double complex w, double complex w_dot, double phi,
@@ -317,8 +320,9 @@ double corr_shape(const mdl_params *p, double x) {
   case AB_CORR_SLIP_FLUID: return slip_law(p, x, 1.0);
   case AB_CORR_ROTOR_SPEED: return spline_sum(p, x);
   case AB_CORR_TIME: return spline_sum(p, p->end > 0 ? x / p->end : 0);
-  case AB_CORR_BETA_TIME: return spline_change(c, p->end > 0 ? x / p->end : 0);
-  case AB_CORR_BETA_SPEED: return spline_change(c, x);
+  /* the change of the coupling, % of beta_fl */
+  case AB_CORR_BETA_TIME: return 100 * expm1(0.01 * spline_change(c, p->end > 0 ? x / p->end : 0));
+  case AB_CORR_BETA_SPEED: return 100 * expm1(0.01 * spline_change(c, x));
   /* stiffness along direction theta: z = e^{i theta}, the radial part */
   case AB_CORR_ROTOR_SIDE: return c[0] + c[1] * cos(2 * x) + c[2] * sin(2 * x);
   /* the size of the force on a circular whirl z = x eps e^{i Omega_nom t}:
