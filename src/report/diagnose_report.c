@@ -98,7 +98,16 @@ static void generic_section(rp_html *h, const dx_result *r) {
            "RMS \u03c8 %.4g rad with it). A correction of this form is %s.", g->name, g->acts_on, g->delta_bic,
            g->rms_angle_rad, g->interpretation);
   rp_html_paragraph(h, text);
-  add_svg(h, shape_plot(r), "The fitted correction against its own variable: the shape of the missing physics.");
+  char caption[512] = "The fitted correction against its own variable: the shape of the missing physics.";
+  int k = 0; /* the verdict's unresolved terms, where the curve shows them */
+  for (int j = 0; j < g->n_terms; j++)
+    if (g->at_bound[j] || isinf(g->stderr_[j]))
+      snprintf(caption + strlen(caption), sizeof caption - strlen(caption), "%s%s", k++ ? ", " : " Not resolved: ",
+               g->term_name[j]);
+  if (k > 0)
+    snprintf(caption + strlen(caption), sizeof caption - strlen(caption),
+             " (the table); where %s the shape is not known.", k > 1 ? "they act" : "it acts");
+  add_svg(h, shape_plot(r), caption);
   static const char *header[] = {"term", "coefficient", "standard error", "unit"};
   char cells[AB_CORR_MAX_TERMS][4][64];
   const char *ptr[AB_CORR_MAX_TERMS * 4];
