@@ -34,7 +34,7 @@ set_tests_properties(test_fit_covariance test_fit test_geometry_tolerance test_c
 # has its own time limit. name:count:cases run by .ci/run (label slow); the
 # others carry the label proof and run with `scripts/test.sh --proof`
 # (2-7 min each on 2 cores: all of them would take the suite past 30 min).
-foreach(entry test_diagnose_friction:7:0,1,4,5 test_diagnose_geometry:11:0,6,7,8,10 test_diagnose_combined:14:
+foreach(entry test_diagnose_friction:7:0,1,4,5 test_diagnose_geometry:12:0,6,7,8,10,11 test_diagnose_combined:14:
         test_diagnose_outside:12:0,3 test_diagnose_balls:1 test_diagnose_washer:3:0)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

@@ -58,6 +58,13 @@ static const dx_case cases[] = {
     {"mark_delay: the rotor angle taken 1.5 ms late (an encoder and a camera on separate clocks)",
      .record = {"rotor.mark_delay_ms=1.5"}, .expect = {"mark_delay"}, .truth_key = {"rotor.mark_delay_ms"},
      .truth = {1.5}, .noise = 0.004, .seed = 33, .geometry_off = 1},
+    /* both of the set-up at once: each alone completes nothing, and a race
+     * eccentricity and a lab_harmonic correction took their place (partly
+     * explained); mark_delay frees the mark's offset beside it */
+    {"mark_delay 1 ms and the mark 0.03 rad ahead of the unbalance",
+     .record = {"rotor.mark_delay_ms=1", "rotor.mark_offset_rad=0.03"}, .expect = {"mark_delay"},
+     .truth_key = {"rotor.mark_delay_ms", "rotor.mark_offset_rad"}, .truth = {1.0, 0.03}, .noise = 0.004,
+     .seed = 43, .geometry_off = 1},
 };
 
 int main(int argc, char **argv) { return run_cases_argv(cases, sizeof cases / sizeof cases[0], argc, argv); }

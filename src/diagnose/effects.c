@@ -219,7 +219,11 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      * times the delay (fit_recorded_psi): nothing at rest, the most at
      * nominal speed. Through a recording with the ball's angle 1.5 ms late
      * (0.11 rad at nominal speed) an unbalance_time correction was named,
-     * "a shaft's thermal bow". Linear in the residual: one fit from 0. */
+     * "a shaft's thermal bow". Linear in the residual: one fit from 0.
+     * The mark's offset is freed beside it: both are the set-up, each is
+     * added only where it completes the model, and a recording with both
+     * (1 ms and 0.03 rad) was taken by neither alone but by a race
+     * eccentricity and a lab_harmonic correction (partly explained). */
     {.name = "mark_delay",
      .signature = "psi ahead by the ball's speed times a constant time: nothing at rest, the most at nominal "
                   "speed (the recording's rotor angle and ball angles are not taken at the same moment)",
@@ -227,11 +231,11 @@ const dx_effect dx_effects[DX_N_EFFECTS] = {
      .applicable = delay_applicable,
      .family = AB_CORR_NONE,
      .refit_name = "mark_delay_values",
-     .params = {"rotor.mark_delay_ms"},
+     .params = {"rotor.mark_delay_ms", "rotor.mark_offset_rad"},
      .nested = 1, .size = 0, .completes_only = 1,
      .advice = "mark_delay is the set-up, not physics: the recording's rotor angle is taken at another moment "
-               "than its ball angles (separate clocks, trackers out of step); the design can take the fitted "
-               "rotor.mark_delay_ms."},
+               "than its ball angles (separate clocks, trackers out of step), its mark's offset fitted beside "
+               "it; the design can take the fitted rotor.mark_delay_ms and rotor.mark_offset_rad."},
 };
 
 int dx_effect_index(const char *name) {
