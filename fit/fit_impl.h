@@ -107,7 +107,7 @@ double fit_noise_sigma(size_t n, const double *t, const double *y);
  * (rotor.mark_delay_ms) is the rotor's of delay_s before, and the model
  * driven by it runs delay_s behind the ball, so the recorded psi is ahead
  * of the model's by the ball's speed times delay_s (to first order: the
- * ball's acceleration adds alpha delay_s^2 / 2, 2e-5 rad at 2 ms). */
+ * ball's acceleration adds alpha delay_s^2 / 2, 3e-5 rad at 2 ms on the ramp). */
 static inline double fit_recorded_psi(double psi, double ball_speed_rad_s, double delay_s) {
   return psi + ball_speed_rad_s * delay_s;
 }
