@@ -19,6 +19,7 @@
 #include "fit_impl.h"
 
 #define FIT_STALL_TURNS 0.1 /* ab_sim_set_stall_limit: see integrate.c */
+#define FIT_DELAY_KEY "rotor.mark_delay_ms" /* fit_recorded_psi's delay */
 
 int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_params, const char *const *names, const double *scale) {
   memset(e, 0, sizeof *e);
@@ -42,7 +43,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
     status = ab_sim_use_drive(e->sim, data->drive);
   e->delay_param = -1;
   for (int j = 0; j < n_params; j++)
-    if (strcmp(names[j], "rotor.mark_delay_ms") == 0) e->delay_param = j;
+    if (strcmp(names[j], FIT_DELAY_KEY) == 0) e->delay_param = j;
   if (status == AB_OK && !(e->sens_row = malloc((size_t)(n_params > 0 ? n_params : 1) * sizeof *e->sens_row)))
     status = AB_ERR_NOMEM;
   return status;
@@ -50,7 +51,7 @@ int fit_eval_init(fit_eval *e, const ab_design *d, const fit_data *data, int n_p
 
 double fit_eval_delay_s(fit_eval *e) {
   double delay_ms = 0;
-  return ab_sim_get_value(e->sim, "rotor.mark_delay_ms", -1, &delay_ms) == AB_OK ? 1e-3 * delay_ms : 0.0;
+  return ab_sim_get_value(e->sim, FIT_DELAY_KEY, -1, &delay_ms) == AB_OK ? 1e-3 * delay_ms : 0.0;
 }
 
 /* Ball k's psi sensitivities at output g as the recording sees them

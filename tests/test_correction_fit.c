@@ -27,12 +27,13 @@
 
 static const double coefficient_pct[N_TERMS] = {-5, -10, -15, -20, -22};
 
-static void set_family(recorded_rig *f, const double *c) {
+/* The fit's design: the family on, no correction yet. */
+static void set_family(recorded_rig *f) {
   assert_int_equal(ab_design_set(f->ctx, f->d, "correction.family", "beta_time"), AB_OK);
   for (int j = 0; j < N_TERMS; j++) {
     char key[32];
     snprintf(key, sizeof key, "correction.c%d", j);
-    set_number(f->ctx, f->d, key, c ? c[j] : 0.0);
+    set_number(f->ctx, f->d, key, 0.0);
   }
 }
 
@@ -42,7 +43,7 @@ static void test_warming_beside_beta(void **state) {
                                         "correction.c2=-15", "correction.c3=-20", "correction.c4=-22", NULL};
   recorded_rig f;
   record_rig(&f, warming, 1.05 * BETA, MU, 0.004, 21);
-  set_family(&f, NULL);
+  set_family(&f);
   ab_fit_options o;
   ab_fit_options_default(&o);
   static const char *const names[] = {"fluid.beta_fl", "friction.mu", "correction.c0", "correction.c1",

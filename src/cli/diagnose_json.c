@@ -154,7 +154,7 @@ static void json_generic(json_writer *w, const dx_result *r) {
     json_number(w, "value", g->value[j]);
     json_number(w, "stderr", g->stderr_[j]);
     json_bool(w, "at_bound", g->at_bound[j]);
-    json_bool(w, "resolved", isfinite(g->stderr_[j]));
+    json_bool(w, "resolved", dx_generic_term_resolved(g, j));
     json_end_object(w);
   }
   json_end_array(w);

@@ -170,6 +170,9 @@ typedef struct dx_generic {
   const char *rival[DX_MAX_RIVALS];
   double rival_bic_above[DX_MAX_RIVALS]; /* its BIC minus the chosen one's */
 } dx_generic;
+/* Does the recording resolve term j of g: off its bounds, with a finite
+ * standard error (not trading exactly against the others)? */
+int dx_generic_term_resolved(const dx_generic *g, int j);
 
 typedef struct dx_result {
   dx_model_stats base, final;

@@ -27,6 +27,8 @@ void dx_generic_describe(const ab_fit *fit, int family, const dx_candidate *c, d
   dx_generic_read_fit(fit, g);
 }
 
+int dx_generic_term_resolved(const dx_generic *g, int j) { return !g->at_bound[j] && isfinite(g->stderr_[j]); }
+
 void dx_generic_read_fit(const ab_fit *fit, dx_generic *g) {
   for (int j = 0; j < g->n_terms; j++) {
     char key[32];

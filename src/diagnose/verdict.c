@@ -104,7 +104,7 @@ static void at_floor(const dx_mismatch *m, char *out, size_t n) {
 static void unresolved_terms_sentence(const dx_generic *g, char *out, size_t n) {
   int k = 0;
   for (int j = 0; j < g->n_terms; j++) {
-    if (!g->at_bound[j] && isfinite(g->stderr_[j])) continue;
+    if (dx_generic_term_resolved(g, j)) continue;
     append(out, n, "%s%s (%s)", k++ ? ", " : " The recording does not resolve its term ", g->term_name[j],
            g->at_bound[j] ? "at a bound of its range" : "it trades exactly against the others");
   }

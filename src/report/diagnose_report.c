@@ -101,7 +101,7 @@ static void generic_section(rp_html *h, const dx_result *r) {
   char caption[512] = "The fitted correction against its own variable: the shape of the missing physics.";
   int k = 0; /* the verdict's unresolved terms, where the curve shows them */
   for (int j = 0; j < g->n_terms; j++)
-    if (g->at_bound[j] || isinf(g->stderr_[j]))
+    if (!dx_generic_term_resolved(g, j))
       snprintf(caption + strlen(caption), sizeof caption - strlen(caption), "%s%s", k++ ? ", " : " Not resolved: ",
                g->term_name[j]);
   if (k > 0)
